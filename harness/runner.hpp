@@ -1,0 +1,44 @@
+// Runs one (scene, solver, options) to its end time: the one-way data flow of DESIGN.md.
+// Used by the CLI (`hydrobench run`), by the sweep, and directly by the tests.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "problems/scene.hpp"
+#include "solvers/snapshot.hpp"
+
+namespace hb {
+
+struct RunRequest {
+  std::string scene;                 // name in problems/ or a path to a .json file
+  std::string solver = "cartesian";
+  std::string tier = "quick";
+  int n = 0;                         // > 0 overrides the tier's resolution
+  std::vector<std::string> sets;     // "key.path=value" scene overrides
+  std::vector<std::string> opts;     // "key=value" solver options
+  std::string out_dir;               // "" = write nothing to disk
+  bool snapshots = true;             // HDF5 snapshot at each output time (when out_dir is set)
+  double checkpoint_every = 0;       // simulated time between checkpoints; 0 = none
+  std::string restart;               // checkpoint file to continue from
+  double walltime = 0;               // seconds; before the limit: clean checkpoint, status "interrupted"
+  bool progress = false;             // one-line progress display
+  bool keep_snapshots_in_memory = false;
+  std::int64_t max_steps = 0;        // > 0: stop after this many steps (tests: "500 steps")
+};
+
+struct RunResult {
+  nlohmann::json results;            // exactly what results.json holds
+  std::string status;                // "completed", "failed", "interrupted"
+  std::vector<Snapshot> snapshots;   // at output times, if keep_snapshots_in_memory
+  int exit_code() const { return status == "failed" ? 3 : 0; }
+};
+
+// Throws ConfigError for bad input (before anything is written). Numerical failures are caught and
+// recorded (status "failed", exit code 3).
+RunResult run(const RunRequest& req);
+
+// Metric value at the output nearest `t` (or the last output if t < 0); NaN if absent.
+double metric(const RunResult& r, const std::string& name, double t = -1);
+
+}  // namespace hb

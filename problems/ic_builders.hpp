@@ -1,0 +1,22 @@
+// Turning a Scene's initial condition into elements for a solver.
+#pragma once
+#include <array>
+
+#include "problems/scene.hpp"
+
+namespace hb {
+
+// Uniform Cartesian cells of the scene's grid_shape(), holding exact cell averages of the
+// conserved variables (quadrature for smooth ICs, sub-sampling otherwise), then finalize().
+// Order: x fastest, then y, then z: index = i + nx*(j + ny*k).
+ElementSet build_cells(const Scene& scene);
+
+// Cell average of the conserved state over [lo, hi] (the unused axes of lo/hi are ignored).
+Conserved cell_average(const Scene& scene, const Vec3& lo, const Vec3& hi);
+
+// Equal-mass particles, scene.n in total for 1D and along x otherwise (see README), placed on a
+// lattice whose spacing follows the density (or a relaxed glass, scene.particle_lattice),
+// deterministic given scene.seed; then finalize().
+ElementSet build_particles(const Scene& scene);
+
+}  // namespace hb

@@ -1,0 +1,196 @@
+// The hydrobench command line: run, list, reference (and, as they land, sweep, report, check).
+// Exit status: 0 ok, 1 check failed, 2 bad input, 3 numerical failure.
+#include "harness/cli.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "build_info.hpp"
+#include "harness/metrics.hpp"
+#include "harness/paths.hpp"
+#include "harness/reference_cli.hpp"
+#include "harness/registry.hpp"
+#include "harness/runner.hpp"
+#include "problems/ic_registry.hpp"
+#include "problems/scene_loader.hpp"
+
+namespace hb {
+
+namespace {
+
+const char* kUsage = R"(hydrobench - standard tests of astrophysical hydrodynamics through four method families
+
+usage:
+  hydrobench run SCENE --solver NAME [--tier quick|standard|thesis | --n N]
+                 [--set key.path=value]... [--opt key=value]... [--out DIR]
+                 [--checkpoint-every T] [--restart FILE] [--walltime HH:MM:SS]
+                 [--no-snapshots] [--max-steps K] [--quiet]
+  hydrobench list [scenes|solvers|metrics]
+  hydrobench reference riemann|sedov|noh|gresho ...   (exact solutions as CSV; see README)
+  hydrobench --help | --version
+
+SCENE is a name in problems/ (e.g. gresho_boost) or a path to a scene .json file.
+--set overrides any scene value (e.g. --set t_end=1, --set gamma=1.4, --set initial.left.rho=2);
+--opt sets a solver option (e.g. --opt cfl=0.3 --opt limiter=mc --opt order=1).
+Exit status: 0 done (or interrupted cleanly by --walltime), 2 bad input, 3 numerical failure.
+)";
+
+double parse_walltime(const std::string& s) {
+  int h = 0, m = 0, sec = 0;
+  char c1, c2;
+  std::istringstream in(s);
+  if (!(in >> h >> c1 >> m >> c2 >> sec) || c1 != ':' || c2 != ':' || h < 0 || m < 0 || m > 59 || sec < 0 || sec > 59)
+    throw ConfigError("command line", "walltime", "expected HH:MM:SS, got '" + s + "'");
+  return h * 3600.0 + m * 60.0 + sec;
+}
+
+double parse_number(const std::string& flag, const std::string& v) {
+  try {
+    std::size_t pos = 0;
+    const double x = std::stod(v, &pos);
+    if (pos != v.size()) throw 1;
+    return x;
+  } catch (...) {
+    throw ConfigError("command line", flag, "expected a number, got '" + v + "'");
+  }
+}
+
+int cmd_run(const std::vector<std::string>& a) {
+  RunRequest req;
+  req.progress = true;
+  bool have_tier = false, have_n = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::string f = a[i], v;
+    const auto eq = f.find('=');
+    if (f.rfind("--", 0) == 0 && eq != std::string::npos && f != "--set" && f != "--opt") {
+      v = f.substr(eq + 1);
+      f = f.substr(0, eq);
+    }
+    auto value = [&]() -> std::string {
+      if (!v.empty()) return v;
+      if (i + 1 >= a.size()) throw ConfigError("command line", f, "expected a value after " + f);
+      return a[++i];
+    };
+    if (f == "--solver") req.solver = value();
+    else if (f == "--tier") { req.tier = value(); have_tier = true; }
+    else if (f == "--n") {
+      const double n = parse_number("n", value());
+      if (n < 1 || n != std::floor(n) || n > (1 << 20)) throw ConfigError("command line", "n", "expected an integer N >= 1");
+      req.n = (int)n;
+      have_n = true;
+    }
+    else if (f == "--set") req.sets.push_back(value());
+    else if (f == "--opt") req.opts.push_back(value());
+    else if (f == "--out") req.out_dir = value();
+    else if (f == "--checkpoint-every") {
+      req.checkpoint_every = parse_number("checkpoint-every", value());
+      if (!(req.checkpoint_every > 0)) throw ConfigError("command line", "checkpoint-every", "expected a positive time");
+    }
+    else if (f == "--restart") req.restart = value();
+    else if (f == "--walltime") req.walltime = parse_walltime(value());
+    else if (f == "--no-snapshots") req.snapshots = false;
+    else if (f == "--max-steps") req.max_steps = (std::int64_t)parse_number("max-steps", value());
+    else if (f == "--quiet") req.progress = false;
+    else if (f.rfind("--", 0) == 0) throw ConfigError("command line", f, "unknown flag (see hydrobench --help)");
+    else if (req.scene.empty()) req.scene = f;
+    else throw ConfigError("command line", f, "unexpected argument");
+  }
+  (void)have_tier;
+  (void)have_n;
+  if (req.scene.empty() && req.restart.empty()) throw ConfigError("command line", "scene", "expected a scene name (see hydrobench list scenes)");
+  const RunResult r = run(req);
+  const auto& R = r.results;
+  std::cout << R["scene"].get<std::string>() << " · " << R["label"].get<std::string>() << " · N=" << R["n"] << " · "
+            << r.status << " · " << R["steps"] << " steps · " << R["cpu_seconds"].get<double>() << " CPU s · "
+            << R["updates_per_cpu_second"].get<double>() << " updates/CPU s\n";
+  if (r.status == "failed") std::cerr << "error: " << R["error"].get<std::string>() << "\n";
+  for (auto& [k, v] : R["summary"].items()) std::cout << "  " << k << " = " << v.dump() << "\n";
+  if (!req.out_dir.empty()) std::cout << "results: " << req.out_dir << "/results.json\n";
+  return r.exit_code();
+}
+
+int cmd_list(const std::vector<std::string>& a) {
+  const std::string what = a.empty() ? "all" : a[0];
+  if (what == "all" || what == "scenes") {
+    std::cout << "scenes (problems/):\n";
+    for (auto& s : list_scenes(problems_dir())) {
+      nlohmann::json j = load_scene_json(s, problems_dir());
+      std::cout << "  " << s << (j.contains("parent") && j["parent"].is_string() ? "  [from " + j["parent"].get<std::string>() + "]" : "")
+                << "\n      " << j.value("description", "") << "\n";
+    }
+    std::cout << "initial-condition types:\n";
+    for (auto& t : ic_types()) std::cout << "  " << t.name << ": " << t.help << "\n";
+  }
+  if (what == "all" || what == "solvers") {
+    std::cout << "solvers:\n";
+    for (auto& s : solver_registry()) {
+      std::cout << "  " << s.name << ": " << s.description << "\n";
+      for (auto& o : s.options) {
+        std::cout << "      --opt " << o.key << "=" << (o.default_value.is_string() ? o.default_value.get<std::string>() : o.default_value.dump());
+        if (!o.choices.empty()) {
+          std::string c;
+          for (auto& x : o.choices) c += (c.empty() ? "" : "|") + x;
+          std::cout << "  (" << c << ")";
+        }
+        std::cout << "  " << o.help << "\n";
+      }
+    }
+    std::cout << "  not yet available:";
+    for (auto& p : planned_solvers()) {
+      bool have = false;
+      for (auto& s : solver_registry()) have = have || s.name == p;
+      if (!have) std::cout << " " << p;
+    }
+    std::cout << "\n";
+  }
+  if (what == "all" || what == "metrics") {
+    std::cout << "metrics:\n";
+    for (auto& m : metric_registry()) std::cout << "  " << m.name << ": " << m.help << "\n";
+    std::cout << "  mass_rel_err, momentum_err, energy_rel_err: conservation, every run\n";
+    std::cout << "  series:";
+    for (auto& s : series_metric_names()) std::cout << " " << s;
+    std::cout << "\n";
+  }
+  if (what != "all" && what != "scenes" && what != "solvers" && what != "metrics")
+    throw ConfigError("command line", "list", "expected scenes, solvers or metrics");
+  return 0;
+}
+
+}  // namespace
+
+int cli_main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      std::cout << kUsage;
+      return args.empty() ? 2 : 0;
+    }
+    if (args[0] == "--version") {
+      std::cout << "hydrobench " << build::version << " (" << build::git_commit << ", " << build::compiler << ", "
+                << build::build_type << ")\n";
+      return 0;
+    }
+    const std::string cmd = args[0];
+    std::vector<std::string> rest(args.begin() + 1, args.end());
+    for (auto& r : rest)
+      if (r == "--help" || r == "-h") {
+        std::cout << kUsage;
+        return 0;
+      }
+    if (cmd == "run") return cmd_run(rest);
+    if (cmd == "list") return cmd_list(rest);
+    if (cmd == "reference") return reference_cli(rest, std::cout, std::cerr);
+    throw ConfigError("command line", cmd, "unknown command; expected run, list or reference (see --help)");
+  } catch (const ConfigError& e) {
+    std::cerr << "hydrobench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hydrobench: error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace hb

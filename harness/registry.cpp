@@ -1,0 +1,35 @@
+#include "harness/registry.hpp"
+
+#include "solvers/cartesian/cartesian.hpp"
+#include "solvers/exact/exact_solver.hpp"
+
+namespace hb {
+
+const std::vector<SolverInfo>& solver_registry() {
+  static const std::vector<SolverInfo> r = [] {
+    std::vector<SolverInfo> v;
+    v.push_back(cartesian_info());
+    v.push_back(exact_info());
+    return v;
+  }();
+  return r;
+}
+
+const std::vector<std::string>& planned_solvers() {
+  static const std::vector<std::string> p = {"cartesian", "voronoi", "sph", "mfm", "mfv", "exact"};
+  return p;
+}
+
+const SolverInfo& find_solver(const std::string& name) {
+  for (auto& s : solver_registry())
+    if (s.name == name) return s;
+  std::string avail;
+  for (auto& s : solver_registry()) avail += (avail.empty() ? "" : ", ") + s.name;
+  bool planned = false;
+  for (auto& p : planned_solvers()) planned = planned || p == name;
+  throw ConfigError("command line", "solver",
+                    (planned ? "solver '" + name + "' is not implemented yet" : "unknown solver '" + name + "'") +
+                        "; available: " + avail);
+}
+
+}  // namespace hb

@@ -1,0 +1,358 @@
+#include "harness/runner.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "build_info.hpp"
+#include "harness/atomic_file.hpp"
+#include "harness/checkpoint_io.hpp"
+#include "harness/metrics.hpp"
+#include "harness/paths.hpp"
+#include "harness/registry.hpp"
+#include "harness/snapshot_io.hpp"
+#include "problems/scene_loader.hpp"
+
+namespace hb {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+double wall_seconds() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+long peak_rss_bytes() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss * 1024L;
+}
+
+std::string iso_now() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+json machine_info() {
+  json m;
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  m["hostname"] = host;
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpu, line))
+    if (line.rfind("model name", 0) == 0) {
+      m["cpu"] = line.substr(line.find(':') + 2);
+      break;
+    }
+  m["hardware_threads"] = (long)sysconf(_SC_NPROCESSORS_ONLN);
+  const char* omp = std::getenv("OMP_NUM_THREADS");
+  m["omp_num_threads"] = omp ? omp : "";
+  return m;
+}
+
+json parse_opts(const std::vector<std::string>& opts) {
+  json j = json::object();
+  for (auto& o : opts) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError("command line", "opt", "expected key=value, got '" + o + "'");
+    const std::string k = o.substr(0, eq), v = o.substr(eq + 1);
+    try {
+      j[k] = json::parse(v);
+    } catch (...) {
+      j[k] = v;
+    }
+  }
+  return j;
+}
+
+
+void put_snapshot(Checkpoint& c, const std::string& p, const Snapshot& s) {
+  std::vector<double> x, v;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      x.push_back(s.x[i][a]);
+      v.push_back(s.v[i][a]);
+    }
+  c.put(p + "x", x);
+  c.put(p + "v", v);
+  c.put(p + "volume", s.volume);
+  c.put(p + "mass", s.mass);
+  c.put(p + "rho", s.rho);
+  c.put(p + "P", s.P);
+  c.put(p + "u", s.u);
+  c.put(p + "h", s.h);
+  c.put_scalar(p + "time", s.time);
+  c.put_int(p + "dim", s.dim);
+}
+
+Snapshot get_snapshot(const Checkpoint& c, const std::string& p) {
+  Snapshot s;
+  const auto& x = c.reals(p + "x");
+  s.resize(x.size() / 3);
+  const auto& v = c.reals(p + "v");
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      s.x[i][a] = x[3 * i + a];
+      s.v[i][a] = v[3 * i + a];
+    }
+    s.id[i] = i;
+  }
+  s.volume = c.reals(p + "volume");
+  s.mass = c.reals(p + "mass");
+  s.rho = c.reals(p + "rho");
+  s.P = c.reals(p + "P");
+  s.u = c.reals(p + "u");
+  s.h = c.reals(p + "h");
+  s.time = c.scalar(p + "time");
+  s.dim = (int)c.integer(p + "dim");
+  return s;
+}
+
+class Progress {
+ public:
+  explicit Progress(bool on) : on_(on && isatty(STDERR_FILENO)) {}
+  void update(double t, double t_end, std::int64_t step, double dt, double elapsed) {
+    if (!on_) return;
+    const double now = wall_seconds();
+    if (now - last_ < 0.2) return;
+    last_ = now;
+    const double eta = t > 0 ? elapsed * (t_end - t) / t : 0;
+    std::fprintf(stderr, "\r  t = %-10.5g / %-8.4g  step %-8lld  dt = %-10.3e  ETA %6.0f s   ", t, t_end,
+                 (long long)step, dt, eta);
+  }
+  void done() {
+    if (on_) std::fprintf(stderr, "\r%80s\r", "");
+  }
+
+ private:
+  bool on_;
+  double last_ = 0;
+};
+
+}  // namespace
+
+RunResult run(const RunRequest& req) {
+  const double wall0 = wall_seconds();
+  // ---- everything that can be wrong with the input is checked before anything is written ----
+  Scene scene;
+  json given_opts = parse_opts(req.opts);
+  std::string solver_name = req.solver;
+  Checkpoint restart_cp;
+  if (!req.restart.empty()) {
+    restart_cp = read_checkpoint(req.restart);
+    json eff = json::parse(restart_cp.string("harness/scene"));
+    scene = parse_scene(eff, req.restart, restart_cp.string("harness/tier"), (int)restart_cp.integer("harness/n"));
+    solver_name = restart_cp.string("harness/solver");
+    given_opts = json::parse(restart_cp.string("harness/options"));
+  } else {
+    SceneRequest sr{req.scene, problems_dir(), req.tier, req.n, req.sets};
+    scene = load_scene(sr);
+    scene.tier = req.tier;
+  }
+  validate_metrics(scene);
+  const SolverInfo& info = find_solver(solver_name);
+  const SolverOptions opts = SolverOptions::resolve(info.options, given_opts);
+  if (!req.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(req.out_dir, ec);
+    if (ec) throw ConfigError("command line", "out", "cannot create directory " + req.out_dir + ": " + ec.message());
+  }
+
+  RunResult res;
+  json& R = res.results;
+  R["schema"] = "hydrobench.results/1";
+  R["scene"] = scene.name;
+  R["parent"] = scene.parent;
+  R["solver"] = info.name;
+  R["label"] = opts.label(info.name);
+  R["options"] = opts.all();
+  R["options_non_default"] = opts.non_default();
+  R["tier"] = scene.tier;
+  R["n"] = scene.n;
+  R["dimension"] = scene.dim;
+  R["seed"] = scene.seed;
+  R["effects"] = json::array();
+  R["scene_effective"] = scene.effective;
+  R["started"] = iso_now();
+  R["build"] = {{"version", build::version}, {"git_commit", build::git_commit}, {"compiler", build::compiler},
+                {"flags", build::cxx_flags}, {"build_type", build::build_type}};
+  R["machine"] = machine_info();
+  R["outputs"] = json::array();
+
+  auto solver = info.make();
+  const auto exact = scene.initial->exact(scene);
+  Snapshot initial;
+  std::size_t next_out = 0;
+  double cpu_solver = 0, cpu_metrics = 0, cpu_io = 0, prior_wall = 0;
+  std::string status = "completed", error;
+  json failure = nullptr;
+  const double cpu0 = cpu_seconds();
+  Progress progress(req.progress);
+  std::int64_t steps_this_run = 0;
+  double next_checkpoint = req.checkpoint_every > 0 ? req.checkpoint_every : 1e300;
+  const std::string ckpt_path = req.out_dir.empty() ? "" : (fs::path(req.out_dir) / "checkpoint.h5").string();
+
+  auto write_ckpt = [&]() {
+    if (ckpt_path.empty()) return;
+    const double c0 = cpu_seconds();
+    Checkpoint cp;
+    solver->save(cp);
+    cp.put_string("harness/scene", scene.effective.dump());
+    cp.put_string("harness/tier", scene.tier);
+    cp.put_int("harness/n", scene.n);
+    cp.put_string("harness/solver", info.name);
+    cp.put_string("harness/options", opts.non_default().dump());
+    cp.put_int("harness/next_output", (std::int64_t)next_out);
+    cp.put_string("harness/outputs", R["outputs"].dump());
+    cp.put_scalar("harness/cpu_solver", cpu_solver);
+    cp.put_scalar("harness/wall", prior_wall + wall_seconds() - wall0);
+    put_snapshot(cp, "harness/initial/", initial);
+    write_checkpoint(ckpt_path, cp);
+    cpu_io += cpu_seconds() - c0;
+  };
+
+  try {
+    double c0 = cpu_seconds();
+    if (!req.restart.empty()) {
+      solver->init(scene, opts);
+      solver->load(restart_cp);
+      initial = get_snapshot(restart_cp, "harness/initial/");
+      next_out = (std::size_t)restart_cp.integer("harness/next_output");
+      R["outputs"] = json::parse(restart_cp.string("harness/outputs"));
+      cpu_solver = restart_cp.scalar("harness/cpu_solver");
+      prior_wall = restart_cp.scalar("harness/wall");
+      R["restarted_from"] = req.restart;
+      while (next_checkpoint <= solver->time()) next_checkpoint += req.checkpoint_every;
+    } else {
+      solver->init(scene, opts);
+      initial = solver->view();
+    }
+    cpu_solver += cpu_seconds() - c0;
+
+    bool stop = false;
+    while (next_out < scene.outputs.size() && !stop) {
+      const double t_out = scene.outputs[next_out];
+      while (solver->time() < t_out) {
+        // Checkpoints never shorten a step: a run with checkpoints takes the same steps as one without.
+        c0 = cpu_seconds();
+        solver->advance(t_out);
+        cpu_solver += cpu_seconds() - c0;
+        ++steps_this_run;
+        progress.update(solver->time(), scene.t_end, solver->stats().steps, solver->stats().last_dt,
+                        wall_seconds() - wall0);
+        if (solver->time() >= next_checkpoint && solver->time() < t_out) {
+          write_ckpt();
+          while (next_checkpoint <= solver->time()) next_checkpoint += req.checkpoint_every;
+        }
+        if ((req.walltime > 0 && wall_seconds() - wall0 > 0.9 * req.walltime) ||
+            (req.max_steps > 0 && steps_this_run >= req.max_steps)) {
+          stop = true;
+          break;
+        }
+      }
+      if (stop && solver->time() < t_out) {
+        status = "interrupted";
+        write_ckpt();
+        break;
+      }
+      // ---- output ----
+      c0 = cpu_seconds();
+      Snapshot snap = solver->view();
+      MetricContext ctx{scene, snap, initial, exact.get(), solver->time()};
+      json o;
+      o["time"] = solver->time();
+      o["step"] = solver->stats().steps;
+      o["metrics"] = evaluate_metrics(ctx);
+      cpu_metrics += cpu_seconds() - c0;
+      if (!req.out_dir.empty() && req.snapshots) {
+        c0 = cpu_seconds();
+        char name[64];
+        std::snprintf(name, sizeof name, "snapshot_%03zu.h5", next_out);
+        json params = {{"scene", scene.effective}, {"solver", info.name}, {"options", opts.all()}};
+        write_snapshot((fs::path(req.out_dir) / name).string(), snap, scene.box.length(0), params);
+        o["snapshot"] = name;
+        cpu_io += cpu_seconds() - c0;
+      }
+      R["outputs"].push_back(o);
+      if (req.keep_snapshots_in_memory) res.snapshots.push_back(std::move(snap));
+      ++next_out;
+      if (req.checkpoint_every > 0 && next_out < scene.outputs.size()) write_ckpt();
+    }
+  } catch (const NumericalFailure& f) {
+    status = "failed";
+    error = f.what();
+    const auto& i = f.info();
+    failure = {{"step", i.step}, {"time", i.time}, {"element", i.element}, {"position", i.position},
+               {"quantity", i.quantity}, {"value", i.value}};
+  }
+  progress.done();
+
+  const StepStats st = solver->stats();
+  R["status"] = status;
+  R["error"] = error;
+  R["failure"] = failure;
+  R["steps"] = st.steps;
+  R["element_updates"] = st.element_updates;
+  R["elements"] = initial.size();
+  R["cpu_seconds"] = cpu_solver;
+  R["cpu_seconds_total"] = cpu_seconds() - cpu0;
+  R["wall_seconds"] = prior_wall + wall_seconds() - wall0;
+  R["updates_per_cpu_second"] = cpu_solver > 0 ? st.element_updates / cpu_solver : 0.0;
+  R["peak_rss_bytes"] = peak_rss_bytes();
+  R["solver_bytes"] = st.bytes;
+  R["bytes_per_element"] = initial.size() ? double(st.bytes) / initial.size() : 0.0;
+  json phases = st.phase_seconds;
+  phases["metrics"] = cpu_metrics;
+  phases["io"] = cpu_io;
+  R["phase_seconds"] = phases;
+  R["counters"] = st.counters;
+  for (auto& e : scene.effects) R["effects"].push_back({{"name", e}, {"cpu_seconds", e == "hydro" ? cpu_solver : 0.0}});
+  json summary = R["outputs"].empty() ? json::object() : R["outputs"].back()["metrics"];
+  evaluate_series_metrics(scene, R["outputs"], summary, reference_data_dir());
+  R["summary"] = summary;
+  res.status = status;
+  if (!req.out_dir.empty()) write_file_atomic((fs::path(req.out_dir) / "results.json").string(), R.dump(1) + "\n");
+  return res;
+}
+
+double metric(const RunResult& r, const std::string& name, double t) {
+  const json& R = r.results;
+  if (t < 0) {
+    if (R.contains("summary") && R["summary"].contains(name) && R["summary"][name].is_number())
+      return R["summary"][name].get<double>();
+    return std::nan("");
+  }
+  const json* best = nullptr;
+  double bd = 1e300;
+  for (auto& o : R["outputs"]) {
+    const double d = std::abs(o["time"].get<double>() - t);
+    if (d < bd) {
+      bd = d;
+      best = &o;
+    }
+  }
+  if (!best || !(*best)["metrics"].contains(name) || !(*best)["metrics"][name].is_number()) return std::nan("");
+  return (*best)["metrics"][name].get<double>();
+}
+
+}  // namespace hb

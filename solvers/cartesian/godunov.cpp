@@ -1,0 +1,668 @@
+// Implementation of the Cartesian Godunov solver (see godunov.hpp for the method and its sources).
+//
+// Layout: variable v of cell (i, j, k) is u_[v][index(i, j, k)], variables (rho, rho v_0..v_{Dim-1}, E)
+// for conserved and (rho, v_0..v_{Dim-1}, P) for primitive arrays, two ghost layers per active axis.
+// A sweep along axis d computes the fluxes of one row of faces at a time (the faces normal to d at the
+// low side of a row of cells along x), with the inner loop always running along x over contiguous
+// memory; the y and z sweeps keep two face rows (per thread) and update the row of cells between them.
+//
+// Exactness: each cell is updated as U <- U - (dt/dx)(F_hi - F_lo), sweep by sweep in the fixed order
+// x, y, z, so every face flux enters its two cells with opposite signs (conservation to round-off with
+// periodic or closed boundaries) and the result does not depend on how rows are shared among threads.
+// Reconstruction, limiters and Riemann solvers are exactly mirror-antisymmetric, so a flow symmetric
+// under i -> n-1-i stays so bit for bit.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <string>
+
+#include "problems/ic_builders.hpp"
+#include "solvers/cartesian/godunov.hpp"
+#include "solvers/common/boundaries.hpp"
+#include "solvers/common/errors.hpp"
+
+namespace hb::cartesian {
+
+namespace {
+
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Which flux a sweep uses: the Riemann kind plus the HLLE fallback switch, fixed at compile time.
+enum class Flux { hllc, hllc_fallback, hlle, exact };
+
+template <int NT, Flux F>
+inline riemann::FluxT<NT> face_flux(const riemann::FaceStateT<NT>& L, const riemann::FaceStateT<NT>& R, double gamma,
+                                    std::int64_t& fallbacks) {
+  if constexpr (F == Flux::hllc) return riemann::hllc_flux(L, R, gamma);
+  else if constexpr (F == Flux::hllc_fallback) return riemann::hllc_flux_with_fallback(L, R, gamma, fallbacks);
+  else if constexpr (F == Flux::hlle) return riemann::hlle_flux(L, R, gamma);
+  else return riemann::exact_flux(L, R, gamma);
+}
+
+// Fluxes through n faces; face i lies at the low side (along stride s) of cell c0 + i. Arrays are
+// given in face-frame role order: rho, normal velocity, tangential velocities, P (primitives) and
+// mass, normal momentum, tangential momenta, energy (fluxes). `wc` holds the states the faces are
+// extrapolated from, `ws` the states the slopes are taken from (the same array except for
+// MUSCL-Hancock, whose face values are predicted centre states plus half the slope of W^n).
+template <int Dim, Limiter Lim, Flux F>
+void face_row(const double* const* wc_in, const double* const* ws_in, std::ptrdiff_t c0, std::ptrdiff_t s, int n,
+              double gamma, double* const* f_in, std::int64_t& fallbacks) {
+  constexpr int NT = Dim - 1, NV = Dim + 2;
+  // Local restrict copies of the pointers let the compiler keep them in registers and vectorise.
+  const double* __restrict wc[NV];
+  const double* __restrict ws[NV];
+  double* __restrict f[NV];
+  for (int v = 0; v < NV; ++v) {
+    wc[v] = wc_in[v] + c0;
+    ws[v] = ws_in[v] + c0;
+    f[v] = f_in[v];
+  }
+  std::int64_t fb = 0;
+#pragma omp simd reduction(+ : fb)
+  for (int i = 0; i < n; ++i) {
+    const std::ptrdiff_t c = i;
+    double l[NV], r[NV];
+    for (int v = 0; v < NV; ++v) {
+      if constexpr (Lim == Limiter::none) {
+        l[v] = wc[v][c - s];
+        r[v] = wc[v][c];
+      } else {
+        const double qm2 = ws[v][c - 2 * s], qm1 = ws[v][c - s], q0 = ws[v][c], qp1 = ws[v][c + s];
+        l[v] = wc[v][c - s] + 0.5 * limited_slope<Lim>(qm1 - qm2, q0 - qm1);
+        r[v] = wc[v][c] - 0.5 * limited_slope<Lim>(q0 - qm1, qp1 - q0);
+      }
+    }
+    riemann::FaceStateT<NT> L, R;
+    L.rho = l[0];
+    R.rho = r[0];
+    L.vn = l[1];
+    R.vn = r[1];
+    for (int k = 0; k < NT; ++k) {
+      L.vt[k] = l[2 + k];
+      R.vt[k] = r[2 + k];
+    }
+    L.P = l[NV - 1];
+    R.P = r[NV - 1];
+    const riemann::FluxT<NT> fx = face_flux<NT, F>(L, R, gamma, fb);
+    f[0][i] = fx.mass;
+    f[1][i] = fx.mom_n;
+    for (int k = 0; k < NT; ++k) f[2 + k][i] = fx.mom_t[k];
+    f[NV - 1][i] = fx.energy;
+  }
+  fallbacks += fb;
+}
+
+template <int Dim>
+class Godunov final : public CartesianSolver {
+ public:
+  static constexpr int NV = Dim + 2;
+  static constexpr int NG = 2;
+
+  void init(const Scene& scene, const SolverOptions& opts) override {
+    const Settings s = Settings::from(opts);
+    init_cells(scene, s, build_cells(scene));
+  }
+
+  void init_cells(const Scene& scene, const Settings& s, const ElementSet& cells) override;
+  double advance(double t_stop) override;
+  double time() const override { return t_; }
+  Snapshot view() const override;
+  StepStats stats() const override;
+  void save(Checkpoint& c) const override;
+  void load(const Checkpoint& c) override;
+  std::array<int, 3> shape() const override { return blk_.n; }
+  double next_dt() const override { return dt_next_; }
+
+ private:
+  using Arrays = std::array<std::vector<double>, NV>;
+
+  static std::array<double*, NV> ptrs(Arrays& a) {
+    std::array<double*, NV> p;
+    for (int v = 0; v < NV; ++v) p[v] = a[v].data();
+    return p;
+  }
+  static std::array<const double*, NV> cptrs(const Arrays& a) {
+    std::array<const double*, NV> p;
+    for (int v = 0; v < NV; ++v) p[v] = a[v].data();
+    return p;
+  }
+  // Role order of the variables for a sweep along d: rho, v_d, the other velocities, P/E.
+  static std::array<int, NV> roles(int d) {
+    std::array<int, NV> r;
+    r[0] = 0;
+    r[1] = 1 + d;
+    for (int k = 0; k < Dim - 1; ++k) r[2 + k] = 1 + (d + 1 + k) % Dim;
+    r[NV - 1] = NV - 1;
+    return r;
+  }
+
+  std::ptrdiff_t cell_index(int i, int j, int k) const { return blk_.index(i, j, k); }
+  std::int64_t interior_id(int i, int j, int k) const {
+    return i + std::int64_t(blk_.n[0]) * (j + std::int64_t(blk_.n[1]) * k);
+  }
+  Vec3 centre(int i, int j, int k) const {
+    Vec3 x{0, 0, 0};
+    const int ijk[3] = {i, j, k};
+    for (int d = 0; d < Dim; ++d) x[d] = lo_[d] + (ijk[d] + 0.5) * dx_[d];
+    return x;
+  }
+
+  void fill_ghosts(Arrays& w);
+  double primitives(const Arrays& u, Arrays& w, bool check);
+  [[noreturn]] void report_failure(const Arrays& u, const Arrays& w) const;
+  void predict_muscl_hancock(double dt);
+  void sweeps(const Arrays& wc, const Arrays& ws, Limiter lim, const Arrays& uin, Arrays& uout, double dt);
+  template <Limiter Lim, Flux F>
+  void sweep(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a);
+  template <Limiter Lim>
+  void sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a);
+  void step(double dt);
+  void finish_step();
+
+  Settings set_;
+  double gamma_ = 5.0 / 3.0;
+  GhostBlock<Dim> blk_;
+  std::array<AxisBoundary, 3> bc_;
+  std::array<double, 3> dx_{1, 1, 1}, lo_{0, 0, 0};
+  std::size_t ntot_ = 0;
+  Arrays u_, u1_, w_;  // u1_: VL2 half-step conserved state, or MUSCL-Hancock predicted primitives
+  std::vector<std::vector<double>> scratch_;  // per thread: two face rows of NV fluxes
+  std::size_t row_len_ = 0;
+  int threads_ = 1;
+  double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
+  std::int64_t steps_ = 0, updates_ = 0, fallbacks_ = 0, predictor_fallbacks_ = 0;
+  double sec_fluxes_ = 0, sec_primitives_ = 0, sec_boundaries_ = 0, sec_predict_ = 0;
+};
+
+template <int Dim>
+void Godunov<Dim>::init_cells(const Scene& scene, const Settings& s, const ElementSet& cells) {
+  set_ = s;
+  gamma_ = scene.gamma;
+  bc_ = scene.boundary;
+  const std::array<int, 3> shape = scene.grid_shape();
+  if (scene.dim != Dim) throw ConfigError(scene.file, "dimension", "cartesian solver built for another dimension");
+  blk_.ng = NG;
+  blk_.n = {1, 1, 1};
+  for (int d = 0; d < Dim; ++d) {
+    blk_.n[d] = shape[d];
+    if (shape[d] < 2) throw ConfigError(scene.file, "n", "at least 2 cells per axis");
+    dx_[d] = scene.box.length(d) / shape[d];
+    lo_[d] = scene.box.lo[d];
+  }
+  const std::ptrdiff_t sx = blk_.n[0] + 2 * NG;
+  const std::ptrdiff_t sy = Dim > 1 ? blk_.n[1] + 2 * NG : 1;
+  const std::ptrdiff_t sz = Dim > 2 ? blk_.n[2] + 2 * NG : 1;
+  blk_.stride = {1, sx, sx * sy};
+  ntot_ = std::size_t(sx * sy * sz);
+  const std::size_t ncell = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
+  if (cells.size() != ncell)
+    throw ConfigError(scene.file, "n", "IC builder gave " + std::to_string(cells.size()) + " cells, expected " +
+                                           std::to_string(ncell));
+  for (auto* a : {&u_, &u1_, &w_})
+    for (auto& v : *a) v.assign(ntot_, 0.0);
+  for (int k = 0; k < blk_.n[2]; ++k)
+    for (int j = 0; j < blk_.n[1]; ++j)
+      for (int i = 0; i < blk_.n[0]; ++i) {
+        const std::int64_t id = interior_id(i, j, k);
+        const Primitive& p = cells.w[id];
+        for (int d = Dim; d < 3; ++d)
+          if (p.v[d] != 0)
+            throw ConfigError(scene.file, "initial",
+                              "velocity along an axis the " + std::to_string(Dim) + "D mesh does not have");
+        const Conserved q = to_conserved(p, gamma_);
+        const std::ptrdiff_t c = cell_index(i, j, k);
+        u_[0][c] = q.mass;
+        for (int d = 0; d < Dim; ++d) u_[1 + d][c] = q.mom[d];
+        u_[NV - 1][c] = q.energy;
+      }
+  threads_ = std::max(1, omp_get_max_threads());
+  row_len_ = std::size_t(blk_.n[0]) + 1;
+  scratch_.assign(threads_, std::vector<double>(2 * NV * row_len_, 0.0));
+  t_ = 0;
+  steps_ = updates_ = fallbacks_ = predictor_fallbacks_ = 0;
+  sec_fluxes_ = sec_primitives_ = sec_boundaries_ = sec_predict_ = 0;
+  dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
+  dt_next_ = set_.cfl / primitives(u_, w_, true);
+}
+
+template <int Dim>
+void Godunov<Dim>::fill_ghosts(Arrays& w) {
+  const double t0 = cpu_seconds();
+  auto p = ptrs(w);
+  for (int d = 0; d < Dim; ++d) hb::fill_ghosts<Dim>(p.data(), blk_, d, bc_[d]);
+  sec_boundaries_ += cpu_seconds() - t0;
+}
+
+// W = W(U) on the interior. With `check`: the health check of Solver::advance and the CFL rate,
+// max over cells of max_d (|v_d| + c)/dx_d (VL2, order 1; Athena++'s rule) or of the sum over d
+// (MUSCL-Hancock, whose one-stage unsplit update is stable for a summed Courant number <= 1).
+template <int Dim>
+double Godunov<Dim>::primitives(const Arrays& u, Arrays& w, bool check) {
+  const double t0 = cpu_seconds();
+  const double gm1 = gamma_ - 1;
+  const int nx = blk_.n[0], ny = blk_.n[1], nz = blk_.n[2];
+  const int rows = ny * nz;
+  const bool summed = set_.integrator == Integrator::muscl_hancock && set_.order == 2;
+  std::array<double, 3> idx{};
+  for (int d = 0; d < Dim; ++d) idx[d] = 1.0 / dx_[d];
+  double rate = 0;
+  std::int64_t bad = 0;
+  const auto U = cptrs(u);
+  const auto W = ptrs(w);
+#pragma omp parallel for schedule(static) reduction(max : rate) reduction(+ : bad) if (ntot_ > 8192)
+  for (int row = 0; row < rows; ++row) {
+    const std::ptrdiff_t c0 = cell_index(0, row % ny, row / ny);
+    double rrow = 0;
+    std::int64_t brow = 0;
+#pragma omp simd reduction(max : rrow) reduction(+ : brow)
+    for (int i = 0; i < nx; ++i) {
+      const std::ptrdiff_t c = c0 + i;
+      const double rho = U[0][c];
+      const double inv = 1.0 / rho;
+      double mv = 0;
+      double vel[Dim];
+      for (int d = 0; d < Dim; ++d) {
+        vel[d] = U[1 + d][c] * inv;
+        mv += U[1 + d][c] * vel[d];
+      }
+      const double P = gm1 * (U[NV - 1][c] - 0.5 * mv);
+      W[0][c] = rho;
+      for (int d = 0; d < Dim; ++d) W[1 + d][c] = vel[d];
+      W[NV - 1][c] = P;
+      if (check) {
+        const double cs = std::sqrt(gamma_ * P * inv);
+        double r = 0;
+        for (int d = 0; d < Dim; ++d) {
+          const double rd = (std::fabs(vel[d]) + cs) * idx[d];
+          r = summed ? r + rd : (r < rd ? rd : r);
+        }
+        rrow = rrow < r ? r : rrow;
+        // NaN fails both comparisons; an infinite density or pressure fails the upper bound.
+        const bool ok = rho > 0 && P > 0 && rho < std::numeric_limits<double>::infinity() &&
+                        P < std::numeric_limits<double>::infinity();
+        brow += ok ? 0 : 1;
+      }
+    }
+    rate = rate < rrow ? rrow : rate;
+    bad += brow;
+  }
+  sec_primitives_ += cpu_seconds() - t0;
+  if (check && (bad > 0 || !(rate < std::numeric_limits<double>::infinity()))) report_failure(u, w);
+  return rate;
+}
+
+template <int Dim>
+void Godunov<Dim>::report_failure(const Arrays& u, const Arrays& w) const {
+  FailureInfo f;
+  f.step = steps_;
+  f.time = t_;
+  for (int k = 0; k < blk_.n[2]; ++k)
+    for (int j = 0; j < blk_.n[1]; ++j)
+      for (int i = 0; i < blk_.n[0]; ++i) {
+        const std::ptrdiff_t c = cell_index(i, j, k);
+        const double rho = w[0][c], P = w[NV - 1][c];
+        std::string q;
+        double val = 0;
+        for (int v = 0; v < NV && q.empty(); ++v)
+          if (!std::isfinite(u[v][c])) {
+            q = "nan";
+            val = u[v][c];
+          }
+        if (q.empty() && !(rho > 0)) {
+          q = "density";
+          val = rho;
+        }
+        if (q.empty() && !(P > 0) ) {
+          q = "pressure";
+          val = P;
+        }
+        if (q.empty() && !std::isfinite(P)) {
+          q = "pressure";
+          val = P;
+        }
+        if (!q.empty()) {
+          f.element = interior_id(i, j, k);
+          f.position = centre(i, j, k);
+          f.quantity = q;
+          f.value = val;
+          throw NumericalFailure(f);
+        }
+      }
+  f.quantity = "signal_speed";
+  f.value = std::numeric_limits<double>::infinity();
+  throw NumericalFailure(f);
+}
+
+template <int Dim>
+template <Limiter Lim, Flux F>
+void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Arrays& uin_a, Arrays& uout_a,
+                         double a) {
+  const auto role = roles(d);
+  std::array<const double*, NV> wc, ws, uin;
+  std::array<double*, NV> uout;
+  for (int v = 0; v < NV; ++v) {
+    wc[v] = wc_a[role[v]].data();
+    ws[v] = ws_a[role[v]].data();
+    uin[v] = uin_a[role[v]].data();
+    uout[v] = uout_a[role[v]].data();
+  }
+  const std::array<int, 3> n = blk_.n;
+  const std::ptrdiff_t s = blk_.stride[d];
+  const double gamma = gamma_;
+  std::int64_t fallbacks = 0;
+  const std::size_t L = row_len_;
+
+  if (d == 0) {
+    const int rows = n[1] * n[2];
+    // Split long rows when there are too few rows to share (1D).
+    const int chunks = (rows >= 2 * threads_ || n[0] < 512) ? 1 : threads_;
+    const int items = rows * chunks;
+#pragma omp parallel reduction(+ : fallbacks) if (ntot_ > 8192) num_threads(threads_)
+    {
+      double* buf = scratch_[omp_get_thread_num()].data();
+      double* f[NV];
+      for (int v = 0; v < NV; ++v) f[v] = buf + v * L;
+#pragma omp for schedule(static)
+      for (int it = 0; it < items; ++it) {
+        const int row = it / chunks, ch = it % chunks;
+        const int i0 = int(std::int64_t(n[0]) * ch / chunks), i1 = int(std::int64_t(n[0]) * (ch + 1) / chunks);
+        const std::ptrdiff_t c0 = cell_index(i0, row % n[1], row / n[1]);
+        const int m = i1 - i0;
+        face_row<Dim, Lim, F>(wc.data(), ws.data(), c0, 1, m + 1, gamma, f, fallbacks);
+        for (int v = 0; v < NV; ++v) {
+          const double* in = uin[v] + c0;
+          double* out = uout[v] + c0;
+          const double* fv = f[v];
+#pragma omp simd
+          for (int i = 0; i < m; ++i) out[i] = in[i] - a * (fv[i + 1] - fv[i]);
+        }
+      }
+    }
+  } else {
+    // Faces normal to d, row by row along x; `other` is the remaining transverse axis (3D only).
+    const int other = Dim == 3 ? 3 - d : -1;
+    const int nouter = other >= 0 ? n[other] : 1;
+    const int chunks = (nouter >= 2 * threads_) ? 1 : std::max(1, std::min(threads_, n[d] / 4));
+    const int items = nouter * chunks;
+    const int nx = n[0];
+#pragma omp parallel reduction(+ : fallbacks) if (ntot_ > 8192) num_threads(threads_)
+    {
+      double* buf = scratch_[omp_get_thread_num()].data();
+      double* fa[NV];
+      double* fb[NV];
+      for (int v = 0; v < NV; ++v) {
+        fa[v] = buf + v * L;
+        fb[v] = buf + (NV + v) * L;
+      }
+#pragma omp for schedule(static)
+      for (int it = 0; it < items; ++it) {
+        const int o = it / chunks, ch = it % chunks;
+        const int q0 = int(std::int64_t(n[d]) * ch / chunks), q1 = int(std::int64_t(n[d]) * (ch + 1) / chunks);
+        auto base = [&](int q) {
+          int ijk[3] = {0, 0, 0};
+          ijk[d] = q;
+          if (other >= 0) ijk[other] = o;
+          return cell_index(0, ijk[1], ijk[2]);
+        };
+        double** lo = fa;
+        double** hi = fb;
+        face_row<Dim, Lim, F>(wc.data(), ws.data(), base(q0), s, nx, gamma, lo, fallbacks);
+        for (int q = q0; q < q1; ++q) {
+          const std::ptrdiff_t c0 = base(q);
+          face_row<Dim, Lim, F>(wc.data(), ws.data(), c0 + s, s, nx, gamma, hi, fallbacks);
+          for (int v = 0; v < NV; ++v) {
+            const double* in = uin[v] + c0;
+            double* out = uout[v] + c0;
+            const double* fl = lo[v];
+            const double* fh = hi[v];
+#pragma omp simd
+            for (int i = 0; i < nx; ++i) out[i] = in[i] - a * (fh[i] - fl[i]);
+          }
+          std::swap(lo, hi);
+        }
+      }
+    }
+  }
+  fallbacks_ += fallbacks;
+}
+
+template <int Dim>
+template <Limiter Lim>
+void Godunov<Dim>::sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout,
+                              double a) {
+  switch (set_.riemann) {
+    case riemann::Kind::hllc:
+      if (set_.hlle_fallback) sweep<Lim, Flux::hllc_fallback>(d, wc, ws, uin, uout, a);
+      else sweep<Lim, Flux::hllc>(d, wc, ws, uin, uout, a);
+      break;
+    case riemann::Kind::hlle: sweep<Lim, Flux::hlle>(d, wc, ws, uin, uout, a); break;
+    case riemann::Kind::exact: sweep<Lim, Flux::exact>(d, wc, ws, uin, uout, a); break;
+  }
+}
+
+// uout = uin - dt sum_d (F_d,hi - F_d,lo)/dx_d, sweeps in the fixed order x, y, z (uout may be uin).
+template <int Dim>
+void Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter lim, const Arrays& uin, Arrays& uout,
+                          double dt) {
+  const double t0 = cpu_seconds();
+  for (int d = 0; d < Dim; ++d) {
+    const Arrays& in = d == 0 ? uin : uout;
+    const double a = dt / dx_[d];
+    switch (lim) {
+      case Limiter::none: sweep_flux<Limiter::none>(d, wc, ws, in, uout, a); break;
+      case Limiter::minmod: sweep_flux<Limiter::minmod>(d, wc, ws, in, uout, a); break;
+      case Limiter::van_leer: sweep_flux<Limiter::van_leer>(d, wc, ws, in, uout, a); break;
+      case Limiter::mc: sweep_flux<Limiter::mc>(d, wc, ws, in, uout, a); break;
+    }
+  }
+  sec_fluxes_ += cpu_seconds() - t0;
+}
+
+// MUSCL-Hancock predictor in primitive variables (Toro 2009 eqs. 14.41-14.43 in unsplit form):
+//   W^{n+1/2} = W - dt/2 sum_d A_d(W) dW_d / dx_d,
+// dW_d the limited slope along d; A_d the primitive-variable Jacobian of the Euler equations. Where
+// the prediction is not positive the cell keeps W^n (counted as predictor_fallbacks).
+template <int Dim>
+void Godunov<Dim>::predict_muscl_hancock(double dt) {
+  const double t0 = cpu_seconds();
+  const int nx = blk_.n[0], ny = blk_.n[1], nz = blk_.n[2];
+  const int rows = ny * nz;
+  const auto W = cptrs(w_);
+  const auto H = ptrs(u1_);
+  const double gamma = gamma_;
+  const Limiter lim = set_.limiter;
+  std::array<double, 3> h{};
+  std::array<std::ptrdiff_t, 3> st{};
+  for (int d = 0; d < Dim; ++d) {
+    h[d] = 0.5 * dt / dx_[d];
+    st[d] = blk_.stride[d];
+  }
+  std::int64_t fixes = 0;
+#pragma omp parallel for schedule(static) reduction(+ : fixes) if (ntot_ > 8192)
+  for (int row = 0; row < rows; ++row) {
+    const std::ptrdiff_t c0 = cell_index(0, row % ny, row / ny);
+    for (int i = 0; i < nx; ++i) {
+      const std::ptrdiff_t c = c0 + i;
+      double w[NV], p[NV];
+      for (int v = 0; v < NV; ++v) p[v] = w[v] = W[v][c];
+      for (int d = 0; d < Dim; ++d) {
+        double dw[NV];
+        for (int v = 0; v < NV; ++v)
+          dw[v] = limited_slope(lim, W[v][c] - W[v][c - st[d]], W[v][c + st[d]] - W[v][c]);
+        const double vd = w[1 + d];
+        p[0] -= h[d] * (vd * dw[0] + w[0] * dw[1 + d]);
+        for (int e = 0; e < Dim; ++e) p[1 + e] -= h[d] * (vd * dw[1 + e]);
+        p[1 + d] -= h[d] * (dw[NV - 1] / w[0]);
+        p[NV - 1] -= h[d] * (vd * dw[NV - 1] + gamma * w[NV - 1] * dw[1 + d]);
+      }
+      const bool ok = p[0] > 0 && p[NV - 1] > 0;
+      fixes += ok ? 0 : 1;
+      for (int v = 0; v < NV; ++v) H[v][c] = ok ? p[v] : w[v];
+    }
+  }
+  predictor_fallbacks_ += fixes;
+  sec_predict_ += cpu_seconds() - t0;
+}
+
+template <int Dim>
+void Godunov<Dim>::step(double dt) {
+  fill_ghosts(w_);
+  if (set_.order == 1) {
+    sweeps(w_, w_, Limiter::none, u_, u_, dt);
+  } else if (set_.integrator == Integrator::vl2) {
+    // Stone & Gardiner (2009) §4.2: donor-cell fluxes to the half step, then PLM fluxes of the
+    // half-step state for the full step from U^n.
+    sweeps(w_, w_, Limiter::none, u_, u1_, 0.5 * dt);
+    primitives(u1_, w_, false);
+    fill_ghosts(w_);
+    sweeps(w_, w_, set_.limiter, u_, u_, dt);
+  } else {
+    predict_muscl_hancock(dt);
+    fill_ghosts(u1_);
+    sweeps(u1_, w_, set_.limiter, u_, u_, dt);
+  }
+}
+
+template <int Dim>
+double Godunov<Dim>::advance(double t_stop) {
+  if (!(t_ < t_stop)) return t_;
+  double dt = dt_next_;
+  bool last = false;
+  if (t_ + dt >= t_stop) {
+    dt = t_stop - t_;
+    last = true;
+  }
+  step(dt);
+  t_ = last ? t_stop : t_ + dt;
+  ++steps_;
+  updates_ += std::int64_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
+  finish_step();
+  return t_;
+}
+
+template <int Dim>
+void Godunov<Dim>::finish_step() {
+  const double rate = primitives(u_, w_, true);
+  dt_next_ = set_.cfl / rate;
+  if (!(dt_next_ >= dt_floor_)) {
+    FailureInfo f;
+    f.step = steps_;
+    f.time = t_;
+    f.quantity = "dt";
+    f.value = dt_next_;
+    throw NumericalFailure(f);
+  }
+}
+
+template <int Dim>
+Snapshot Godunov<Dim>::view() const {
+  Snapshot s;
+  s.time = t_;
+  s.dim = Dim;
+  const std::size_t n = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
+  s.resize(n);
+  double vol = 1;
+  for (int d = 0; d < Dim; ++d) vol *= dx_[d];
+  const double h = std::pow(vol, 1.0 / Dim);
+  for (int k = 0; k < blk_.n[2]; ++k)
+    for (int j = 0; j < blk_.n[1]; ++j)
+      for (int i = 0; i < blk_.n[0]; ++i) {
+        const std::int64_t id = interior_id(i, j, k);
+        const std::ptrdiff_t c = cell_index(i, j, k);
+        s.x[id] = centre(i, j, k);
+        Vec3 v{0, 0, 0};
+        for (int d = 0; d < Dim; ++d) v[d] = w_[1 + d][c];
+        s.v[id] = v;
+        s.volume[id] = vol;
+        s.rho[id] = w_[0][c];
+        s.mass[id] = w_[0][c] * vol;
+        s.P[id] = w_[NV - 1][c];
+        s.u[id] = w_[NV - 1][c] / ((gamma_ - 1) * w_[0][c]);
+        s.h[id] = h;
+        s.id[id] = std::uint64_t(id);
+      }
+  return s;
+}
+
+template <int Dim>
+StepStats Godunov<Dim>::stats() const {
+  StepStats st;
+  st.steps = steps_;
+  st.element_updates = updates_;
+  st.phase_seconds["fluxes"] = sec_fluxes_;
+  st.phase_seconds["primitives"] = sec_primitives_;
+  st.phase_seconds["boundaries"] = sec_boundaries_;
+  if (set_.integrator == Integrator::muscl_hancock) st.phase_seconds["predict"] = sec_predict_;
+  st.counters["hlle_fallbacks"] = fallbacks_;
+  if (set_.integrator == Integrator::muscl_hancock) st.counters["predictor_fallbacks"] = predictor_fallbacks_;
+  st.last_dt = dt_next_;
+  std::size_t bytes = 0;
+  for (const Arrays* a : {&u_, &u1_, &w_})
+    for (auto& v : *a) bytes += v.capacity() * sizeof(double);
+  for (auto& s : scratch_) bytes += s.capacity() * sizeof(double);
+  st.bytes = bytes;
+  return st;
+}
+
+template <int Dim>
+void Godunov<Dim>::save(Checkpoint& c) const {
+  c.put_string("solver", "cartesian");
+  c.put_int("cartesian.dim", Dim);
+  c.put("cartesian.shape", std::vector<std::int64_t>{blk_.n[0], blk_.n[1], blk_.n[2]});
+  c.put_scalar("cartesian.time", t_);
+  c.put_int("cartesian.steps", steps_);
+  c.put_int("cartesian.element_updates", updates_);
+  c.put_int("cartesian.hlle_fallbacks", fallbacks_);
+  c.put_int("cartesian.predictor_fallbacks", predictor_fallbacks_);
+  const std::size_t n = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
+  for (int v = 0; v < NV; ++v) {
+    std::vector<double> a(n);
+    for (int k = 0; k < blk_.n[2]; ++k)
+      for (int j = 0; j < blk_.n[1]; ++j)
+        for (int i = 0; i < blk_.n[0]; ++i) a[interior_id(i, j, k)] = u_[v][cell_index(i, j, k)];
+    c.put("cartesian.U" + std::to_string(v), std::move(a));
+  }
+}
+
+template <int Dim>
+void Godunov<Dim>::load(const Checkpoint& c) {
+  if (c.integer("cartesian.dim") != Dim) throw ConfigError(c.file, "cartesian.dim", "a checkpoint of this dimension");
+  const auto& shape = c.ints("cartesian.shape");
+  for (int d = 0; d < 3; ++d)
+    if (shape.at(d) != blk_.n[d])
+      throw ConfigError(c.file, "cartesian.shape", "the mesh of the scene being restarted");
+  t_ = c.scalar("cartesian.time");
+  steps_ = c.integer("cartesian.steps");
+  updates_ = c.integer("cartesian.element_updates");
+  fallbacks_ = c.integer("cartesian.hlle_fallbacks");
+  predictor_fallbacks_ = c.integer("cartesian.predictor_fallbacks");
+  const std::size_t n = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
+  for (int v = 0; v < NV; ++v) {
+    const auto& a = c.reals("cartesian.U" + std::to_string(v));
+    if (a.size() != n) throw ConfigError(c.file, "cartesian.U" + std::to_string(v), std::to_string(n) + " values");
+    for (int k = 0; k < blk_.n[2]; ++k)
+      for (int j = 0; j < blk_.n[1]; ++j)
+        for (int i = 0; i < blk_.n[0]; ++i) u_[v][cell_index(i, j, k)] = a[interior_id(i, j, k)];
+  }
+  dt_next_ = set_.cfl / primitives(u_, w_, true);
+}
+
+}  // namespace
+
+std::unique_ptr<CartesianSolver> make_solver(int dim) {
+  switch (dim) {
+    case 1: return std::make_unique<Godunov<1>>();
+    case 2: return std::make_unique<Godunov<2>>();
+    case 3: return std::make_unique<Godunov<3>>();
+  }
+  throw ConfigError("scene", "dimension", "1, 2 or 3");
+}
+
+}  // namespace hb::cartesian

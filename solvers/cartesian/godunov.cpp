@@ -164,7 +164,7 @@ class Godunov final : public CartesianSolver {
   template <Limiter Lim>
   void sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a);
   void step(double dt);
-  void finish_step();
+  void update_dt();
 
   Settings set_;
   double gamma_ = 5.0 / 3.0;
@@ -229,7 +229,7 @@ void Godunov<Dim>::init_cells(const Scene& scene, const Settings& s, const Eleme
   steps_ = updates_ = fallbacks_ = predictor_fallbacks_ = 0;
   sec_fluxes_ = sec_primitives_ = sec_boundaries_ = sec_predict_ = 0;
   dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
-  dt_next_ = set_.cfl / primitives(u_, w_, true);
+  update_dt();
 }
 
 template <int Dim>
@@ -543,12 +543,14 @@ double Godunov<Dim>::advance(double t_stop) {
   t_ = last ? t_stop : t_ + dt;
   ++steps_;
   updates_ += std::int64_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
-  finish_step();
+  update_dt();
   return t_;
 }
 
+// W from U^{n+1}, the health check, and the next CFL step, which must stay above the floor
+// (1e-10 of the scene's end time).
 template <int Dim>
-void Godunov<Dim>::finish_step() {
+void Godunov<Dim>::update_dt() {
   const double rate = primitives(u_, w_, true);
   dt_next_ = set_.cfl / rate;
   if (!(dt_next_ >= dt_floor_)) {
@@ -651,7 +653,7 @@ void Godunov<Dim>::load(const Checkpoint& c) {
       for (int j = 0; j < blk_.n[1]; ++j)
         for (int i = 0; i < blk_.n[0]; ++i) u_[v][cell_index(i, j, k)] = a[interior_id(i, j, k)];
   }
-  dt_next_ = set_.cfl / primitives(u_, w_, true);
+  update_dt();
 }
 
 }  // namespace

@@ -1,0 +1,100 @@
+// The physics bounds of issue 3 through the harness (hb::run), at the low resolutions ctest can
+// afford: Sod L1 errors and convergence, sound-wave order (1D 32->256, 2D 16->128, 3D 8->32 to keep
+// the cost low), Gresho L1 and peak retention, Sedov jump and radius; and the first-order scheme
+// failing the Sod, Gresho and Sedov bounds, so the bounds can catch a broken scheme.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "harness/runner.hpp"
+
+namespace hb {
+namespace {
+
+double run_metric(const std::string& scene, int n, const std::string& name, std::vector<std::string> opts = {},
+                  std::vector<std::string> sets = {}) {
+  RunRequest r;
+  r.scene = scene;
+  r.solver = "cartesian";
+  r.n = n;
+  r.opts = std::move(opts);
+  r.sets = std::move(sets);
+  const RunResult res = run(r);
+  EXPECT_EQ(res.status, "completed") << scene << " " << n;
+  const double m = metric(res, name);
+  EXPECT_TRUE(std::isfinite(m)) << scene << ": no metric " << name;
+  return m;
+}
+
+// Least-squares slope of log(err) against log(1/N).
+double fitted_order(const std::vector<int>& n, const std::vector<double>& err) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double k = double(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const double x = std::log(double(n[i])), y = std::log(err[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return -(k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+double ladder_order(const std::string& scene, const std::vector<int>& n, std::vector<std::string> opts = {}) {
+  std::vector<double> e;
+  for (int m : n) e.push_back(run_metric(scene, m, "l1_density", opts));
+  for (std::size_t i = 0; i < n.size(); ++i)
+    ::testing::Test::RecordProperty(scene + "_l1_density_" + std::to_string(n[i]), std::to_string(e[i]));
+  return fitted_order(n, e);
+}
+
+TEST(CartesianPhysics, SodToro1) {
+  const std::vector<int> n{128, 256, 512, 1024};
+  std::vector<double> e;
+  for (int m : n) e.push_back(run_metric("sod_toro1", m, "l1_density"));
+  EXPECT_LE(e[0], 4.0e-3);
+  EXPECT_LE(e[3], 7.0e-4);
+  EXPECT_GE(fitted_order(n, e), 0.8);
+}
+
+TEST(CartesianPhysics, SodThesis) {
+  EXPECT_LE(run_metric("sod", 320, "l1_density"), 2.0e-3);
+  EXPECT_GT(run_metric("sod", 320, "l1_density", {"order=1"}), 2.0e-3);
+}
+
+TEST(CartesianPhysics, SoundWaveSecondOrder) {
+  EXPECT_GE(ladder_order("sound_wave", {32, 64, 128, 256}), 1.8);
+  EXPECT_GE(ladder_order("sound_wave_boost", {32, 64, 128, 256}), 1.8);
+  EXPECT_GE(ladder_order("sound_wave_2d", {16, 32, 64, 128}), 1.8);
+  EXPECT_GE(ladder_order("sound_wave_boost_2d", {16, 32, 64}), 1.8);
+  EXPECT_GE(ladder_order("sound_wave_3d", {8, 16, 32}), 1.8);
+  EXPECT_LT(ladder_order("sound_wave", {32, 64, 128, 256}, {"order=1"}), 1.2);
+}
+
+TEST(CartesianPhysics, GreshoG53) {
+  EXPECT_LE(run_metric("gresho_g53", 64, "l1_vphi"), 1.1e-2);
+  EXPECT_LE(run_metric("gresho_g53", 128, "l1_vphi"), 4.0e-3);
+  EXPECT_GT(run_metric("gresho_g53", 64, "l1_vphi", {"order=1"}), 1.1e-2);
+}
+
+TEST(CartesianPhysics, GreshoRetention) {
+  const std::vector<std::string> to25{"t_end=2.5", "outputs=[2.5]"};
+  EXPECT_GE(run_metric("gresho", 64, "vphi_peak_retention", {}, to25), 0.90);
+  EXPECT_LT(run_metric("gresho", 64, "vphi_peak_retention", {"order=1"}, to25), 0.90);
+}
+
+TEST(CartesianPhysics, Sedov3D) {
+  EXPECT_GE(run_metric("sedov", 32, "density_jump"), 0.70);
+  EXPECT_LE(std::fabs(run_metric("sedov", 32, "shock_radius_rel_err")), 0.05);
+  const bool first_order_fails = run_metric("sedov", 32, "density_jump", {"order=1"}) < 0.70 ||
+                                 std::fabs(run_metric("sedov", 32, "shock_radius_rel_err", {"order=1"})) > 0.05;
+  EXPECT_TRUE(first_order_fails);
+}
+
+TEST(CartesianPhysics, Sedov3D64) {
+  EXPECT_GE(run_metric("sedov", 64, "density_jump"), 0.78);
+  EXPECT_LE(std::fabs(run_metric("sedov", 64, "shock_radius_rel_err")), 0.03);
+}
+
+}  // namespace
+}  // namespace hb

@@ -14,6 +14,7 @@
 #include "harness/reference_cli.hpp"
 #include "harness/registry.hpp"
 #include "harness/runner.hpp"
+#include "harness/sweep_commands.hpp"
 #include "problems/ic_registry.hpp"
 #include "problems/scene_loader.hpp"
 
@@ -27,9 +28,14 @@ usage:
   hydrobench run SCENE --solver NAME [--tier quick|standard|thesis | --n N]
                  [--set key.path=value]... [--opt key=value]... [--out DIR]
                  [--checkpoint-every T] [--restart FILE] [--walltime HH:MM:SS]
-                 [--no-snapshots] [--max-steps K] [--quiet]
+                 [--no-snapshots] [--max-steps K] [--quiet] [--dry-run]
   hydrobench list [scenes|solvers|metrics]
   hydrobench reference riemann|sedov|noh|gresho ...   (exact solutions as CSV; see README)
+  hydrobench sweep --tier quick|standard|thesis [--scenes a,b] [--solvers x,y] [--suite accuracy|stability|effects|ci]
+                   [--jobs J] [--out DIR] [--resume] [--n N] [--ladder N1,N2,..] [--set key.path=value]...
+  hydrobench report DIR        (DIR/report.md, DIR/index.html, DIR/figures/ from a sweep)
+  hydrobench check RESULTS --baseline FILE      (exit 1 lists every metric worse than its tolerance)
+  hydrobench baseline update RESULTS --out FILE
   hydrobench --help | --version
 
 SCENE is a name in problems/ (e.g. gresho_boost) or a path to a scene .json file.
@@ -94,6 +100,7 @@ int cmd_run(const std::vector<std::string>& a) {
     else if (f == "--no-snapshots") req.snapshots = false;
     else if (f == "--max-steps") req.max_steps = (std::int64_t)parse_number("max-steps", value());
     else if (f == "--quiet") req.progress = false;
+    else if (f == "--dry-run") req.dry_run = true;
     else if (f.rfind("--", 0) == 0) throw ConfigError("command line", f, "unknown flag (see hydrobench --help)");
     else if (req.scene.empty()) req.scene = f;
     else throw ConfigError("command line", f, "unexpected argument");
@@ -103,6 +110,10 @@ int cmd_run(const std::vector<std::string>& a) {
   if (req.scene.empty() && req.restart.empty()) throw ConfigError("command line", "scene", "expected a scene name (see hydrobench list scenes)");
   const RunResult r = run(req);
   const auto& R = r.results;
+  if (req.dry_run) {
+    std::cout << R.dump(1) << "\n";
+    return 0;
+  }
   std::cout << R["scene"].get<std::string>() << " · " << R["label"].get<std::string>() << " · N=" << R["n"] << " · "
             << r.status << " · " << R["steps"] << " steps · " << R["cpu_seconds"].get<double>() << " CPU s · "
             << R["updates_per_cpu_second"].get<double>() << " updates/CPU s\n";
@@ -183,7 +194,11 @@ int cli_main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(rest);
     if (cmd == "list") return cmd_list(rest);
     if (cmd == "reference") return reference_cli(rest, std::cout, std::cerr);
-    throw ConfigError("command line", cmd, "unknown command; expected run, list or reference (see --help)");
+    if (cmd == "sweep") return sweep_cli(rest);
+    if (cmd == "report") return report_cli(rest);
+    if (cmd == "check") return check_cli(rest);
+    if (cmd == "baseline") return baseline_cli(rest);
+    throw ConfigError("command line", cmd, "unknown command; expected run, list, reference, sweep, report, check or baseline (see --help)");
   } catch (const ConfigError& e) {
     std::cerr << "hydrobench: error: " << e.what() << "\n";
     return 2;

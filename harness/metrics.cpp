@@ -490,6 +490,15 @@ void validate_metrics(const Scene& scene) {
     bool ok = std::any_of(metric_registry().begin(), metric_registry().end(), [&](auto& m) { return m.name == name; }) ||
               std::count(series_metric_names().begin(), series_metric_names().end(), name);
     if (!ok) throw ConfigError(scene.file, "metrics." + std::to_string(i), "unknown metric '" + name + "' (see `hydrobench list`)");
+    // Parameters: positive numbers with known names only.
+    static const std::vector<std::string> allowed = {"bin", "r_max", "tau_kh"};
+    for (auto& [k, v] : scene.metrics[i].params.items()) {
+      const std::string path = "metrics." + std::to_string(i) + "." + k;
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        throw ConfigError(scene.file, path, "unknown metric parameter; expected bin, r_max or tau_kh");
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || !(v.get<double>() > 0))
+        throw ConfigError(scene.file, path, "expected a positive number, got " + v.dump());
+    }
     for (auto& m : metric_registry())
       if (m.name == name && m.needs_exact && !scene.initial->exact(scene))
         throw ConfigError(scene.file, "metrics." + std::to_string(i), "metric '" + name + "' needs an exact solution, which this scene has not");

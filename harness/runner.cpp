@@ -172,6 +172,13 @@ RunResult run(const RunRequest& req) {
   validate_metrics(scene);
   const SolverInfo& info = find_solver(solver_name);
   const SolverOptions opts = SolverOptions::resolve(info.options, given_opts);
+  if (req.dry_run) {
+    RunResult r;
+    r.status = "validated";
+    r.results = {{"status", "validated"}, {"scene", scene.name}, {"solver", info.name}, {"label", opts.label(info.name)},
+                 {"n", scene.n}, {"options", opts.all()}, {"scene_effective", scene.effective}};
+    return r;
+  }
   if (!req.out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(req.out_dir, ec);

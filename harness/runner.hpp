@@ -25,6 +25,7 @@ struct RunRequest {
   bool progress = false;             // one-line progress display
   bool keep_snapshots_in_memory = false;
   std::int64_t max_steps = 0;        // > 0: stop after this many steps (tests: "500 steps")
+  bool dry_run = false;              // validate scene, solver and options, then stop (nothing written)
 };
 
 struct RunResult {

@@ -291,7 +291,13 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
 Scene load_scene(const SceneRequest& req) {
   std::string file;
   nlohmann::json j = load_scene_json(req.name_or_path, req.problems_dir, &file);
-  for (auto& a : req.sets) apply_override(j, a);
+  for (auto& a : req.sets) {
+    apply_override(j, a);
+    // An explicit end time beats the tiers' own: `--set t_end=1` reads naturally.
+    if (a.rfind("t_end=", 0) == 0 && j.contains("tiers") && j["tiers"].is_object())
+      for (auto& [k, t] : j["tiers"].items())
+        if (t.is_object()) t.erase("t_end");
+  }
   return parse_scene(j, file, req.tier, req.n);
 }
 

@@ -94,7 +94,7 @@ TEST(Cli, ReferenceFormats) {
   int rows = 0;
   while (std::getline(in, line)) rows += !line.empty();
   EXPECT_EQ(rows, 5);
-  const Out s = hb("reference riemann --gamma 1.4 --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.2 --x=0:1:5 --star");
+  const Out s = hb("reference riemann --gamma 1.4 --left 1,0,1 --right 0.125,0,0.1 --star");
   ASSERT_EQ(s.code, 0) << s.text;
   EXPECT_NE(s.text.find("0.30313"), std::string::npos) << s.text;  // Toro table 4.2, test 1: p* = 0.30313
   const Out sd = hb("reference sedov --dim 3 --gamma 1.6666666666666667 --energy 1 --rho 1 --t 0.05 --r 0:0.5:11");

@@ -29,7 +29,8 @@ TEST_P(ExactScoresPerfectly, EveryMetric) {
   req.scene = GetParam();
   req.solver = "exact";
   std::vector<std::string> sets;
-  if (GetParam() == "sedov" || GetParam() == "sedov_cold" || GetParam() == "sedov_thesis") req.n = 24;
+  if (GetParam() == "sedov" || GetParam() == "sedov_cold") req.n = 24;
+  if (GetParam() == "sedov_thesis") req.n = 48;  // 24 cells put r_s inside 1.5 bins: no flank to read
   if (GetParam() == "noh_3d") req.n = 24;
   const RunResult r = run(req);
   ASSERT_EQ(r.status, "completed") << r.results["error"];
@@ -67,6 +68,7 @@ TEST(Metrics, KnownPerturbationScoresItsValue) {
   Snapshot s = r.snapshots.back();
   const Snapshot initial = s;  // conservation is not under test here
   for (auto& rho : s.rho) rho *= 1.01;
+  for (auto& m : s.mass) m *= 1.01;
   const auto exact = scene.initial->exact(scene);
   MetricContext c{scene, s, initial, exact.get(), s.time};
   const auto m = evaluate_metrics(c);

@@ -170,6 +170,11 @@ RunResult run(const RunRequest& req) {
     scene.tier = req.tier;
   }
   validate_metrics(scene);
+  // Effects: only Euler hydro is built so far; asking for more is a clear error, not a silent skip.
+  for (std::size_t i = 0; i < scene.effects.size(); ++i)
+    if (scene.effects[i] != "hydro")
+      throw ConfigError(scene.file, "effects." + std::to_string(i),
+                        "effect '" + scene.effects[i] + "' is not available yet; available: hydro");
   const SolverInfo& info = find_solver(solver_name);
   const SolverOptions opts = SolverOptions::resolve(info.options, given_opts);
   if (req.dry_run) {

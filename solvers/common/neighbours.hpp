@@ -1,0 +1,239 @@
+// Neighbour search for the particle methods (MFM/MFV here, SPH later): a kd-tree over the particle
+// positions (median splits along the widest axis, O(N log N) to build, O(log N + k) per query) that
+// knows the boundaries of the domain, so every query also returns the *images* of particles:
+//   - periodic axes: copies shifted by +-L (minimum-image and beyond, whatever lies within reach);
+//   - non-periodic axes (reflective, outflow, inflow walls): mirror copies about the wall, the
+//     ghost particles of the wall (as SWIFT and GIZMO place mirror particles at reflecting walls);
+//     the caller decides what state a mirror carries (reflected velocity, copied, or the inflow state).
+// Two kinds of query, the two that kernel methods need:
+//   gather(q, R)    : candidates with |x_j' - q| < R            (density, gradients with one's own H)
+//   symmetric(q, R) : candidates with |x_j' - q| < max(R, H_j)  (pair interactions of MFM and SPH
+//                     forces, which exist when either kernel reaches the other particle)
+// Queries report candidates with a small slack; callers decide membership with displacement(),
+// which is exactly antisymmetric in floating point (displacement(i, j, c) == -displacement(j, i,
+// inverse(c)) bit for bit for periodic images), so a pair test r^2 < max(H_i, H_j)^2 written with it
+// gives the same answer from both sides and pair lists stay symmetric, as conservation needs.
+//
+// Image codes: per axis a, digit c_a in base 5 of the code: 0 the particle itself, 1 shifted by +L_a,
+// 2 shifted by -L_a, 3 mirrored about the low wall (x -> 2 lo - x), 4 about the high wall.
+//
+// Proven against brute force over all images on random sets in tests/mfm/neighbours_test.cpp (the
+// idea of SWIFT's tests/test27cells: optimised vs brute-force interactions).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "problems/scene.hpp"
+#include "solvers/common/vec.hpp"
+
+namespace hb {
+
+// The box a particle set lives in and what happens at each side.
+struct ParticleDomain {
+  int dim = 3;
+  Vec3 lo{0, 0, 0}, hi{1, 1, 1}, L{1, 1, 1};
+  std::array<bool, 3> periodic{true, true, true};
+  std::array<BoundaryKind, 3> lo_kind{BoundaryKind::periodic, BoundaryKind::periodic, BoundaryKind::periodic};
+  std::array<BoundaryKind, 3> hi_kind{BoundaryKind::periodic, BoundaryKind::periodic, BoundaryKind::periodic};
+
+  static ParticleDomain from_scene(const Scene& s);
+  static ParticleDomain periodic_box(int dim, const Vec3& lo, const Vec3& hi);
+
+  // x_j' - x_i for the image `code` of particle j (see the file comment for the exactness).
+  Vec3 displacement(const Vec3& xi, const Vec3& xj, std::uint8_t code) const {
+    Vec3 d{0, 0, 0};
+    for (int a = 0; a < dim; ++a) {
+      switch (image_digit(code, a)) {
+        case 0: d[a] = xj[a] - xi[a]; break;
+        case 1: d[a] = (xj[a] - xi[a]) + L[a]; break;
+        case 2: d[a] = (xj[a] - xi[a]) - L[a]; break;
+        case 3: d[a] = 2 * lo[a] - (xi[a] + xj[a]); break;
+        default: d[a] = 2 * hi[a] - (xi[a] + xj[a]); break;
+      }
+    }
+    return d;
+  }
+  // Position of the image `code` of a point x.
+  Vec3 image_position(const Vec3& x, std::uint8_t code) const {
+    Vec3 y = x;
+    for (int a = 0; a < dim; ++a) {
+      switch (image_digit(code, a)) {
+        case 0: break;
+        case 1: y[a] = x[a] + L[a]; break;
+        case 2: y[a] = x[a] - L[a]; break;
+        case 3: y[a] = 2 * lo[a] - x[a]; break;
+        default: y[a] = 2 * hi[a] - x[a]; break;
+      }
+    }
+    return y;
+  }
+
+  static int image_digit(std::uint8_t code, int axis) {
+    static constexpr int p[3] = {1, 5, 25};
+    return (code / p[axis]) % 5;
+  }
+  static bool mirrored(std::uint8_t code) {
+    for (int a = 0; a < 3; ++a)
+      if (image_digit(code, a) >= 3) return true;
+    return false;
+  }
+  // The image under which particle i appears to j when j appears to i under `code` (shifts change
+  // sign; mirrors are their own inverse, though a mirror pair is not one interaction seen twice).
+  static std::uint8_t inverse(std::uint8_t code) {
+    int out = 0, p = 1;
+    for (int a = 0; a < 3; ++a, p *= 5) {
+      int c = image_digit(code, a);
+      if (c == 1) c = 2;
+      else if (c == 2) c = 1;
+      out += c * p;
+    }
+    return std::uint8_t(out);
+  }
+  // Wraps x back into [lo, hi) along the periodic axes (after a drift); other axes are left alone.
+  void wrap(Vec3& x) const;
+};
+
+// A neighbour entry packs a particle index and an image code: (index << 7) | code. Sorting entries
+// sorts by index, then image. Up to 2^25 particles.
+using NeighbourEntry = std::uint32_t;
+inline NeighbourEntry pack_neighbour(std::uint32_t j, std::uint8_t code) { return (j << 7) | code; }
+inline std::uint32_t neighbour_index(NeighbourEntry e) { return e >> 7; }
+inline std::uint8_t neighbour_image(NeighbourEntry e) { return std::uint8_t(e & 127u); }
+inline constexpr std::size_t kMaxNeighbourParticles = std::size_t(1) << 25;
+
+class NeighbourTree {
+ public:
+  static constexpr int kLeafSize = 8;
+
+  // Builds the tree over x (positions of particles in or near the domain). Deterministic.
+  void build(const ParticleDomain& domain, const std::vector<Vec3>& x);
+  // Support radii H_j, needed by symmetric(); refreshes the per-node maxima. Call after build().
+  void set_support(const std::vector<double>& H);
+
+  const ParticleDomain& domain() const { return dom_; }
+  std::size_t size() const { return order_.size(); }
+  double max_support() const { return nodes_.empty() ? 0.0 : nodes_[0].hmax; }
+  std::size_t bytes() const;
+
+  // f(j, code) for every image of every particle j that may lie within R of q (R^2 with a relative
+  // slack of 1e-9; the caller tests membership exactly).
+  template <class F>
+  void gather(const Vec3& q, double R, F&& f) const {
+    query<false>(q, R, f);
+  }
+  // f(j, code) for every image that may satisfy |x_j' - q| < max(R, H_j).
+  template <class F>
+  void symmetric(const Vec3& q, double R, F&& f) const {
+    query<true>(q, R, f);
+  }
+
+ private:
+  struct Node {
+    double lo[3], hi[3];  // bounding box of the node's particles
+    double hmax;          // largest support radius among them
+    std::uint32_t begin, end;
+    std::int32_t left;    // first child (the second is left + 1); -1 for a leaf
+  };
+
+  void build_node(std::int32_t id, std::uint32_t begin, std::uint32_t end);
+  void refresh_hmax(std::int32_t n);
+
+  template <bool Symmetric, class F>
+  void query(const Vec3& q, double R, F& f) const;
+
+  static double box_dist2(const Node& n, const Vec3& p, int dim) {
+    double d2 = 0;
+    for (int a = 0; a < dim; ++a) {
+      const double t = p[a] < n.lo[a] ? n.lo[a] - p[a] : (p[a] > n.hi[a] ? p[a] - n.hi[a] : 0.0);
+      d2 += t * t;
+    }
+    return d2;
+  }
+
+  ParticleDomain dom_;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> order_;  // particle index of each tree slot
+  std::vector<Vec3> xs_;              // positions in tree order
+  std::vector<double> hs_;            // support radii in tree order
+};
+
+template <bool Symmetric, class F>
+void NeighbourTree::query(const Vec3& q, double R, F& f) const {
+  if (nodes_.empty()) return;
+  const int dim = dom_.dim;
+  const Node& root = nodes_[0];
+  const double reach = Symmetric ? (R > root.hmax ? R : root.hmax) : R;
+  const double slack = 1 + 1e-9;
+  const double reach2 = reach * reach * slack;
+  const double R2 = R * R * slack;
+  // Per axis, the image transforms of the query point that can see the particles' bounding box.
+  int ncode[3] = {1, 1, 1};
+  int codes[3][3];
+  double qa[3][3];
+  for (int a = 0; a < 3; ++a) {
+    codes[a][0] = 0;
+    qa[a][0] = q[a];
+  }
+  for (int a = 0; a < dim; ++a) {
+    const int base[2] = {dom_.periodic[a] ? 1 : 3, dom_.periodic[a] ? 2 : 4};
+    for (int k = 0; k < 2; ++k) {
+      const int c = base[k];
+      // query point that finds particles whose image c lies near q
+      double p;
+      switch (c) {
+        case 1: p = q[a] - dom_.L[a]; break;             // image x + L near q  <=>  x near q - L
+        case 2: p = q[a] + dom_.L[a]; break;             // image x - L near q  <=>  x near q + L
+        case 3: p = 2 * dom_.lo[a] - q[a]; break;        // mirror about lo
+        default: p = 2 * dom_.hi[a] - q[a]; break;       // mirror about hi
+      }
+      const double t = p < root.lo[a] ? root.lo[a] - p : (p > root.hi[a] ? p - root.hi[a] : 0.0);
+      if (t * t < reach2) {
+        codes[a][ncode[a]] = c;
+        qa[a][ncode[a]] = p;
+        ++ncode[a];
+      }
+    }
+  }
+  std::int32_t stack[128];
+  static constexpr int pw[3] = {1, 5, 25};
+  for (int i2 = 0; i2 < ncode[2]; ++i2)
+    for (int i1 = 0; i1 < ncode[1]; ++i1)
+      for (int i0 = 0; i0 < ncode[0]; ++i0) {
+        const Vec3 p{qa[0][i0], qa[1][i1], qa[2][i2]};
+        const std::uint8_t code = std::uint8_t(codes[0][i0] * pw[0] + codes[1][i1] * pw[1] + codes[2][i2] * pw[2]);
+        int sp = 0;
+        stack[sp++] = 0;
+        while (sp > 0) {
+          const Node& n = nodes_[stack[--sp]];
+          const double d2 = box_dist2(n, p, dim);
+          if (Symmetric) {
+            const double r = R > n.hmax ? R : n.hmax;
+            if (d2 >= r * r * slack) continue;
+          } else if (d2 >= R2) {
+            continue;
+          }
+          if (n.left < 0) {
+            for (std::uint32_t s = n.begin; s < n.end; ++s) {
+              double r2 = 0;
+              for (int a = 0; a < dim; ++a) {
+                const double t = xs_[s][a] - p[a];
+                r2 += t * t;
+              }
+              if (Symmetric) {
+                const double h = hs_[s];
+                if (r2 < R2 || r2 < h * h * slack) f(order_[s], code);
+              } else if (r2 < R2) {
+                f(order_[s], code);
+              }
+            }
+          } else {
+            stack[sp++] = n.left;
+            stack[sp++] = n.left + 1;
+          }
+        }
+      }
+}
+
+}  // namespace hb

@@ -1,0 +1,108 @@
+// The Voronoi mesh as the moving-mesh hydro scheme sees it: cell volumes and centroids, and one record
+// per face with its area, centroid and unit normal (Springel 2010, MNRAS 401, 791, §2-3). Built every
+// step from the mesh-generating points by a Tessellator: in 1D from sorted intervals, in 2D and 3D
+// from a CGAL Delaunay triangulation (tess2d.cpp, tess3d.cpp, the only files that include CGAL).
+//
+// Boundaries are handled with ghost copies of the generators (DESIGN.md; MEASURED.md: the plain
+// triangulation with ghosts beats CGAL's periodic one here). A ghost is the image T(r_b) of a real
+// generator b under a GhostTransform T: x -> R x + shift, R = diag(+-1). Periodic images are pure
+// translations; reflective, outflow and inflow walls mirror the point across the wall.
+//
+// Faces: a face separates real cell `a` from the image T_t(b) of cell `b` (t = 0: the identity, an
+// interior face). Each physical face is stored once:
+//   - interior faces and periodic faces (T a translation) are two-sided: the flux leaves a and enters
+//     b, so mass, momentum and energy are conserved to round-off;
+//   - faces with a mirror image are walls: one-sided, they act on a only.
+// The normal points from a towards T(b). `cell_faces` lists, per cell, its faces as 2 f + side
+// (side 1: the cell is the face's b, seen from which the neighbour is T^-1(a) and the normal is -n).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "problems/scene.hpp"
+#include "solvers/common/vec.hpp"
+
+namespace hb::voronoi {
+
+struct GhostTransform {
+  unsigned reflect = 0;         // bit k: x_k -> -x_k before the shift
+  Vec3 shift{0, 0, 0};
+  unsigned flip = 0;            // bit k: velocity component k changes sign (reflective walls)
+  bool inflow = false;          // the ghost carries this fixed state instead of its source cell's
+  Primitive inflow_state;
+  bool translation() const { return reflect == 0; }
+  Vec3 apply(const Vec3& x) const {
+    Vec3 y = x;
+    for (int k = 0; k < 3; ++k) y[k] = ((reflect >> k) & 1u ? -x[k] : x[k]) + shift[k];
+    return y;
+  }
+  // A displacement or gradient (no shift).
+  Vec3 rotate(const Vec3& d) const {
+    Vec3 y = d;
+    for (int k = 0; k < 3; ++k)
+      if ((reflect >> k) & 1u) y[k] = -d[k];
+    return y;
+  }
+};
+
+struct Face {
+  int a = 0, b = 0;   // real cells; the far side is transforms[t] applied to b
+  int t = 0;
+  double area = 0;    // length in 2D, 1 in 1D
+  Vec3 centroid{0, 0, 0};
+  Vec3 normal{0, 0, 0};  // unit, from generator a towards the image of generator b
+};
+
+struct Mesh {
+  int dim = 2;
+  std::vector<double> volume;
+  std::vector<Vec3> centroid;
+  std::vector<double> max_face_angle;  // max over faces of (A/pi)^{1/(d-1)} / h (AREPO's roundness measure)
+  std::vector<Face> faces;
+  std::vector<GhostTransform> transforms;  // [0] is the identity
+  std::vector<int> cell_begin;             // size n + 1
+  std::vector<int> cell_faces;             // 2 f + side
+  std::size_t ghosts = 0;                  // ghost generators used by the last build
+  std::size_t triangulation_bytes = 0;     // estimate of the Delaunay triangulation's memory at its peak
+  std::size_t size() const { return volume.size(); }
+  bool two_sided(const Face& f) const { return transforms[f.t].translation(); }
+  void build_cell_lists();
+  std::size_t bytes() const;
+};
+
+// Builds the mesh of the generators r (all inside the box). Deterministic: the same r and the same
+// ghost width give bit-identical meshes. Throws NumericalFailure if the tessellation is degenerate.
+class Tessellator {
+ public:
+  virtual ~Tessellator() = default;
+  virtual void build(const std::vector<Vec3>& r, Mesh& mesh) = 0;
+  // Ghost layer thickness; grows by itself when a cell near the boundary reaches beyond it. Part of
+  // a checkpoint so that a restart rebuilds the same ghosts.
+  double ghost_width = 0;
+  std::int64_t ghost_retries = 0;
+};
+
+std::unique_ptr<Tessellator> make_tessellator(const Scene& scene);
+std::unique_ptr<Tessellator> make_tessellator_1d(const Scene& scene);
+std::unique_ptr<Tessellator> make_tessellator_2d(const Scene& scene);
+std::unique_ptr<Tessellator> make_tessellator_3d(const Scene& scene);
+
+// --- ghost generation, shared by the 2D and 3D tessellators (ghosts.cpp) ---------------------------
+struct Ghosts {
+  std::vector<Vec3> x;
+  std::vector<int> source;  // real cell
+  std::vector<int> transform;
+};
+
+// The transforms of a box's boundaries: for each combination of per-axis images (low side, none, high
+// side) other than "none" everywhere, the composition of the axes' images. transforms[0] = identity.
+std::vector<GhostTransform> boundary_transforms(const Scene& scene);
+// Every image of every generator that lands within `width` of the box (and outside it).
+void make_ghosts(const Scene& scene, const std::vector<GhostTransform>& transforms, const std::vector<Vec3>& r,
+                 double width, Ghosts& g);
+// Index of the transform for the per-axis image choice c[k] in {-1, 0, 1}.
+int transform_index(int dim, const std::array<int, 3>& c);
+
+}  // namespace hb::voronoi

@@ -1,0 +1,814 @@
+// Implementation of the moving Voronoi mesh solver (see moving_mesh.hpp for the method and sources).
+//
+// Per-cell data are structure-of-arrays in the generators' order (which never changes: index = id).
+// Vectors are Vec3 with the unused components zero. Variables are primitive (rho, v, P) for
+// reconstruction and conserved totals (mass, momentum, energy of the cell) for the update.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <string>
+
+#include "problems/ic_builders.hpp"
+#include "solvers/common/errors.hpp"
+#include "solvers/voronoi/moving_mesh.hpp"
+
+namespace hb::voronoi {
+
+namespace {
+
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// The far side of a face entry: the image of a real cell under x -> R x + shift (R = diag(+-1)).
+struct Image {
+  unsigned reflect = 0, flip = 0;
+  Vec3 shift{0, 0, 0};
+  const Primitive* inflow = nullptr;
+  Vec3 apply(const Vec3& x) const {
+    Vec3 y;
+    for (int k = 0; k < 3; ++k) y[k] = ((reflect >> k) & 1u ? -x[k] : x[k]) + shift[k];
+    return y;
+  }
+  // The source cell's frame: R (x - shift).
+  Vec3 to_source(const Vec3& x) const {
+    Vec3 y;
+    for (int k = 0; k < 3; ++k) {
+      const double d = x[k] - shift[k];
+      y[k] = (reflect >> k) & 1u ? -d : d;
+    }
+    return y;
+  }
+  Vec3 rotate(const Vec3& d) const {
+    Vec3 y = d;
+    for (int k = 0; k < 3; ++k)
+      if ((reflect >> k) & 1u) y[k] = -d[k];
+    return y;
+  }
+  Vec3 flip_velocity(const Vec3& v) const {
+    Vec3 y = v;
+    for (int k = 0; k < 3; ++k)
+      if ((flip >> k) & 1u) y[k] = -v[k];
+    return y;
+  }
+};
+
+inline Image image_of(const Mesh& m, const Face& f, int side) {
+  const GhostTransform& T = m.transforms[f.t];
+  Image im;
+  if (side == 0) {
+    im.reflect = T.reflect;
+    im.flip = T.flip;
+    im.shift = T.shift;
+    im.inflow = T.inflow ? &T.inflow_state : nullptr;
+  } else {
+    im.shift = -1.0 * T.shift;  // two-sided faces are translations
+  }
+  return im;
+}
+
+template <int Dim>
+double cell_radius(double V) {
+  if constexpr (Dim == 1) return 0.5 * V;
+  else if constexpr (Dim == 2) return std::sqrt(V / M_PI);
+  else return std::cbrt(3 * V / (4 * M_PI));
+}
+
+struct Prim {
+  double rho;
+  Vec3 v;
+  double P;
+};
+
+template <int Dim>
+class Voronoi final : public MovingMeshSolver {
+ public:
+  static constexpr int NT = Dim - 1;
+  static constexpr int NV = Dim + 2;  // rho, v_0..v_{Dim-1}, P
+
+  void init(const Scene& scene, const SolverOptions& opts) override {
+    init_elements(scene, Settings::from(opts), build_cells(scene));
+  }
+  void init_elements(const Scene& scene, const Settings& s, const ElementSet& cells) override;
+  double advance(double t_stop) override;
+  double time() const override { return t_; }
+  Snapshot view() const override;
+  StepStats stats() const override;
+  void save(Checkpoint& c) const override;
+  void load(const Checkpoint& c) override;
+  const Mesh& mesh() const override { return mesh_; }
+  const std::vector<Vec3>& generators() const override { return r_; }
+  double next_dt() override {
+    prepare_step(std::numeric_limits<double>::infinity());
+    return dt_;
+  }
+
+ private:
+  void resize(int n);
+  void rebuild_mesh();
+  void primitives_and_check();
+  [[noreturn]] void fail(int i, const std::string& q, double val) const;
+  void gradients();
+  void prepare_step(double t_stop);  // gradients, mesh velocities, dt_
+  void face_fluxes(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
+                   bool extrapolate);
+  void accumulate(double weight, bool first);
+  void predict();
+  Vec3 min_image(Vec3 d) const;
+  void wrap(Vec3& x) const;
+
+  Settings set_;
+  Scene scene_;
+  double gamma_ = 5.0 / 3.0;
+  std::unique_ptr<Tessellator> tess_;
+  Mesh mesh_;
+  int n_ = 0;
+  std::vector<Vec3> r_, w_, origin_, s_old_;
+  std::vector<double> qm_, qe_;
+  std::vector<Vec3> qp_;
+  std::vector<double> rho_, P_, cs_;
+  std::vector<Vec3> v_;
+  std::vector<Vec3> grho_, gP_;
+  std::array<std::vector<Vec3>, 3> gv_;
+  std::vector<double> rho1_, P1_;
+  std::vector<Vec3> v1_;
+  std::vector<double> dm_, de_;  // summed A F of the passes (per cell)
+  std::vector<Vec3> dp_;
+  std::vector<double> fm_, fe_;  // per face, times area
+  std::vector<Vec3> fp_;
+  double t_ = 0, dt_ = 0, dt_floor_ = 0;
+  bool dt_last_ = false;
+  std::int64_t steps_ = 0, updates_ = 0, hlle_fallbacks_ = 0, recon_fallbacks_ = 0, predictor_fallbacks_ = 0,
+               regularised_ = 0;
+  double sec_tess_ = 0, sec_grad_ = 0, sec_flux_ = 0, sec_other_ = 0;
+};
+
+template <int Dim>
+void Voronoi<Dim>::resize(int n) {
+  n_ = n;
+  for (auto* a : {&r_, &w_, &origin_, &s_old_, &qp_, &v_, &grho_, &gP_, &v1_, &dp_}) a->assign(n, Vec3{0, 0, 0});
+  for (auto& g : gv_) g.assign(Dim > 0 ? n : 0, Vec3{0, 0, 0});
+  for (auto* a : {&qm_, &qe_, &rho_, &P_, &cs_, &rho1_, &P1_, &dm_, &de_}) a->assign(n, 0.0);
+}
+
+template <int Dim>
+void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const ElementSet& cells) {
+  if (scene.dim != Dim) throw ConfigError(scene.file, "dimension", "voronoi solver built for another dimension");
+  set_ = s;
+  scene_ = scene;
+  gamma_ = scene.gamma;
+  const int n = int(cells.size());
+  if (n < 2) throw ConfigError(scene.file, "n", "at least 2 cells");
+  resize(n);
+  for (int i = 0; i < n; ++i) {
+    r_[i] = cells.x[i];
+    for (int d = Dim; d < 3; ++d) {
+      r_[i][d] = 0;
+      if (cells.w[i].v[d] != 0)
+        throw ConfigError(scene.file, "initial",
+                          "velocity along an axis the " + std::to_string(Dim) + "D mesh does not have");
+    }
+    wrap(r_[i]);
+  }
+  tess_ = make_tessellator(scene_);
+  t_ = 0;
+  steps_ = updates_ = hlle_fallbacks_ = recon_fallbacks_ = predictor_fallbacks_ = regularised_ = 0;
+  sec_tess_ = sec_grad_ = sec_flux_ = sec_other_ = 0;
+  rebuild_mesh();
+  // Conserved totals of the Voronoi cells from the cell-averaged states.
+  for (int i = 0; i < n; ++i) {
+    const Conserved u = to_conserved(cells.w[i], gamma_);
+    const double V = mesh_.volume[i];
+    qm_[i] = u.mass * V;
+    qp_[i] = V * u.mom;
+    qe_[i] = u.energy * V;
+  }
+  dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
+  primitives_and_check();
+}
+
+template <int Dim>
+void Voronoi<Dim>::rebuild_mesh() {
+  const double t0 = cpu_seconds();
+  tess_->build(r_, mesh_);
+  sec_tess_ += cpu_seconds() - t0;
+}
+
+template <int Dim>
+Vec3 Voronoi<Dim>::min_image(Vec3 d) const {
+  for (int k = 0; k < Dim; ++k)
+    if (scene_.boundary[k].periodic()) {
+      const double L = scene_.box.length(k);
+      d[k] -= L * std::nearbyint(d[k] / L);
+    }
+  return d;
+}
+
+template <int Dim>
+void Voronoi<Dim>::wrap(Vec3& x) const {
+  for (int k = 0; k < Dim; ++k)
+    if (scene_.boundary[k].periodic()) {
+      const double lo = scene_.box.lo[k], L = scene_.box.length(k);
+      if (x[k] >= lo + L) x[k] -= L;
+      if (x[k] < lo) x[k] += L;
+      if (x[k] >= lo + L) x[k] = lo;  // -tiny + L rounded up to L
+    }
+}
+
+template <int Dim>
+void Voronoi<Dim>::fail(int i, const std::string& q, double val) const {
+  FailureInfo f;
+  f.step = steps_;
+  f.time = t_;
+  f.element = i;
+  if (i >= 0) f.position = r_[i];
+  f.quantity = q;
+  f.value = val;
+  throw NumericalFailure(f);
+}
+
+// W = W(Q / V), sound speeds, and the health check of Solver::advance.
+template <int Dim>
+void Voronoi<Dim>::primitives_and_check() {
+  const double t0 = cpu_seconds();
+  const double gm1 = gamma_ - 1;
+  int bad = -1;
+#pragma omp parallel for schedule(static) reduction(max : bad)
+  for (int i = 0; i < n_; ++i) {
+    const double V = mesh_.volume[i];
+    const double rho = qm_[i] / V;
+    const Vec3 v = (1.0 / qm_[i]) * qp_[i];
+    const double P = gm1 * (qe_[i] - 0.5 * dot(qp_[i], v)) / V;
+    rho_[i] = rho;
+    v_[i] = v;
+    P_[i] = P;
+    cs_[i] = std::sqrt(gamma_ * P / rho);
+    const double inf = std::numeric_limits<double>::infinity();
+    const bool ok = rho > 0 && P > 0 && rho < inf && P < inf && std::isfinite(v[0] + v[1] + v[2]);
+    if (!ok) bad = std::max(bad, i);
+  }
+  sec_other_ += cpu_seconds() - t0;
+  if (bad >= 0) {
+    for (int i = 0; i < n_; ++i) {
+      if (!std::isfinite(qm_[i] + qe_[i] + qp_[i][0] + qp_[i][1] + qp_[i][2])) fail(i, "nan", qm_[i]);
+      if (!(rho_[i] > 0) || !std::isfinite(rho_[i])) fail(i, "density", rho_[i]);
+      if (!(P_[i] > 0) || !std::isfinite(P_[i])) fail(i, "pressure", P_[i]);
+      if (!std::isfinite(v_[i][0] + v_[i][1] + v_[i][2])) fail(i, "velocity", v_[i][0]);
+    }
+    fail(-1, "nan", 0);
+  }
+}
+
+// Least-squares gradients (Pakmor et al. 2016 eqs. 17-19): minimise
+//   sum_j (A_ij / |d_ij|^2) (q_j - q_i - grad q . d_ij)^2,  d_ij = s_j - s_i (centroids),
+// then the limiter of Springel 2010 eq. 30: grad q *= min(1, min_faces psi_ij), where psi_ij keeps the
+// value extrapolated to the face centroid within [min_j q_j, max_j q_j] (the cell and its neighbours).
+template <int Dim>
+void Voronoi<Dim>::gradients() {
+  const double t0 = cpu_seconds();
+  const Mesh& m = mesh_;
+  const bool limit = set_.limit;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i) {
+    double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    double b[NV][3] = {};
+    double qi[NV], qmin[NV], qmax[NV];
+    qi[0] = rho_[i];
+    for (int k = 0; k < Dim; ++k) qi[1 + k] = v_[i][k];
+    qi[NV - 1] = P_[i];
+    for (int q = 0; q < NV; ++q) qmin[q] = qmax[q] = qi[q];
+    const Vec3 si = m.centroid[i];
+    for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
+      const int code = m.cell_faces[e];
+      const Face& f = m.faces[code >> 1];
+      const int side = code & 1;
+      const int j = side ? f.a : f.b;
+      const Image im = image_of(m, f, side);
+      const Vec3 sj = im.apply(m.centroid[j]);
+      double qj[NV];
+      if (im.inflow) {
+        qj[0] = im.inflow->rho;
+        for (int k = 0; k < Dim; ++k) qj[1 + k] = im.inflow->v[k];
+        qj[NV - 1] = im.inflow->P;
+      } else {
+        const Vec3 vj = im.flip_velocity(v_[j]);
+        qj[0] = rho_[j];
+        for (int k = 0; k < Dim; ++k) qj[1 + k] = vj[k];
+        qj[NV - 1] = P_[j];
+      }
+      const Vec3 d = sj - si;
+      double d2 = 0;
+      for (int k = 0; k < Dim; ++k) d2 += d[k] * d[k];
+      const double wgt = f.area / d2;
+      for (int k = 0; k < Dim; ++k)
+        for (int l = 0; l < Dim; ++l) M[k][l] += wgt * d[k] * d[l];
+      for (int q = 0; q < NV; ++q) {
+        const double dq = qj[q] - qi[q];
+        for (int k = 0; k < Dim; ++k) b[q][k] += wgt * d[k] * dq;
+        qmin[q] = std::min(qmin[q], qj[q]);
+        qmax[q] = std::max(qmax[q], qj[q]);
+      }
+    }
+    // Solve M g = b for each variable (M symmetric positive definite).
+    double inv[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    bool ok = true;
+    if constexpr (Dim == 1) {
+      ok = M[0][0] > 0;
+      if (ok) inv[0][0] = 1 / M[0][0];
+    } else if constexpr (Dim == 2) {
+      const double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+      ok = det > 1e-12 * (M[0][0] * M[1][1]);
+      if (ok) {
+        inv[0][0] = M[1][1] / det;
+        inv[1][1] = M[0][0] / det;
+        inv[0][1] = inv[1][0] = -M[0][1] / det;
+      }
+    } else {
+      const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+      const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
+      const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+      const double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+      ok = det > 1e-12 * (M[0][0] * M[1][1] * M[2][2]);
+      if (ok) {
+        const double id = 1 / det;
+        inv[0][0] = c00 * id;
+        inv[0][1] = (M[0][2] * M[2][1] - M[0][1] * M[2][2]) * id;
+        inv[0][2] = (M[0][1] * M[1][2] - M[0][2] * M[1][1]) * id;
+        inv[1][0] = c01 * id;
+        inv[1][1] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * id;
+        inv[1][2] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * id;
+        inv[2][0] = c02 * id;
+        inv[2][1] = (M[0][1] * M[2][0] - M[0][0] * M[2][1]) * id;
+        inv[2][2] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * id;
+      }
+    }
+    double g[NV][3] = {};
+    if (ok)
+      for (int q = 0; q < NV; ++q)
+        for (int k = 0; k < Dim; ++k) {
+          double s = 0;
+          for (int l = 0; l < Dim; ++l) s += inv[k][l] * b[q][l];
+          g[q][k] = s;
+        }
+    if (limit && ok) {
+      double psi[NV];
+      for (int q = 0; q < NV; ++q) psi[q] = 1;
+      for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
+        const Face& f = m.faces[m.cell_faces[e] >> 1];
+        const Vec3 dc = f.centroid - si;
+        for (int q = 0; q < NV; ++q) {
+          double delta = 0;
+          for (int k = 0; k < Dim; ++k) delta += g[q][k] * dc[k];
+          if (delta > 0) psi[q] = std::min(psi[q], (qmax[q] - qi[q]) / delta);
+          else if (delta < 0) psi[q] = std::min(psi[q], (qmin[q] - qi[q]) / delta);
+        }
+      }
+      for (int q = 0; q < NV; ++q)
+        for (int k = 0; k < Dim; ++k) g[q][k] *= psi[q];
+    }
+    Vec3 gr{0, 0, 0}, gp{0, 0, 0};
+    for (int k = 0; k < Dim; ++k) {
+      gr[k] = g[0][k];
+      gp[k] = g[NV - 1][k];
+    }
+    grho_[i] = gr;
+    gP_[i] = gp;
+    for (int c = 0; c < Dim; ++c) {
+      Vec3 gvc{0, 0, 0};
+      for (int k = 0; k < Dim; ++k) gvc[k] = g[1 + c][k];
+      gv_[c][i] = gvc;
+    }
+  }
+  sec_grad_ += cpu_seconds() - t0;
+}
+
+// Gradients (second order), mesh velocities and the time step; dt_ is clipped to end at t_stop.
+template <int Dim>
+void Voronoi<Dim>::prepare_step(double t_stop) {
+  if (set_.order == 2) gradients();
+  const double t0 = cpu_seconds();
+  const Mesh& m = mesh_;
+  const double cfl = set_.cfl;
+  // Signal-speed step: the cell's own sound speed and, towards each neighbour, half the summed sound
+  // speeds plus the approach speed (AREPO's tree-based, non-local criterion in its local form).
+  double dt0 = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : dt0)
+  for (int i = 0; i < n_; ++i) {
+    double sig = cs_[i];
+    for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
+      const int code = m.cell_faces[e];
+      const Face& f = m.faces[code >> 1];
+      const int side = code & 1;
+      const int j = side ? f.a : f.b;
+      const Image im = image_of(m, f, side);
+      const Vec3 nrm = side ? -1.0 * f.normal : f.normal;
+      const double cj = im.inflow ? sound_speed(*im.inflow, gamma_) : cs_[j];
+      const Vec3 vj = im.inflow ? im.inflow->v : im.flip_velocity(v_[j]);
+      const double approach = std::max(0.0, -dot(vj - v_[i], nrm));
+      sig = std::max(sig, 0.5 * (cs_[i] + cj + approach));
+    }
+    dt0 = std::min(dt0, cfl * cell_radius<Dim>(m.volume[i]) / sig);
+  }
+  // Mesh velocities.
+  const bool moving = !set_.static_mesh;
+  std::int64_t reg = 0;
+  double dt1 = dt0;
+  const Regularize mode = (Dim == 1 && set_.regularize == Regularize::angle) ? Regularize::distance : set_.regularize;
+#pragma omp parallel for schedule(static) reduction(min : dt1) reduction(+ : reg)
+  for (int i = 0; i < n_; ++i) {
+    if (!moving) {
+      w_[i] = Vec3{0, 0, 0};
+      dt1 = std::min(dt1, cfl * cell_radius<Dim>(m.volume[i]) / (cs_[i] + norm(v_[i])));
+      continue;
+    }
+    Vec3 w = v_[i];
+    const double R = cell_radius<Dim>(m.volume[i]);
+    if (mode != Regularize::none) {
+      const Vec3 ds = m.centroid[i] - r_[i];
+      const double d = norm(ds);
+      double fraction = 0;
+      if (mode == Regularize::angle) {
+        const double a = m.max_face_angle[i], beta = set_.max_angle;
+        if (a > 0.75 * beta) fraction = a > beta ? 1.0 : (a - 0.75 * beta) / (0.25 * beta);
+      } else {
+        const double thr = set_.shaping_factor * R;
+        if (d > 0.75 * thr) fraction = d > thr ? 1.0 : (d - 0.75 * thr) / (0.25 * thr);
+      }
+      if (fraction > 0 && d > 0) {
+        double curl = 0;
+        if constexpr (Dim == 2) curl = std::abs(gv_[1][i][0] - gv_[0][i][1]);
+        if constexpr (Dim == 3) {
+          const Vec3 c{gv_[2][i][1] - gv_[1][i][2], gv_[0][i][2] - gv_[2][i][0], gv_[1][i][0] - gv_[0][i][1]};
+          curl = norm(c);
+        }
+        double speed = set_.shaping_speed * fraction * std::max(cs_[i], R * curl);
+        speed = std::min(speed, d / dt0);  // never past the centroid within a step
+        w = w + (speed / d) * ds;
+        ++reg;
+      }
+    }
+    w_[i] = w;
+    dt1 = std::min(dt1, cfl * R / (cs_[i] + norm(v_[i] - w)));
+  }
+  regularised_ += reg;
+  double dt = dt1;
+  dt_last_ = false;
+  if (t_ + dt >= t_stop) {
+    dt = t_stop - t_;
+    dt_last_ = true;
+  }
+  dt_ = dt;
+  if (moving) {
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n_; ++i) {
+      Vec3 w = w_[i];
+      if (set_.kick && set_.order == 2) w = w - (0.5 * dt / rho_[i]) * gP_[i];
+      // Reflective and other walls: a generator never crosses the wall (AREPO's validate_vertex_velocities).
+      for (int k = 0; k < Dim; ++k)
+        if (!scene_.boundary[k].periodic()) {
+          const double x = r_[i][k] + dt * w[k];
+          if (x <= scene_.box.lo[k] || x >= scene_.box.hi[k]) w[k] = 0;
+        }
+      w_[i] = w;
+    }
+  }
+  sec_other_ += cpu_seconds() - t0;
+}
+
+// Fluxes through every face, times the face area, into fm_/fp_/fe_ (from a to b along the normal).
+template <int Dim>
+void Voronoi<Dim>::face_fluxes(const std::vector<double>& rho0, const std::vector<Vec3>& v0,
+                               const std::vector<double>& P0, bool extrapolate) {
+  const double t0 = cpu_seconds();
+  const Mesh& m = mesh_;
+  const int nf = int(m.faces.size());
+  fm_.resize(nf);
+  fe_.resize(nf);
+  fp_.resize(nf);
+  const double gamma = gamma_;
+  const riemann::Kind kind = set_.riemann;
+  const bool fallback = set_.hlle_fallback;
+  std::int64_t hlle = 0, recon = 0;
+  auto reconstruct = [&](int c, const Vec3& x, const std::vector<double>& rho, const std::vector<Vec3>& vel,
+                         const std::vector<double>& P) -> Prim {
+    Prim q{rho[c], vel[c], P[c]};
+    if (!extrapolate) return q;
+    const Vec3 d = x - origin_[c];
+    Prim e = q;
+    e.rho += dot(grho_[c], d);
+    e.P += dot(gP_[c], d);
+    for (int k = 0; k < Dim; ++k) e.v[k] += dot(gv_[k][c], d);
+    if (e.rho > 0 && e.P > 0) return e;
+    ++recon;
+    return q;
+  };
+#pragma omp parallel for schedule(static) reduction(+ : hlle, recon)
+  for (int fi = 0; fi < nf; ++fi) {
+    const Face& f = m.faces[fi];
+    const Image im = image_of(m, f, 0);
+    const Vec3 n = f.normal;
+    const Vec3 c = f.centroid;
+    const Prim L = reconstruct(f.a, c, rho0, v0, P0);
+    Prim R;
+    const bool self_wall = f.a == f.b && im.reflect != 0 && im.flip == im.reflect && !im.inflow;
+    if (self_wall) {
+      R = L;
+      R.v = L.v - (2 * dot(L.v, n)) * n;
+    } else if (im.inflow) {
+      R = {im.inflow->rho, im.inflow->v, im.inflow->P};
+    } else {
+      R = reconstruct(f.b, im.to_source(c), rho0, v0, P0);
+      R.v = im.flip_velocity(R.v);
+    }
+    // Face velocity (Springel 2010 eq. 33): the mean of the generators' velocities plus the part of
+    // their relative motion that moves the face centroid, capped for very distorted cells as AREPO does.
+    const Vec3 wl = w_[f.a], wr = im.rotate(w_[f.b]);
+    Vec3 wf = 0.5 * (wl + wr);
+    if (!self_wall) {
+      const Vec3 rl = r_[f.a], rr = im.apply(r_[f.b]);
+      const Vec3 mid = c - 0.5 * (rl + rr);
+      const double dist = norm(rr - rl), cm = norm(mid);
+      double facv = dot(mid, wl - wr) / dist;
+      if (cm > 0.9 * dist) facv *= 0.9 * dist / cm;
+      wf = wf + facv * n;
+    } else {
+      wf = wf - dot(wf, n) * n;
+    }
+    // Rotate into the face frame (normal, tangents).
+    Vec3 t1{0, 0, 0}, t2{0, 0, 0};
+    if constexpr (Dim == 2) t1 = {-n[1], n[0], 0};
+    if constexpr (Dim == 3) {
+      if (std::abs(n[0]) < 0.9) t1 = Vec3{0, -n[2], n[1]};
+      else t1 = Vec3{n[2], 0, -n[0]};
+      t1 = (1.0 / norm(t1)) * t1;
+      t2 = cross(n, t1);
+    }
+    riemann::FaceStateT<NT> sl, sr;
+    const Vec3 ul = L.v - wf, ur = R.v - wf;
+    sl.rho = L.rho;
+    sl.P = L.P;
+    sl.vn = dot(ul, n);
+    sr.rho = R.rho;
+    sr.P = R.P;
+    sr.vn = dot(ur, n);
+    if constexpr (NT >= 1) {
+      sl.vt[0] = dot(ul, t1);
+      sr.vt[0] = dot(ur, t1);
+    }
+    if constexpr (NT >= 2) {
+      sl.vt[1] = dot(ul, t2);
+      sr.vt[1] = dot(ur, t2);
+    }
+    riemann::FluxT<NT> fx;
+    switch (kind) {
+      case riemann::Kind::hllc:
+        fx = fallback ? riemann::hllc_flux_with_fallback(sl, sr, gamma, hlle) : riemann::hllc_flux(sl, sr, gamma);
+        break;
+      case riemann::Kind::hlle: fx = riemann::hlle_flux(sl, sr, gamma); break;
+      case riemann::Kind::exact: fx = riemann::exact_flux(sl, sr, gamma); break;
+    }
+    Vec3 mom = fx.mom_n * n;
+    if constexpr (NT >= 1) mom = mom + fx.mom_t[0] * t1;
+    if constexpr (NT >= 2) mom = mom + fx.mom_t[1] * t2;
+    // Back to the lab frame (Springel 2010 eq. 17).
+    const double A = f.area;
+    fm_[fi] = A * fx.mass;
+    fp_[fi] = A * (mom + fx.mass * wf);
+    fe_[fi] = A * (fx.energy + dot(wf, mom) + 0.5 * dot(wf, wf) * fx.mass);
+  }
+  hlle_fallbacks_ += hlle;
+  recon_fallbacks_ += recon;
+  sec_flux_ += cpu_seconds() - t0;
+}
+
+// Per cell, in the fixed order of its face list: d += sum (-A F) for faces it is `a` of, (+A F) for `b`.
+template <int Dim>
+void Voronoi<Dim>::accumulate(double weight, bool first) {
+  const double t0 = cpu_seconds();
+  const Mesh& m = mesh_;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i) {
+    double dm = 0, de = 0;
+    Vec3 dp{0, 0, 0};
+    for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
+      const int code = m.cell_faces[e];
+      const int fi = code >> 1;
+      if (code & 1) {
+        dm += fm_[fi];
+        de += fe_[fi];
+        dp = dp + fp_[fi];
+      } else {
+        dm -= fm_[fi];
+        de -= fe_[fi];
+        dp = dp - fp_[fi];
+      }
+    }
+    if (first) {
+      dm_[i] = weight * dm;
+      de_[i] = weight * de;
+      dp_[i] = weight * dp;
+    } else {
+      dm_[i] += weight * dm;
+      de_[i] += weight * de;
+      dp_[i] = dp_[i] + weight * dp;
+    }
+  }
+  sec_flux_ += cpu_seconds() - t0;
+}
+
+// W' = W + dt dW/dt with the primitive Euler equations and the cell's gradients (lab frame):
+//   d rho/dt = -v.grad rho - rho div v,  dv/dt = -(v.grad) v - grad P / rho,  dP/dt = -v.grad P - gamma P div v.
+template <int Dim>
+void Voronoi<Dim>::predict() {
+  const double dt = dt_;
+  std::int64_t fixes = 0;
+#pragma omp parallel for schedule(static) reduction(+ : fixes)
+  for (int i = 0; i < n_; ++i) {
+    const double rho = rho_[i], P = P_[i];
+    const Vec3 v = v_[i];
+    double divv = 0;
+    for (int k = 0; k < Dim; ++k) divv += gv_[k][i][k];
+    const double r1 = rho - dt * (dot(v, grho_[i]) + rho * divv);
+    const double p1 = P - dt * (dot(v, gP_[i]) + gamma_ * P * divv);
+    Vec3 v1 = v;
+    for (int k = 0; k < Dim; ++k) v1[k] = v[k] - dt * (dot(v, gv_[k][i]) + gP_[i][k] / rho);
+    if (r1 > 0 && p1 > 0) {
+      rho1_[i] = r1;
+      P1_[i] = p1;
+      v1_[i] = v1;
+    } else {
+      ++fixes;
+      rho1_[i] = rho;
+      P1_[i] = P;
+      v1_[i] = v;
+    }
+  }
+  predictor_fallbacks_ += fixes;
+}
+
+template <int Dim>
+double Voronoi<Dim>::advance(double t_stop) {
+  if (!(t_ < t_stop)) return t_;
+  prepare_step(t_stop);
+  const double dt = dt_;
+  if (!(dt >= dt_floor_) && !dt_last_) fail(-1, "dt", dt);
+  const bool second = set_.order == 2;
+  const bool moving = !set_.static_mesh;
+  // Pass 1 on the mesh of t^n.
+  for (int i = 0; i < n_; ++i) origin_[i] = mesh_.centroid[i];
+  face_fluxes(rho_, v_, P_, second);
+  accumulate(second ? 0.5 : 1.0, true);
+  if (moving) {
+    const double t0 = cpu_seconds();
+    for (int i = 0; i < n_; ++i) {
+      s_old_[i] = mesh_.centroid[i];
+      r_[i] = r_[i] + dt * w_[i];
+      wrap(r_[i]);
+    }
+    sec_other_ += cpu_seconds() - t0;
+    rebuild_mesh();
+  }
+  if (second) {
+    // Pass 2 on the mesh of t^{n+1}, extrapolating from where the cell's centroid was at t^n.
+    for (int i = 0; i < n_; ++i)
+      origin_[i] = moving ? mesh_.centroid[i] - min_image(mesh_.centroid[i] - s_old_[i]) : mesh_.centroid[i];
+    predict();
+    face_fluxes(rho1_, v1_, P1_, true);
+    accumulate(0.5, false);
+  }
+  for (int i = 0; i < n_; ++i) {
+    qm_[i] += dt * dm_[i];
+    qp_[i] = qp_[i] + dt * dp_[i];
+    qe_[i] += dt * de_[i];
+  }
+  t_ = dt_last_ ? t_stop : t_ + dt;
+  ++steps_;
+  updates_ += n_;
+  primitives_and_check();
+  return t_;
+}
+
+template <int Dim>
+Snapshot Voronoi<Dim>::view() const {
+  Snapshot s;
+  s.time = t_;
+  s.dim = Dim;
+  s.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    Vec3 x = mesh_.centroid[i];
+    wrap(x);
+    s.x[i] = x;
+    s.v[i] = v_[i];
+    s.volume[i] = mesh_.volume[i];
+    s.mass[i] = qm_[i];
+    s.rho[i] = rho_[i];
+    s.P[i] = P_[i];
+    s.u[i] = P_[i] / ((gamma_ - 1) * rho_[i]);
+    s.h[i] = std::pow(mesh_.volume[i], 1.0 / Dim);
+    s.id[i] = std::uint64_t(i);
+  }
+  return s;
+}
+
+template <int Dim>
+StepStats Voronoi<Dim>::stats() const {
+  StepStats st;
+  st.steps = steps_;
+  st.element_updates = updates_;
+  st.phase_seconds["tessellation"] = sec_tess_;
+  st.phase_seconds["gradients"] = sec_grad_;
+  st.phase_seconds["fluxes"] = sec_flux_;
+  st.phase_seconds["other"] = sec_other_;
+  st.counters["hlle_fallbacks"] = hlle_fallbacks_;
+  st.counters["reconstruction_fallbacks"] = recon_fallbacks_;
+  st.counters["predictor_fallbacks"] = predictor_fallbacks_;
+  st.counters["regularised_cell_steps"] = regularised_;
+  st.counters["ghost_retries"] = tess_ ? tess_->ghost_retries : 0;
+  st.counters["ghosts"] = std::int64_t(mesh_.ghosts);
+  st.counters["faces"] = std::int64_t(mesh_.faces.size());
+  st.last_dt = dt_;
+  std::size_t bytes = mesh_.bytes();
+  for (auto* a : {&r_, &w_, &origin_, &s_old_, &qp_, &v_, &grho_, &gP_, &v1_, &dp_, &fp_})
+    bytes += a->capacity() * sizeof(Vec3);
+  for (auto& g : gv_) bytes += g.capacity() * sizeof(Vec3);
+  for (auto* a : {&qm_, &qe_, &rho_, &P_, &cs_, &rho1_, &P1_, &dm_, &de_, &fm_, &fe_})
+    bytes += a->capacity() * sizeof(double);
+  st.bytes = bytes;
+  return st;
+}
+
+template <int Dim>
+void Voronoi<Dim>::save(Checkpoint& c) const {
+  c.put_string("solver", "voronoi");
+  c.put_int("voronoi.dim", Dim);
+  c.put_int("voronoi.n", n_);
+  c.put_scalar("voronoi.time", t_);
+  c.put_scalar("voronoi.ghost_width", tess_->ghost_width);
+  c.put("voronoi.counters", std::vector<std::int64_t>{steps_, updates_, hlle_fallbacks_, recon_fallbacks_,
+                                                      predictor_fallbacks_, regularised_, tess_->ghost_retries});
+  std::vector<double> r(3 * n_), p(3 * n_);
+  for (int i = 0; i < n_; ++i)
+    for (int k = 0; k < 3; ++k) {
+      r[3 * i + k] = r_[i][k];
+      p[3 * i + k] = qp_[i][k];
+    }
+  c.put("voronoi.generators", std::move(r));
+  c.put("voronoi.mass", qm_);
+  c.put("voronoi.momentum", std::move(p));
+  c.put("voronoi.energy", qe_);
+}
+
+template <int Dim>
+void Voronoi<Dim>::load(const Checkpoint& c) {
+  if (c.integer("voronoi.dim") != Dim) throw ConfigError(c.file, "voronoi.dim", "a checkpoint of this dimension");
+  if (c.integer("voronoi.n") != n_) throw ConfigError(c.file, "voronoi.n", "the cell count of the scene restarted");
+  t_ = c.scalar("voronoi.time");
+  tess_->ghost_width = c.scalar("voronoi.ghost_width");
+  const auto& cnt = c.ints("voronoi.counters");
+  if (cnt.size() != 7) throw ConfigError(c.file, "voronoi.counters", "7 counters");
+  steps_ = cnt[0];
+  updates_ = cnt[1];
+  hlle_fallbacks_ = cnt[2];
+  recon_fallbacks_ = cnt[3];
+  predictor_fallbacks_ = cnt[4];
+  regularised_ = cnt[5];
+  tess_->ghost_retries = cnt[6];
+  const auto& r = c.reals("voronoi.generators");
+  const auto& p = c.reals("voronoi.momentum");
+  const auto& m = c.reals("voronoi.mass");
+  const auto& e = c.reals("voronoi.energy");
+  const std::size_t n = std::size_t(n_);
+  if (r.size() != 3 * n || p.size() != 3 * n || m.size() != n || e.size() != n)
+    throw ConfigError(c.file, "voronoi.generators", "arrays of " + std::to_string(n) + " cells");
+  for (int i = 0; i < n_; ++i)
+    for (int k = 0; k < 3; ++k) {
+      r_[i][k] = r[3 * i + k];
+      qp_[i][k] = p[3 * i + k];
+    }
+  qm_ = m;
+  qe_ = e;
+  rebuild_mesh();
+  primitives_and_check();
+}
+
+}  // namespace
+
+std::unique_ptr<MovingMeshSolver> make_solver(int dim) {
+  switch (dim) {
+    case 1: return std::make_unique<Voronoi<1>>();
+    case 2: return std::make_unique<Voronoi<2>>();
+    case 3: return std::make_unique<Voronoi<3>>();
+  }
+  throw ConfigError("scene", "dimension", "1, 2 or 3");
+}
+
+}  // namespace hb::voronoi

@@ -1,0 +1,68 @@
+// The moving Voronoi mesh solver ("voronoi"), AREPO-like: a second-order finite-volume scheme on the
+// Voronoi tessellation of generating points that move with the flow (Springel 2010, MNRAS 401, 791;
+// Pakmor et al. 2016, MNRAS 455, 1134), in 1D (moving Lagrangian intervals), 2D and 3D.
+//
+// One step (Pakmor et al. 2016 §2.2, their second-order Runge-Kutta / Heun scheme):
+//   1. primitives W^n = W(Q^n / V^n) on the mesh M^n of the generators r^n;
+//   2. least-squares gradients (Pakmor 2016 eqs. 17-19, weights A_ij / |s_j - s_i|^2) limited as
+//      Springel 2010 eq. 30 (no new extrema at the face centroids);
+//   3. mesh velocities w = v + dt/2 (-grad P / rho) (the half-step kick of AREPO's vertex velocities)
+//      + the Springel 2010 §4 regularisation: a drift towards the cell centroid at a speed ramping
+//      from 0 to `shaping_speed` times max(c, R |curl v|) as the roundness measure goes from 0.75 to 1
+//      of its threshold (AREPO's face-angle criterion, or Springel's centroid distance d / R);
+//   4. dt = cfl min_i R_i / max(c_i + |v_i - w_i|, signal speeds towards the neighbours);
+//   5. fluxes F^n through the faces of M^n, states extrapolated in space to the face centroids, HLLC
+//      (Toro 2009 §10.4) in the rest frame of the face moving with w_face (Springel 2010 eqs. 33, 17);
+//   6. r^{n+1} = r^n + dt w, new mesh M^{n+1} (kept for the next step);
+//   7. fluxes F' through the faces of M^{n+1}, states W' = W^n + dt dW/dt (dW/dt from the gradients
+//      and the primitive Euler equations) extrapolated in space with the same gradients;
+//   8. Q^{n+1} = Q^n - dt/2 (sum_f A^n F^n + sum_f A^{n+1} F').
+// Every face flux enters its two cells with opposite signs: mass, momentum and energy are conserved to
+// round-off on periodic boxes. order = 1: no gradients, one flux pass (forward Euler); static = true:
+// w = 0 and the mesh is built once.
+//
+// Bit-identical restarts: a checkpoint holds the generators, the conserved quantities and the ghost
+// width; the mesh is a deterministic function of these. Face fluxes are computed in parallel and
+// summed per cell in a fixed order, so results do not depend on the number of threads.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "solvers/common/riemann.hpp"
+#include "solvers/solver.hpp"
+#include "solvers/voronoi/mesh.hpp"
+
+namespace hb::voronoi {
+
+enum class Regularize { angle, distance, none };
+
+struct Settings {
+  double cfl = 0.3;
+  int order = 2;
+  riemann::Kind riemann = riemann::Kind::hllc;
+  bool hlle_fallback = true;
+  bool static_mesh = false;
+  Regularize regularize = Regularize::angle;
+  double max_angle = 2.25;       // AREPO CellMaxAngleFactor
+  double shaping_factor = 0.25;  // eta of Springel 2010 eq. 63 (distance criterion)
+  double shaping_speed = 0.5;    // AREPO CellShapingSpeed
+  bool kick = true;
+  bool limit = true;
+  static Settings from(const SolverOptions& o);
+};
+
+std::vector<OptionSpec> option_specs();
+
+class MovingMeshSolver : public Solver {
+ public:
+  std::string_view name() const override { return "voronoi"; }
+  // As init(), with the generators and their states given instead of built from build_cells(scene).
+  virtual void init_elements(const Scene& scene, const Settings& s, const ElementSet& cells) = 0;
+  virtual const Mesh& mesh() const = 0;
+  virtual const std::vector<Vec3>& generators() const = 0;
+  virtual double next_dt() = 0;  // the step the next advance() would take (before clipping)
+};
+
+std::unique_ptr<MovingMeshSolver> make_solver(int dim);
+
+}  // namespace hb::voronoi

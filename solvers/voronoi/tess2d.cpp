@@ -1,0 +1,204 @@
+// 2D Voronoi mesh from CGAL's Delaunay_triangulation_2 with the exact-predicates, inexact-
+// constructions kernel (exact predicates make degenerate inputs such as a perfect square lattice,
+// four co-circular points per square, safe; the zero-length Voronoi edges they produce are dropped).
+//
+// The generators and their ghost images (ghosts.cpp) are inserted in one range insert (CGAL's spatial
+// sort, whose shuffle uses a fixed seed: deterministic). The Voronoi cell of a real generator v is the
+// polygon of the circumcentres of its incident triangles, in counter-clockwise order; its edge between
+// the circumcentres of two consecutive triangles is the face dual to their shared Delaunay edge
+// (Springel 2010 §2). Area and centroid come from the fan of triangles (v, c_k, c_{k+1}).
+//
+// Ghost layer check: a triangle incident to a real generator is certainly Delaunay for the full
+// (periodic or mirrored) point set if its circumdisc lies inside the box grown by the ghost width,
+// because every point of the full set inside that region is present. Otherwise the width grows by
+// 1.5 and the mesh is rebuilt.
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <cmath>
+
+#include "solvers/common/errors.hpp"
+#include "solvers/voronoi/mesh.hpp"
+
+namespace hb::voronoi {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Fb = CGAL::Triangulation_face_base_with_info_2<int, K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using DT = CGAL::Delaunay_triangulation_2<K, Tds>;
+using Point = K::Point_2;
+
+inline int ccw(int i) { return (i + 1) % 3; }
+inline int cw(int i) { return (i + 2) % 3; }
+
+// A periodic face seen from both of its cells is stored once: from the lower index, or for a cell
+// next to its own image, from the side whose image lies in the positive direction.
+inline bool canonical(int a, int b, const GhostTransform& t) {
+  if (a != b) return a < b;
+  for (int k = 0; k < 3; ++k)
+    if (t.shift[k] != 0) return t.shift[k] > 0;
+  return true;
+}
+
+class Tessellator2D final : public Tessellator {
+ public:
+  explicit Tessellator2D(const Scene& scene) : scene_(scene), transforms_(boundary_transforms(scene)) {}
+
+  void build(const std::vector<Vec3>& r, Mesh& m) override {
+    const int n = int(r.size());
+    if (ghost_width <= 0) {
+      const double h = std::sqrt(scene_.volume() / std::max(n, 1));
+      ghost_width = 2.5 * h;
+    }
+    for (int attempt = 0;; ++attempt) {
+      if (try_build(r, m)) return;
+      ghost_width *= 1.5;
+      ++ghost_retries;
+      double span = 0;
+      for (int k = 0; k < 2; ++k) span = std::max(span, scene_.box.length(k));
+      if (attempt > 40 || ghost_width > 4 * span) {
+        FailureInfo f;
+        f.quantity = "ghost_width";
+        f.value = ghost_width;
+        throw NumericalFailure(f);
+      }
+    }
+  }
+
+ private:
+  bool try_build(const std::vector<Vec3>& r, Mesh& m) {
+    const int n = int(r.size());
+    make_ghosts(scene_, transforms_, r, ghost_width, ghosts_);
+    const int ng = int(ghosts_.x.size());
+    pts_.clear();
+    pts_.reserve(n + ng);
+    for (int i = 0; i < n; ++i) pts_.emplace_back(Point(r[i][0], r[i][1]), i);
+    for (int g = 0; g < ng; ++g) pts_.emplace_back(Point(ghosts_.x[g][0], ghosts_.x[g][1]), n + g);
+    dt_.clear();
+    dt_.insert(pts_.begin(), pts_.end());
+    if (int(dt_.number_of_vertices()) != n + ng) {
+      FailureInfo f;
+      f.quantity = "duplicate_generator";
+      f.value = double(n + ng - int(dt_.number_of_vertices()));
+      throw NumericalFailure(f);
+    }
+    m.triangulation_bytes = dt_.number_of_vertices() * sizeof(DT::Vertex) + dt_.number_of_faces() * sizeof(DT::Face) +
+                            pts_.capacity() * sizeof(pts_[0]) + ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int));
+    vh_.assign(n, DT::Vertex_handle());
+    for (auto v = dt_.finite_vertices_begin(); v != dt_.finite_vertices_end(); ++v)
+      if (v->info() < n) vh_[v->info()] = v;
+    for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) f->info() = -1;
+    cc_.clear();
+
+    const double lo0 = scene_.box.lo[0] - ghost_width, hi0 = scene_.box.hi[0] + ghost_width;
+    const double lo1 = scene_.box.lo[1] - ghost_width, hi1 = scene_.box.hi[1] + ghost_width;
+    // Circumcentre of a finite face, computed once, relative to its first vertex for precision.
+    bool ok = true;
+    auto centre = [&](DT::Face_handle f) -> int {
+      if (f->info() >= 0) return f->info();
+      const Point& p0 = f->vertex(0)->point();
+      const Point& p1 = f->vertex(1)->point();
+      const Point& p2 = f->vertex(2)->point();
+      const double ax = p1.x() - p0.x(), ay = p1.y() - p0.y();
+      const double bx = p2.x() - p0.x(), by = p2.y() - p0.y();
+      const double d = 2 * (ax * by - ay * bx);
+      const double a2 = ax * ax + ay * ay, b2 = bx * bx + by * by;
+      const double ux = (by * a2 - ay * b2) / d, uy = (ax * b2 - bx * a2) / d;
+      const double rad = std::sqrt(ux * ux + uy * uy);
+      const double cx = p0.x() + ux, cy = p0.y() + uy;
+      if (!(cx - rad > lo0 && cx + rad < hi0 && cy - rad > lo1 && cy + rad < hi1)) ok = false;
+      f->info() = int(cc_.size());
+      cc_.push_back({cx, cy});
+      return f->info();
+    };
+
+    m.dim = 2;
+    m.transforms = transforms_;
+    m.volume.assign(n, 0.0);
+    m.centroid.assign(n, Vec3{0, 0, 0});
+    m.max_face_angle.assign(n, 0.0);
+    m.faces.clear();
+    m.faces.reserve(std::size_t(3.2 * n) + 16);
+    m.ghosts = std::size_t(ng);
+    const auto inf = dt_.infinite_vertex();
+    for (int i = 0; i < n; ++i) {
+      const DT::Vertex_handle v = vh_[i];
+      const double px = r[i][0], py = r[i][1];
+      const DT::Face_handle f0 = v->face();
+      DT::Face_handle f = f0;
+      double area = 0, sx = 0, sy = 0, amax = 0;
+      int guard = 0;
+      do {
+        const int iv = f->index(v);
+        const DT::Face_handle next = f->neighbor(ccw(iv));
+        const DT::Vertex_handle u = f->vertex(cw(iv));
+        if (u == inf || next->has_vertex(inf) || f->has_vertex(inf) || ++guard > 10000) return false;
+        const int c0 = centre(f), c1 = centre(next);
+        const double x0 = cc_[c0][0] - px, y0 = cc_[c0][1] - py;
+        const double x1 = cc_[c1][0] - px, y1 = cc_[c1][1] - py;
+        const double a = 0.5 * (x0 * y1 - x1 * y0);
+        area += a;
+        sx += a * (x0 + x1) * (1.0 / 3.0);
+        sy += a * (y0 + y1) * (1.0 / 3.0);
+        // The face dual to the Delaunay edge (v, u).
+        const double ex = x1 - x0, ey = y1 - y0;
+        const double len = std::sqrt(ex * ex + ey * ey);
+        const double dx = u->point().x() - px, dy = u->point().y() - py;
+        const double dist = std::sqrt(dx * dx + dy * dy);
+        amax = std::max(amax, len / dist);  // AREPO's face angle: (L/2) / (dist/2)
+        const int j = u->info();
+        int b = j, t = 0;
+        if (j >= n) {
+          b = ghosts_.source[j - n];
+          t = ghosts_.transform[j - n];
+        }
+        const bool keep = t == 0 ? i < b : (transforms_[t].translation() ? canonical(i, b, transforms_[t]) : true);
+        if (keep && len > 1e-10 * dist) {
+          Face fc;
+          fc.a = i;
+          fc.b = b;
+          fc.t = t;
+          fc.area = len;
+          fc.centroid = {px + 0.5 * (x0 + x1), py + 0.5 * (y0 + y1), 0};
+          fc.normal = {dx / dist, dy / dist, 0};
+          m.faces.push_back(fc);
+        }
+        f = next;
+      } while (f != f0);
+      if (!ok) return false;
+      if (!(area > 0)) {
+        FailureInfo fi;
+        fi.element = i;
+        fi.position = r[i];
+        fi.quantity = "cell_volume";
+        fi.value = area;
+        throw NumericalFailure(fi);
+      }
+      m.volume[i] = area;
+      m.centroid[i] = {px + sx / area, py + sy / area, 0};
+      m.max_face_angle[i] = amax;
+    }
+    if (!ok) return false;
+    m.build_cell_lists();
+    return true;
+  }
+
+  Scene scene_;
+  std::vector<GhostTransform> transforms_;
+  Ghosts ghosts_;
+  std::vector<std::pair<Point, int>> pts_;
+  std::vector<DT::Vertex_handle> vh_;
+  std::vector<std::array<double, 2>> cc_;
+  DT dt_;
+};
+
+}  // namespace
+
+std::unique_ptr<Tessellator> make_tessellator_2d(const Scene& scene) { return std::make_unique<Tessellator2D>(scene); }
+
+}  // namespace hb::voronoi

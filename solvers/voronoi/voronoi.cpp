@@ -1,0 +1,117 @@
+// Options and registration of the moving Voronoi mesh solver; the dimension is chosen when init()
+// sees the scene.
+#include "solvers/voronoi/voronoi.hpp"
+
+#include "solvers/voronoi/moving_mesh.hpp"
+
+namespace hb {
+
+namespace voronoi {
+
+namespace {
+
+OptionSpec spec(std::string key, OptionSpec::Type type, nlohmann::json def, std::string help, double lo = -1e300,
+                double hi = 1e300, bool lo_exclusive = false) {
+  OptionSpec s;
+  s.key = std::move(key);
+  s.type = type;
+  s.default_value = std::move(def);
+  s.help = std::move(help);
+  s.min = lo;
+  s.max = hi;
+  s.min_exclusive = lo_exclusive;
+  return s;
+}
+
+}  // namespace
+
+std::vector<OptionSpec> option_specs() {
+  using T = OptionSpec::Type;
+  std::vector<OptionSpec> o;
+  o.push_back(spec("cfl", T::real, 0.3,
+                   "Courant factor: dt = cfl R / v_signal, R the radius of a sphere (circle) of the cell's volume "
+                   "(AREPO's CourantFac)",
+                   0, 1, true));
+  o.push_back(spec("order", T::integer, 2,
+                   "2: least-squares gradients and Pakmor et al. 2016's Runge-Kutta step; 1: first order (piecewise "
+                   "constant, forward Euler)",
+                   1, 2));
+  OptionSpec rs = spec("riemann", T::choice, "hllc", "Riemann solver in the face frame: HLLC, HLLE, or exact (Toro ch. 4)");
+  rs.choices = {"hllc", "hlle", "exact"};
+  o.push_back(rs);
+  o.push_back(spec("hlle_fallback", T::boolean, true,
+                   "HLLE on faces where the HLLC star state is not positive (counted as hlle_fallbacks)"));
+  o.push_back(spec("static", T::boolean, false, "keep the mesh-generating points fixed (a static Voronoi mesh)"));
+  OptionSpec reg = spec("regularize", T::choice, "angle",
+                        "mesh regularisation (Springel 2010 §4): drift towards the centroid when the maximum face "
+                        "angle (AREPO's REGULARIZE_MESH_FACE_ANGLE) or the centroid distance d/R exceeds 0.75 of its "
+                        "threshold; 1D always uses the distance");
+  reg.choices = {"angle", "distance", "none"};
+  o.push_back(reg);
+  o.push_back(spec("max_angle", T::real, 2.25, "face-angle threshold (AREPO CellMaxAngleFactor)", 0, 1e300, true));
+  o.push_back(spec("shaping_factor", T::real, 0.25, "centroid-distance threshold eta: d > eta R (Springel 2010 eq. 63)",
+                   0, 1e300, true));
+  o.push_back(spec("shaping_speed", T::real, 0.5,
+                   "drift speed in units of max(c, R |curl v|) at full ramp (AREPO CellShapingSpeed)", 0, 10));
+  o.push_back(spec("kick", T::boolean, true,
+                   "mesh velocity includes the half-step pressure acceleration -dt/2 grad P / rho (as AREPO)"));
+  o.push_back(spec("limiter", T::boolean, true, "slope limiter of Springel 2010 eq. 30 on the gradients"));
+  return o;
+}
+
+Settings Settings::from(const SolverOptions& o) {
+  Settings s;
+  s.cfl = o.real("cfl");
+  s.order = o.integer("order");
+  s.riemann = riemann::kind_from_name(o.choice("riemann"));
+  s.hlle_fallback = o.boolean("hlle_fallback");
+  s.static_mesh = o.boolean("static");
+  const std::string r = o.choice("regularize");
+  s.regularize = r == "angle" ? Regularize::angle : r == "distance" ? Regularize::distance : Regularize::none;
+  s.max_angle = o.real("max_angle");
+  s.shaping_factor = o.real("shaping_factor");
+  s.shaping_speed = o.real("shaping_speed");
+  s.kick = o.boolean("kick");
+  s.limit = o.boolean("limiter");
+  return s;
+}
+
+namespace {
+
+class DimensionDispatch final : public Solver {
+ public:
+  std::string_view name() const override { return "voronoi"; }
+  void init(const Scene& scene, const SolverOptions& opts) override {
+    impl_ = make_solver(scene.dim);
+    impl_->init(scene, opts);
+  }
+  double advance(double t_stop) override { return get().advance(t_stop); }
+  double time() const override { return get().time(); }
+  Snapshot view() const override { return get().view(); }
+  StepStats stats() const override { return get().stats(); }
+  void save(Checkpoint& c) const override { get().save(c); }
+  void load(const Checkpoint& c) override { get().load(c); }
+
+ private:
+  MovingMeshSolver& get() const {
+    if (!impl_) throw std::logic_error("voronoi: init() must come first");
+    return *impl_;
+  }
+  std::unique_ptr<MovingMeshSolver> impl_;
+};
+
+}  // namespace
+
+}  // namespace voronoi
+
+SolverInfo voronoi_info() {
+  SolverInfo info;
+  info.name = "voronoi";
+  info.description =
+      "moving Voronoi mesh (AREPO-like, CGAL): least-squares gradients, Pakmor 2016 RK2, HLLC in the face frame";
+  info.options = voronoi::option_specs();
+  info.make = [] { return std::make_unique<voronoi::DimensionDispatch>(); };
+  return info;
+}
+
+}  // namespace hb

@@ -24,8 +24,8 @@ std::vector<OptionSpec> option_specs() {
   using T = OptionSpec::Type;
   std::vector<OptionSpec> o;
   OptionSpec cfl = spec("cfl", T::real, 0.4,
-                        "Courant number: dt = cfl min over cells and axes of dx/(|v|+c) (vl2, order 1); "
-                        "dt = cfl / max over cells of the sum over axes of (|v|+c)/dx (muscl_hancock)");
+                        "Courant number per axis (Athena++'s dt = cfl min dx/(|v|+c)); in 3D the summed Courant "
+                        "number is also capped at 2 cfl, as the unsplit update needs");
   cfl.min = 0;
   cfl.max = 1;
   cfl.min_exclusive = true;

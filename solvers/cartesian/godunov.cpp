@@ -6,6 +6,9 @@
 // low side of a row of cells along x), with the inner loop always running along x over contiguous
 // memory; the y and z sweeps keep two face rows (per thread) and update the row of cells between them.
 //
+// Threads share rows dynamically: every face flux is a pure function of its inputs, so results do not
+// depend on which thread computes what (dynamic scheduling copes with a shared, oversubscribed machine).
+//
 // Exactness: each cell is updated as U <- U - (dt/dx)(F_hi - F_lo), sweep by sweep in the fixed order
 // x, y, z, so every face flux enters its two cells with opposite signs (conservation to round-off with
 // periodic or closed boundaries) and the result does not depend on how rows are shared among threads.
@@ -14,8 +17,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <string>
 
@@ -28,10 +31,11 @@ namespace hb::cartesian {
 
 namespace {
 
+// Phase timer. The process CPU clock is a system call here (1.6 us, 15% of a 1D step of 1024 cells
+// at a dozen calls per step), so phases are timed with the monotonic clock (vDSO, ~20 ns): on one
+// thread the figures are CPU seconds; on several they are the phases' wall time.
 double cpu_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // Which flux a sweep uses: the Riemann kind plus the HLLE fallback switch, fixed at compile time.
@@ -240,23 +244,25 @@ void Godunov<Dim>::fill_ghosts(Arrays& w) {
   sec_boundaries_ += cpu_seconds() - t0;
 }
 
-// W = W(U) on the interior. With `check`: the health check of Solver::advance and the CFL rate,
-// max over cells of max_d (|v_d| + c)/dx_d (VL2, order 1; Athena++'s rule) or of the sum over d
-// (MUSCL-Hancock, whose one-stage unsplit update is stable for a summed Courant number <= 1).
+// W = W(U) on the interior. With `check`: the health check of Solver::advance and the CFL rate
+//   rate = max over cells of max( max_d (|v_d| + c)/dx_d , (1/2) sum_d (|v_d| + c)/dx_d ),  dt = cfl/rate.
+// The first term is Athena++'s rule (cfl is the Courant number per axis); the second caps the summed
+// Courant number at 2 cfl. It binds only in 3D (in 1D and 2D the sum is at most twice the maximum):
+// the unsplit VL2 and MUSCL-Hancock updates are stable only for a summed Courant number up to about
+// 1 (a sound wave along the 3D diagonal grows at 0.36 per axis with Athena++'s rule alone).
 template <int Dim>
 double Godunov<Dim>::primitives(const Arrays& u, Arrays& w, bool check) {
   const double t0 = cpu_seconds();
   const double gm1 = gamma_ - 1;
   const int nx = blk_.n[0], ny = blk_.n[1], nz = blk_.n[2];
   const int rows = ny * nz;
-  const bool summed = set_.integrator == Integrator::muscl_hancock && set_.order == 2;
   std::array<double, 3> idx{};
   for (int d = 0; d < Dim; ++d) idx[d] = 1.0 / dx_[d];
   double rate = 0;
   std::int64_t bad = 0;
   const auto U = cptrs(u);
   const auto W = ptrs(w);
-#pragma omp parallel for schedule(static) reduction(max : rate) reduction(+ : bad) if (ntot_ > 8192)
+#pragma omp parallel for schedule(dynamic, 8) reduction(max : rate) reduction(+ : bad) if (ntot_ > 8192)
   for (int row = 0; row < rows; ++row) {
     const std::ptrdiff_t c0 = cell_index(0, row % ny, row / ny);
     double rrow = 0;
@@ -278,10 +284,20 @@ double Godunov<Dim>::primitives(const Arrays& u, Arrays& w, bool check) {
       W[NV - 1][c] = P;
       if (check) {
         const double cs = std::sqrt(gamma_ * P * inv);
-        double r = 0;
+        double rd[Dim];
+        double rmax = 0;
         for (int d = 0; d < Dim; ++d) {
-          const double rd = (std::fabs(vel[d]) + cs) * idx[d];
-          r = summed ? r + rd : (r < rd ? rd : r);
+          rd[d] = (std::fabs(vel[d]) + cs) * idx[d];
+          rmax = rmax < rd[d] ? rd[d] : rmax;
+        }
+        double r = rmax;
+        if constexpr (Dim == 3) {
+          // Summed in sorted order, so that the step does not depend on which axis is which.
+          const double lo01 = rd[0] < rd[1] ? rd[0] : rd[1], hi01 = rd[0] < rd[1] ? rd[1] : rd[0];
+          const double rmin = lo01 < rd[2] ? lo01 : rd[2];
+          const double rmid = lo01 < rd[2] ? (hi01 < rd[2] ? hi01 : rd[2]) : lo01;
+          const double half_sum = 0.5 * ((rmin + rmid) + rmax);
+          r = rmax < half_sum ? half_sum : rmax;
         }
         rrow = rrow < r ? r : rrow;
         // NaN fails both comparisons; an infinite density or pressure fails the upper bound.
@@ -369,7 +385,7 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
       double* buf = scratch_[omp_get_thread_num()].data();
       double* f[NV];
       for (int v = 0; v < NV; ++v) f[v] = buf + v * L;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 4)
       for (int it = 0; it < items; ++it) {
         const int row = it / chunks, ch = it % chunks;
         const int i0 = int(std::int64_t(n[0]) * ch / chunks), i1 = int(std::int64_t(n[0]) * (ch + 1) / chunks);
@@ -401,7 +417,7 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
         fa[v] = buf + v * L;
         fb[v] = buf + (NV + v) * L;
       }
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 1)
       for (int it = 0; it < items; ++it) {
         const int o = it / chunks, ch = it % chunks;
         const int q0 = int(std::int64_t(n[d]) * ch / chunks), q1 = int(std::int64_t(n[d]) * (ch + 1) / chunks);
@@ -485,7 +501,7 @@ void Godunov<Dim>::predict_muscl_hancock(double dt) {
     st[d] = blk_.stride[d];
   }
   std::int64_t fixes = 0;
-#pragma omp parallel for schedule(static) reduction(+ : fixes) if (ntot_ > 8192)
+#pragma omp parallel for schedule(dynamic, 8) reduction(+ : fixes) if (ntot_ > 8192)
   for (int row = 0; row < rows; ++row) {
     const std::ptrdiff_t c0 = cell_index(0, row % ny, row / ny);
     for (int i = 0; i < nx; ++i) {

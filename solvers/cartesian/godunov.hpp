@@ -6,7 +6,11 @@
 //     MUSCL-Hancock scheme (van Leer 1984; Toro 2009 §14.4, predictor in primitive variables);
 //     order = 1 gives first-order Godunov (donor cell, one stage);
 //   - HLLC (default), HLLE or exact Riemann fluxes (solvers/common/riemann.hpp);
-//   - boundaries per axis from the scene (solvers/common/boundaries.hpp).
+//   - boundaries per axis from the scene (solvers/common/boundaries.hpp);
+//   - dt = cfl / max over cells of max(max_d r_d, sum_d r_d / 2), r_d = (|v_d| + c)/dx_d: Athena++'s
+//     per-axis rule, with the summed Courant number also capped at 2 cfl (binding in 3D only). Both
+//     integrators are then stable up to cfl = 0.5 in 2D and 3D (1 in 1D); a diagonal sound wave
+//     grows at 0.55. With Athena++'s rule alone 3D VL2 goes unstable already at cfl = 0.36.
 // The state lives in structure-of-arrays form (one contiguous array per variable, ghost layers of
 // two cells) and each sweep works face row by face row with per-thread scratch, so no full-size flux
 // array exists: conserved U, a half-step or predicted copy, and the primitives W make up the memory.

@@ -47,6 +47,9 @@ std::vector<OptionSpec> option_specs() {
   o.push_back(integ);
   o.push_back(spec("hlle_fallback", T::boolean, true,
                    "HLLE on faces where the HLLC star state is not positive (counted as hlle_fallbacks)"));
+  o.push_back(spec("positivity_fix", T::boolean, true,
+                   "first-order HLLE fluxes on the faces of cells an update leaves with rho or P <= 0 "
+                   "(first-order flux correction; counted as first_order_fixes)"));
   return o;
 }
 
@@ -58,6 +61,7 @@ Settings Settings::from(const SolverOptions& o) {
   s.order = o.integer("order");
   s.integrator = o.choice("integrator") == "muscl_hancock" ? Integrator::muscl_hancock : Integrator::vl2;
   s.hlle_fallback = o.boolean("hlle_fallback");
+  s.positivity_fix = o.boolean("positivity_fix");
   return s;
 }
 

@@ -17,6 +17,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <iterator>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -159,14 +160,27 @@ class Godunov final : public CartesianSolver {
   }
 
   void fill_ghosts(Arrays& w);
-  double primitives(const Arrays& u, Arrays& w, bool check);
+  struct PrimitiveScan {
+    double rate = 0;       // CFL rate (when asked for)
+    std::int64_t bad = 0;  // cells with rho or P not positive and finite
+  };
+  // W = W(U) on the interior (w == nullptr: only count the bad cells).
+  PrimitiveScan primitives(const Arrays& u, Arrays* w, bool rate);
+  std::vector<std::ptrdiff_t> bad_cells(const Arrays& u) const;
+  template <Limiter Lim, Flux F>
+  void correct_faces(const Arrays& wc, const Arrays& ws, const Arrays& wlow, Arrays& u, double dt);
+  void first_order_fix(Limiter lim, bool hllc_high, const Arrays& wc, const Arrays& ws, const Arrays& wlow, Arrays& u,
+                       double dt);
   [[noreturn]] void report_failure(const Arrays& u, const Arrays& w) const;
   void predict_muscl_hancock(double dt);
-  void sweeps(const Arrays& wc, const Arrays& ws, Limiter lim, const Arrays& uin, Arrays& uout, double dt);
+  // Returns the number of cells the update leaves with rho or P not positive (counted in the last sweep).
+  std::int64_t sweeps(const Arrays& wc, const Arrays& ws, Limiter lim, const Arrays& uin, Arrays& uout, double dt);
   template <Limiter Lim, Flux F>
-  void sweep(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a);
+  void sweep(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a, bool count,
+             std::int64_t& bad);
   template <Limiter Lim>
-  void sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a);
+  void sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a, bool count,
+                  std::int64_t& bad);
   void step(double dt);
   void update_dt();
 
@@ -181,8 +195,8 @@ class Godunov final : public CartesianSolver {
   std::size_t row_len_ = 0;
   int threads_ = 1;
   double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
-  std::int64_t steps_ = 0, updates_ = 0, fallbacks_ = 0, predictor_fallbacks_ = 0;
-  double sec_fluxes_ = 0, sec_primitives_ = 0, sec_boundaries_ = 0, sec_predict_ = 0;
+  std::int64_t steps_ = 0, updates_ = 0, fallbacks_ = 0, predictor_fallbacks_ = 0, first_order_fixes_ = 0;
+  double sec_fluxes_ = 0, sec_primitives_ = 0, sec_boundaries_ = 0, sec_predict_ = 0, sec_fixes_ = 0;
 };
 
 template <int Dim>
@@ -230,8 +244,8 @@ void Godunov<Dim>::init_cells(const Scene& scene, const Settings& s, const Eleme
   row_len_ = std::size_t(blk_.n[0]) + 1;
   scratch_.assign(threads_, std::vector<double>(2 * NV * row_len_, 0.0));
   t_ = 0;
-  steps_ = updates_ = fallbacks_ = predictor_fallbacks_ = 0;
-  sec_fluxes_ = sec_primitives_ = sec_boundaries_ = sec_predict_ = 0;
+  steps_ = updates_ = fallbacks_ = predictor_fallbacks_ = first_order_fixes_ = 0;
+  sec_fluxes_ = sec_primitives_ = sec_boundaries_ = sec_predict_ = sec_fixes_ = 0;
   dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
   update_dt();
 }
@@ -251,7 +265,7 @@ void Godunov<Dim>::fill_ghosts(Arrays& w) {
 // the unsplit VL2 and MUSCL-Hancock updates are stable only for a summed Courant number up to about
 // 1 (a sound wave along the 3D diagonal grows at 0.36 per axis with Athena++'s rule alone).
 template <int Dim>
-double Godunov<Dim>::primitives(const Arrays& u, Arrays& w, bool check) {
+typename Godunov<Dim>::PrimitiveScan Godunov<Dim>::primitives(const Arrays& u, Arrays* w_out, bool check) {
   const double t0 = cpu_seconds();
   const double gm1 = gamma_ - 1;
   const int nx = blk_.n[0], ny = blk_.n[1], nz = blk_.n[2];
@@ -261,7 +275,9 @@ double Godunov<Dim>::primitives(const Arrays& u, Arrays& w, bool check) {
   double rate = 0;
   std::int64_t bad = 0;
   const auto U = cptrs(u);
-  const auto W = ptrs(w);
+  std::array<double*, NV> W{};
+  if (w_out) W = ptrs(*w_out);
+  const bool store = w_out != nullptr;
 #pragma omp parallel for schedule(dynamic, 8) reduction(max : rate) reduction(+ : bad) if (ntot_ > 8192)
   for (int row = 0; row < rows; ++row) {
     const std::ptrdiff_t c0 = cell_index(0, row % ny, row / ny);
@@ -279,9 +295,15 @@ double Godunov<Dim>::primitives(const Arrays& u, Arrays& w, bool check) {
         mv += U[1 + d][c] * vel[d];
       }
       const double P = gm1 * (U[NV - 1][c] - 0.5 * mv);
-      W[0][c] = rho;
-      for (int d = 0; d < Dim; ++d) W[1 + d][c] = vel[d];
-      W[NV - 1][c] = P;
+      if (store) {
+        W[0][c] = rho;
+        for (int d = 0; d < Dim; ++d) W[1 + d][c] = vel[d];
+        W[NV - 1][c] = P;
+      }
+      // NaN fails both comparisons; an infinite density or pressure fails the upper bound.
+      const bool ok = rho > 0 && P > 0 && rho < std::numeric_limits<double>::infinity() &&
+                      P < std::numeric_limits<double>::infinity();
+      brow += ok ? 0 : 1;
       if (check) {
         const double cs = std::sqrt(gamma_ * P * inv);
         double rd[Dim];
@@ -300,18 +322,135 @@ double Godunov<Dim>::primitives(const Arrays& u, Arrays& w, bool check) {
           r = rmax < half_sum ? half_sum : rmax;
         }
         rrow = rrow < r ? r : rrow;
-        // NaN fails both comparisons; an infinite density or pressure fails the upper bound.
-        const bool ok = rho > 0 && P > 0 && rho < std::numeric_limits<double>::infinity() &&
-                        P < std::numeric_limits<double>::infinity();
-        brow += ok ? 0 : 1;
       }
     }
     rate = rate < rrow ? rrow : rate;
     bad += brow;
   }
   sec_primitives_ += cpu_seconds() - t0;
-  if (check && (bad > 0 || !(rate < std::numeric_limits<double>::infinity()))) report_failure(u, w);
-  return rate;
+  return {rate, bad};
+}
+
+template <int Dim>
+std::vector<std::ptrdiff_t> Godunov<Dim>::bad_cells(const Arrays& u) const {
+  std::vector<std::ptrdiff_t> out;
+  for (int k = 0; k < blk_.n[2]; ++k)
+    for (int j = 0; j < blk_.n[1]; ++j)
+      for (int i = 0; i < blk_.n[0]; ++i) {
+        const std::ptrdiff_t c = cell_index(i, j, k);
+        const double rho = u[0][c];
+        double m2 = 0;
+        for (int d = 0; d < Dim; ++d) m2 += u[1 + d][c] * (u[1 + d][c] / rho);
+        const double P = (gamma_ - 1) * (u[NV - 1][c] - 0.5 * m2);
+        if (!(rho > 0 && P > 0 && std::isfinite(rho) && std::isfinite(P))) out.push_back(c);
+      }
+  return out;
+}
+
+// First-order flux correction (in the spirit of AthenaK's FOFC): on every face of a cell the update
+// left with rho or P not positive, the flux used (limiter Lim, flux F, from wc/ws) is replaced by the
+// donor-cell HLLE flux of W^n (`wlow`; Einfeldt's positively conservative scheme), in both cells that
+// share the face, so the correction conserves. A cell all of whose faces are corrected has had the
+// first-order HLLE update from U^n. Repeated while corrections create new bad cells; each face is
+// corrected once; faces are visited in index order (deterministic).
+template <int Dim>
+template <Limiter Lim, Flux F>
+void Godunov<Dim>::correct_faces(const Arrays& wc_a, const Arrays& ws_a, const Arrays& wlow_a, Arrays& u,
+                                 double dt) {
+  auto coords = [&](std::ptrdiff_t c) {
+    std::array<int, 3> ijk{0, 0, 0};
+    std::ptrdiff_t r = c;
+    for (int d = Dim - 1; d >= 0; --d) {
+      ijk[d] = int(r / blk_.stride[d]) - NG;
+      r %= blk_.stride[d];
+    }
+    return ijk;
+  };
+  // A face is named by the storage index of the cell on its high side and its axis; a periodic
+  // boundary face by its low-boundary copy.
+  std::vector<std::pair<std::ptrdiff_t, int>> done;
+  std::int64_t unused = 0;
+  for (int pass = 0; pass < 8; ++pass) {
+    const std::vector<std::ptrdiff_t> cells = bad_cells(u);
+    std::vector<std::pair<std::ptrdiff_t, int>> faces;
+    for (const std::ptrdiff_t c : cells) {
+      const auto ijk = coords(c);
+      for (int d = 0; d < Dim; ++d) {
+        faces.push_back({c, d});
+        if (ijk[d] == blk_.n[d] - 1 && bc_[d].periodic())
+          faces.push_back({c - std::ptrdiff_t(blk_.n[d] - 1) * blk_.stride[d], d});
+        else
+          faces.push_back({c + blk_.stride[d], d});
+      }
+    }
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    std::vector<std::pair<std::ptrdiff_t, int>> fresh;
+    std::set_difference(faces.begin(), faces.end(), done.begin(), done.end(), std::back_inserter(fresh));
+    if (fresh.empty()) return;  // nothing left to correct: the health check reports what remains
+    for (const auto& [c, d] : fresh) {
+      const auto role = roles(d);
+      std::array<const double*, NV> wc, ws, wl;
+      for (int v = 0; v < NV; ++v) {
+        wc[v] = wc_a[role[v]].data();
+        ws[v] = ws_a[role[v]].data();
+        wl[v] = wlow_a[role[v]].data();
+      }
+      double fh[NV], fl[NV];
+      double* ph[NV];
+      double* pl[NV];
+      for (int v = 0; v < NV; ++v) {
+        ph[v] = fh + v;
+        pl[v] = fl + v;
+      }
+      const std::ptrdiff_t s = blk_.stride[d];
+      face_row<Dim, Lim, F>(wc.data(), ws.data(), c, s, 1, gamma_, ph, unused);
+      face_row<Dim, Limiter::none, Flux::hlle>(wl.data(), wl.data(), c, s, 1, gamma_, pl, unused);
+      const double a = dt / dx_[d];
+      const int id = coords(c)[d];
+      // The cell below the face: interior, or the periodic image of the ghost.
+      std::ptrdiff_t lo = -1;
+      if (id > 0) lo = c - s;
+      else if (bc_[d].periodic()) lo = c + std::ptrdiff_t(blk_.n[d] - 1) * s;
+      const std::ptrdiff_t hi = id < blk_.n[d] ? c : -1;
+      for (int v = 0; v < NV; ++v) {
+        const double delta = a * (fh[v] - fl[v]);
+        if (lo >= 0) u[role[v]][lo] += delta;
+        if (hi >= 0) u[role[v]][hi] -= delta;
+      }
+    }
+    first_order_fixes_ += std::int64_t(fresh.size());
+    std::vector<std::pair<std::ptrdiff_t, int>> merged;
+    std::merge(done.begin(), done.end(), fresh.begin(), fresh.end(), std::back_inserter(merged));
+    done.swap(merged);
+  }
+}
+
+template <int Dim>
+void Godunov<Dim>::first_order_fix(Limiter lim, bool hllc_high, const Arrays& wc, const Arrays& ws,
+                                   const Arrays& wlow, Arrays& u, double dt) {
+  const double t0 = cpu_seconds();
+  auto run = [&]<Limiter L>() {
+    if (!hllc_high) {
+      correct_faces<L, Flux::hlle>(wc, ws, wlow, u, dt);
+      return;
+    }
+    switch (set_.riemann) {
+      case riemann::Kind::hllc:
+        if (set_.hlle_fallback) correct_faces<L, Flux::hllc_fallback>(wc, ws, wlow, u, dt);
+        else correct_faces<L, Flux::hllc>(wc, ws, wlow, u, dt);
+        break;
+      case riemann::Kind::hlle: correct_faces<L, Flux::hlle>(wc, ws, wlow, u, dt); break;
+      case riemann::Kind::exact: correct_faces<L, Flux::exact>(wc, ws, wlow, u, dt); break;
+    }
+  };
+  switch (lim) {
+    case Limiter::none: run.template operator()<Limiter::none>(); break;
+    case Limiter::minmod: run.template operator()<Limiter::minmod>(); break;
+    case Limiter::van_leer: run.template operator()<Limiter::van_leer>(); break;
+    case Limiter::mc: run.template operator()<Limiter::mc>(); break;
+  }
+  sec_fixes_ += cpu_seconds() - t0;
 }
 
 template <int Dim>
@@ -359,7 +498,7 @@ void Godunov<Dim>::report_failure(const Arrays& u, const Arrays& w) const {
 template <int Dim>
 template <Limiter Lim, Flux F>
 void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Arrays& uin_a, Arrays& uout_a,
-                         double a) {
+                         double a, bool count, std::int64_t& bad_total) {
   const auto role = roles(d);
   std::array<const double*, NV> wc, ws, uin;
   std::array<double*, NV> uout;
@@ -372,15 +511,32 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
   const std::array<int, 3> n = blk_.n;
   const std::ptrdiff_t s = blk_.stride[d];
   const double gamma = gamma_;
-  std::int64_t fallbacks = 0;
+  std::int64_t fallbacks = 0, bad = 0;
   const std::size_t L = row_len_;
+  const double gm1 = gamma_ - 1;
+  // Health of freshly updated cells, computed exactly as primitives() does, while they are in cache.
+  auto count_bad = [&](std::ptrdiff_t c0, int m) {
+    std::int64_t b = 0;
+#pragma omp simd reduction(+ : b)
+    for (int i = 0; i < m; ++i) {
+      const std::ptrdiff_t c = c0 + i;
+      const double rho = uout[0][c], inv = 1.0 / rho;
+      double mv = 0;
+      for (int e = 0; e < Dim; ++e) mv += uout[1 + e][c] * (uout[1 + e][c] * inv);
+      const double P = gm1 * (uout[NV - 1][c] - 0.5 * mv);
+      const bool ok = rho > 0 && P > 0 && rho < std::numeric_limits<double>::infinity() &&
+                      P < std::numeric_limits<double>::infinity();
+      b += ok ? 0 : 1;
+    }
+    return b;
+  };
 
   if (d == 0) {
     const int rows = n[1] * n[2];
     // Split long rows when there are too few rows to share (1D).
     const int chunks = (rows >= 2 * threads_ || n[0] < 512) ? 1 : threads_;
     const int items = rows * chunks;
-#pragma omp parallel reduction(+ : fallbacks) if (ntot_ > 8192) num_threads(threads_)
+#pragma omp parallel reduction(+ : fallbacks, bad) if (ntot_ > 8192) num_threads(threads_)
     {
       double* buf = scratch_[omp_get_thread_num()].data();
       double* f[NV];
@@ -399,6 +555,7 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
 #pragma omp simd
           for (int i = 0; i < m; ++i) out[i] = in[i] - a * (fv[i + 1] - fv[i]);
         }
+        if (count) bad += count_bad(c0, m);
       }
     }
   } else {
@@ -408,7 +565,7 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
     const int chunks = (nouter >= 2 * threads_) ? 1 : std::max(1, std::min(threads_, n[d] / 4));
     const int items = nouter * chunks;
     const int nx = n[0];
-#pragma omp parallel reduction(+ : fallbacks) if (ntot_ > 8192) num_threads(threads_)
+#pragma omp parallel reduction(+ : fallbacks, bad) if (ntot_ > 8192) num_threads(threads_)
     {
       double* buf = scratch_[omp_get_thread_num()].data();
       double* fa[NV];
@@ -441,44 +598,48 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
 #pragma omp simd
             for (int i = 0; i < nx; ++i) out[i] = in[i] - a * (fh[i] - fl[i]);
           }
+          if (count) bad += count_bad(c0, nx);
           std::swap(lo, hi);
         }
       }
     }
   }
   fallbacks_ += fallbacks;
+  bad_total += bad;
 }
 
 template <int Dim>
 template <Limiter Lim>
 void Godunov<Dim>::sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout,
-                              double a) {
+                              double a, bool count, std::int64_t& bad) {
   switch (set_.riemann) {
     case riemann::Kind::hllc:
-      if (set_.hlle_fallback) sweep<Lim, Flux::hllc_fallback>(d, wc, ws, uin, uout, a);
-      else sweep<Lim, Flux::hllc>(d, wc, ws, uin, uout, a);
+      if (set_.hlle_fallback) sweep<Lim, Flux::hllc_fallback>(d, wc, ws, uin, uout, a, count, bad);
+      else sweep<Lim, Flux::hllc>(d, wc, ws, uin, uout, a, count, bad);
       break;
-    case riemann::Kind::hlle: sweep<Lim, Flux::hlle>(d, wc, ws, uin, uout, a); break;
-    case riemann::Kind::exact: sweep<Lim, Flux::exact>(d, wc, ws, uin, uout, a); break;
+    case riemann::Kind::hlle: sweep<Lim, Flux::hlle>(d, wc, ws, uin, uout, a, count, bad); break;
+    case riemann::Kind::exact: sweep<Lim, Flux::exact>(d, wc, ws, uin, uout, a, count, bad); break;
   }
 }
 
 // uout = uin - dt sum_d (F_d,hi - F_d,lo)/dx_d, sweeps in the fixed order x, y, z (uout may be uin).
 template <int Dim>
-void Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter lim, const Arrays& uin, Arrays& uout,
-                          double dt) {
+std::int64_t Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter lim, const Arrays& uin, Arrays& uout,
+                                  double dt) {
+  std::int64_t bad = 0;
   const double t0 = cpu_seconds();
   for (int d = 0; d < Dim; ++d) {
     const Arrays& in = d == 0 ? uin : uout;
     const double a = dt / dx_[d];
     switch (lim) {
-      case Limiter::none: sweep_flux<Limiter::none>(d, wc, ws, in, uout, a); break;
-      case Limiter::minmod: sweep_flux<Limiter::minmod>(d, wc, ws, in, uout, a); break;
-      case Limiter::van_leer: sweep_flux<Limiter::van_leer>(d, wc, ws, in, uout, a); break;
-      case Limiter::mc: sweep_flux<Limiter::mc>(d, wc, ws, in, uout, a); break;
+      case Limiter::none: sweep_flux<Limiter::none>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
+      case Limiter::minmod: sweep_flux<Limiter::minmod>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
+      case Limiter::van_leer: sweep_flux<Limiter::van_leer>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
+      case Limiter::mc: sweep_flux<Limiter::mc>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
     }
   }
   sec_fluxes_ += cpu_seconds() - t0;
+  return bad;
 }
 
 // MUSCL-Hancock predictor in primitive variables (Toro 2009 eqs. 14.41-14.43 in unsplit form):
@@ -527,22 +688,35 @@ void Godunov<Dim>::predict_muscl_hancock(double dt) {
   sec_predict_ += cpu_seconds() - t0;
 }
 
+// After each update, cells left with rho <= 0 or P <= 0 (counted in the last sweep) get the
+// first-order flux correction. It needs only the fluxes, from the stage's source states and W^n; for
+// VL2's second stage, whose source is W^{n+1/2}, the update goes to u1_ (free once W^{n+1/2} is
+// computed) so that U^n stays available for W^n, and the arrays are swapped after.
 template <int Dim>
 void Godunov<Dim>::step(double dt) {
   fill_ghosts(w_);
+  const bool fix = set_.positivity_fix;
   if (set_.order == 1) {
-    sweeps(w_, w_, Limiter::none, u_, u_, dt);
+    if (sweeps(w_, w_, Limiter::none, u_, u_, dt) > 0 && fix) first_order_fix(Limiter::none, true, w_, w_, w_, u_, dt);
   } else if (set_.integrator == Integrator::vl2) {
     // Stone & Gardiner (2009) §4.2: donor-cell fluxes to the half step, then PLM fluxes of the
     // half-step state for the full step from U^n.
-    sweeps(w_, w_, Limiter::none, u_, u1_, 0.5 * dt);
-    primitives(u1_, w_, false);
+    if (sweeps(w_, w_, Limiter::none, u_, u1_, 0.5 * dt) > 0 && fix)
+      first_order_fix(Limiter::none, true, w_, w_, w_, u1_, 0.5 * dt);
+    primitives(u1_, &w_, false);
     fill_ghosts(w_);
-    sweeps(w_, w_, set_.limiter, u_, u_, dt);
+    if (sweeps(w_, w_, set_.limiter, u_, u1_, dt) > 0 && fix) {
+      Arrays wn;
+      for (int v = 0; v < NV; ++v) wn[v].assign(ntot_, 0.0);
+      primitives(u_, &wn, false);
+      fill_ghosts(wn);
+      first_order_fix(set_.limiter, true, w_, w_, wn, u1_, dt);
+    }
+    std::swap(u_, u1_);
   } else {
     predict_muscl_hancock(dt);
     fill_ghosts(u1_);
-    sweeps(u1_, w_, set_.limiter, u_, u_, dt);
+    if (sweeps(u1_, w_, set_.limiter, u_, u_, dt) > 0 && fix) first_order_fix(set_.limiter, true, u1_, w_, w_, u_, dt);
   }
 }
 
@@ -567,7 +741,9 @@ double Godunov<Dim>::advance(double t_stop) {
 // (1e-10 of the scene's end time).
 template <int Dim>
 void Godunov<Dim>::update_dt() {
-  const double rate = primitives(u_, w_, true);
+  const PrimitiveScan scan = primitives(u_, &w_, true);
+  if (scan.bad > 0 || !(scan.rate < std::numeric_limits<double>::infinity())) report_failure(u_, w_);
+  const double rate = scan.rate;
   dt_next_ = set_.cfl / rate;
   if (!(dt_next_ >= dt_floor_)) {
     FailureInfo f;
@@ -617,8 +793,10 @@ StepStats Godunov<Dim>::stats() const {
   st.phase_seconds["fluxes"] = sec_fluxes_;
   st.phase_seconds["primitives"] = sec_primitives_;
   st.phase_seconds["boundaries"] = sec_boundaries_;
+  st.phase_seconds["positivity_fix"] = sec_fixes_;
   if (set_.integrator == Integrator::muscl_hancock) st.phase_seconds["predict"] = sec_predict_;
   st.counters["hlle_fallbacks"] = fallbacks_;
+  st.counters["first_order_fixes"] = first_order_fixes_;
   if (set_.integrator == Integrator::muscl_hancock) st.counters["predictor_fallbacks"] = predictor_fallbacks_;
   st.last_dt = dt_next_;
   std::size_t bytes = 0;
@@ -639,6 +817,7 @@ void Godunov<Dim>::save(Checkpoint& c) const {
   c.put_int("cartesian.element_updates", updates_);
   c.put_int("cartesian.hlle_fallbacks", fallbacks_);
   c.put_int("cartesian.predictor_fallbacks", predictor_fallbacks_);
+  c.put_int("cartesian.first_order_fixes", first_order_fixes_);
   const std::size_t n = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
   for (int v = 0; v < NV; ++v) {
     std::vector<double> a(n);
@@ -661,6 +840,7 @@ void Godunov<Dim>::load(const Checkpoint& c) {
   updates_ = c.integer("cartesian.element_updates");
   fallbacks_ = c.integer("cartesian.hlle_fallbacks");
   predictor_fallbacks_ = c.integer("cartesian.predictor_fallbacks");
+  first_order_fixes_ = c.integer("cartesian.first_order_fixes");
   const std::size_t n = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
   for (int v = 0; v < NV; ++v) {
     const auto& a = c.reals("cartesian.U" + std::to_string(v));

@@ -36,6 +36,7 @@ struct Settings {
   int order = 2;
   Integrator integrator = Integrator::vl2;
   bool hlle_fallback = true;
+  bool positivity_fix = true;
   static Settings from(const SolverOptions& o);
 };
 

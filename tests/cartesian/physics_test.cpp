@@ -102,3 +102,30 @@ TEST(CartesianPhysics, DISABLED_Sedov3DShockRadius) {
 
 }  // namespace
 }  // namespace hb
+
+namespace hb {
+namespace {
+
+// Noh 2D: the periodic box edges open a near-vacuum (v = -r_hat diverges across them). VL2 with PLM
+// needs the first-order flux correction there; it must conserve, and without it the run must end
+// with the clear numerical-failure record, never a crash.
+TEST(CartesianRobustness, NohNeedsAndGetsTheConservativePositivityFix) {
+  RunRequest r;
+  r.scene = "noh_2d";
+  r.solver = "cartesian";
+  r.n = 48;
+  const RunResult ok = run(r);
+  ASSERT_EQ(ok.status, "completed");
+  EXPECT_GT(ok.results["counters"]["first_order_fixes"].get<double>(), 0);
+  EXPECT_LE(metric(ok, "mass_rel_err"), 1e-12);
+  EXPECT_LE(metric(ok, "energy_rel_err"), 1e-12);
+  r.opts = {"positivity_fix=false"};
+  const RunResult bad = run(r);
+  EXPECT_EQ(bad.status, "failed");
+  EXPECT_EQ(bad.exit_code(), 3);
+  EXPECT_EQ(bad.results["failure"]["quantity"], "pressure");
+  EXPECT_GE(bad.results["failure"]["element"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace hb

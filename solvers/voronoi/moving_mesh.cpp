@@ -139,6 +139,7 @@ class Voronoi final : public MovingMeshSolver {
   std::vector<Vec3> v_;
   std::vector<Vec3> grho_, gP_;
   std::array<std::vector<Vec3>, 3> gv_;
+  std::vector<std::array<double, 5>> blo_, bhi_;  // face limiter: allowed range of face values - cell value
   std::vector<double> rho1_, P1_;
   std::vector<Vec3> v1_;
   std::vector<double> dm_, de_;  // summed A F of the passes (per cell)
@@ -157,6 +158,10 @@ void Voronoi<Dim>::resize(int n) {
   n_ = n;
   for (auto* a : {&r_, &w_, &origin_, &s_old_, &qp_, &v_, &grho_, &gP_, &v1_, &dp_}) a->assign(n, Vec3{0, 0, 0});
   for (auto& g : gv_) g.assign(Dim > 0 ? n : 0, Vec3{0, 0, 0});
+  if (set_.limiter == Limiter::face) {
+    blo_.assign(n, {});
+    bhi_.assign(n, {});
+  }
   for (auto* a : {&qm_, &qe_, &rho_, &P_, &cs_, &rho1_, &P1_, &dm_, &de_}) a->assign(n, 0.0);
 }
 
@@ -276,7 +281,7 @@ template <int Dim>
 void Voronoi<Dim>::gradients() {
   const double t0 = cpu_seconds();
   const Mesh& m = mesh_;
-  const bool limit = set_.limit;
+  const Limiter limiter = set_.limiter;
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n_; ++i) {
     double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
@@ -359,17 +364,47 @@ void Voronoi<Dim>::gradients() {
           for (int l = 0; l < Dim; ++l) s += inv[k][l] * b[q][l];
           g[q][k] = s;
         }
-    if (limit && ok) {
-      double psi[NV];
+    if (limiter == Limiter::face) {
+      // Face-wise limiting: the reconstruction keeps the full gradient and clips each face value to
+      // the range of the cell and its neighbours (applied in face_fluxes).
+      std::array<double, 5> lo{}, hi{};
+      for (int q = 0; q < NV; ++q) {
+        lo[q] = qmin[q] - qi[q];
+        hi[q] = qmax[q] - qi[q];
+      }
+      blo_[i] = lo;
+      bhi_[i] = hi;
+    }
+    if (limiter != Limiter::none && limiter != Limiter::face && ok) {
+      double psi[NV], eps2[NV];
       for (int q = 0; q < NV; ++q) psi[q] = 1;
+      if (limiter == Limiter::smooth) {
+        // Venkatakrishnan's threshold eps^2 = (K h)^3 q_s^2, with the scale q_s of each variable (rho, c
+        // for the velocities, P) so that it is dimensionally consistent.
+        const double kh = set_.smooth_k * std::pow(m.volume[i], 1.0 / Dim);
+        const double kh3 = kh * kh * kh;
+        const double c = std::sqrt(gamma_ * P_[i] / rho_[i]);
+        eps2[0] = kh3 * qi[0] * qi[0];
+        for (int k = 0; k < Dim; ++k) eps2[1 + k] = kh3 * c * c;
+        eps2[NV - 1] = kh3 * qi[NV - 1] * qi[NV - 1];
+      }
       for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
         const Face& f = m.faces[m.cell_faces[e] >> 1];
         const Vec3 dc = f.centroid - si;
         for (int q = 0; q < NV; ++q) {
           double delta = 0;
           for (int k = 0; k < Dim; ++k) delta += g[q][k] * dc[k];
-          if (delta > 0) psi[q] = std::min(psi[q], (qmax[q] - qi[q]) / delta);
-          else if (delta < 0) psi[q] = std::min(psi[q], (qmin[q] - qi[q]) / delta);
+          if (delta == 0) continue;
+          const double dmax = delta > 0 ? qmax[q] - qi[q] : qmin[q] - qi[q];
+          double p;
+          if (limiter == Limiter::minmax) {
+            p = dmax / delta;
+          } else {
+            // Venkatakrishnan (1995, J. Comput. Phys. 118, 120) eq. 8: a smooth version of min(1, dmax/delta).
+            const double d2 = delta * delta, m2 = dmax * dmax;
+            p = ((m2 + eps2[q]) * delta + 2 * d2 * dmax) / ((m2 + 2 * d2 + dmax * delta + eps2[q]) * delta);
+          }
+          psi[q] = std::min(psi[q], p);
         }
       }
       for (int q = 0; q < NV; ++q)
@@ -498,15 +533,24 @@ void Voronoi<Dim>::face_fluxes(const std::vector<double>& rho0, const std::vecto
   const riemann::Kind kind = set_.riemann;
   const bool fallback = set_.hlle_fallback;
   std::int64_t hlle = 0, recon = 0;
+  const bool face_limit = set_.limiter == Limiter::face;
   auto reconstruct = [&](int c, const Vec3& x, const std::vector<double>& rho, const std::vector<Vec3>& vel,
                          const std::vector<double>& P) -> Prim {
     Prim q{rho[c], vel[c], P[c]};
     if (!extrapolate) return q;
     const Vec3 d = x - origin_[c];
     Prim e = q;
-    e.rho += dot(grho_[c], d);
-    e.P += dot(gP_[c], d);
-    for (int k = 0; k < Dim; ++k) e.v[k] += dot(gv_[k][c], d);
+    if (face_limit) {
+      const auto& lo = blo_[c];
+      const auto& hi = bhi_[c];
+      e.rho += std::clamp(dot(grho_[c], d), lo[0], hi[0]);
+      e.P += std::clamp(dot(gP_[c], d), lo[NV - 1], hi[NV - 1]);
+      for (int k = 0; k < Dim; ++k) e.v[k] += std::clamp(dot(gv_[k][c], d), lo[1 + k], hi[1 + k]);
+    } else {
+      e.rho += dot(grho_[c], d);
+      e.P += dot(gP_[c], d);
+      for (int k = 0; k < Dim; ++k) e.v[k] += dot(gv_[k][c], d);
+    }
     if (e.rho > 0 && e.P > 0) return e;
     ++recon;
     return q;

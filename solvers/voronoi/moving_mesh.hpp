@@ -4,8 +4,11 @@
 //
 // One step (Pakmor et al. 2016 §2.2, their second-order Runge-Kutta / Heun scheme):
 //   1. primitives W^n = W(Q^n / V^n) on the mesh M^n of the generators r^n;
-//   2. least-squares gradients (Pakmor 2016 eqs. 17-19, weights A_ij / |s_j - s_i|^2) limited as
-//      Springel 2010 eq. 30 (no new extrema at the face centroids);
+//   2. least-squares gradients (Pakmor 2016 eqs. 17-19, weights A_ij / |s_j - s_i|^2), limited with
+//      the bounds of Springel 2010 eq. 30 (no face value outside the range of the cell and its
+//      neighbours); by default each face value is clipped to that range (limiter=face) rather than the
+//      whole gradient scaled by its worst face (limiter=minmax, AREPO's form), which clips smooth
+//      extrema less: on gresho_boost at 40^2, L1(v_phi) 0.027 instead of 0.040;
 //   3. mesh velocities w = v + dt/2 (-grad P / rho) (the half-step kick of AREPO's vertex velocities)
 //      + the Springel 2010 §4 regularisation: a drift towards the cell centroid at a speed ramping
 //      from 0 to `shaping_speed` times max(c, R |curl v|) as the roundness measure goes from 0.75 to 1
@@ -35,6 +38,9 @@
 namespace hb::voronoi {
 
 enum class Regularize { angle, distance, none };
+// minmax: Springel 2010 eq. 30; smooth: Venkatakrishnan 1995 (no clipping of smooth extrema).
+// face: the same bounds applied to each face value instead of scaling the gradient.
+enum class Limiter { minmax, smooth, face, none };
 
 struct Settings {
   double cfl = 0.3;
@@ -47,7 +53,8 @@ struct Settings {
   double shaping_factor = 0.25;  // eta of Springel 2010 eq. 63 (distance criterion)
   double shaping_speed = 0.5;    // AREPO CellShapingSpeed
   bool kick = true;
-  bool limit = true;
+  Limiter limiter = Limiter::face;
+  double smooth_k = 1.0;         // K of Venkatakrishnan's eps^2 = (K h)^3
   static Settings from(const SolverOptions& o);
 };
 

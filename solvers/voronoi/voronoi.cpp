@@ -55,7 +55,12 @@ std::vector<OptionSpec> option_specs() {
                    "drift speed in units of max(c, R |curl v|) at full ramp (AREPO CellShapingSpeed)", 0, 10));
   o.push_back(spec("kick", T::boolean, true,
                    "mesh velocity includes the half-step pressure acceleration -dt/2 grad P / rho (as AREPO)"));
-  o.push_back(spec("limiter", T::boolean, true, "slope limiter of Springel 2010 eq. 30 on the gradients"));
+  OptionSpec lim = spec("limiter", T::choice, "face",
+                        "gradient limiter: minmax (Springel 2010 eq. 30: face values within the neighbours' range), "
+                        "face (the same range imposed on each face value, the gradient unscaled), smooth (Venkatakrishnan 1995), none");
+  lim.choices = {"minmax", "face", "smooth", "none"};
+  o.push_back(lim);
+  o.push_back(spec("smooth_k", T::real, 1.0, "K of the smooth limiter's threshold eps^2 = (K h)^3 q^2", 0, 1e300, true));
   return o;
 }
 
@@ -72,7 +77,9 @@ Settings Settings::from(const SolverOptions& o) {
   s.shaping_factor = o.real("shaping_factor");
   s.shaping_speed = o.real("shaping_speed");
   s.kick = o.boolean("kick");
-  s.limit = o.boolean("limiter");
+  const std::string l = o.choice("limiter");
+  s.limiter = l == "minmax" ? Limiter::minmax : l == "smooth" ? Limiter::smooth : l == "face" ? Limiter::face : Limiter::none;
+  s.smooth_k = o.real("smooth_k");
   return s;
 }
 

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -301,7 +302,9 @@ RunResult run(const RunRequest& req) {
         char name[64];
         std::snprintf(name, sizeof name, "snapshot_%03zu.h5", next_out);
         json params = {{"scene", scene.effective}, {"solver", info.name}, {"options", opts.all()}};
-        write_snapshot((fs::path(req.out_dir) / name).string(), snap, scene.box.length(0), params);
+        double box_size = 0;  // GADGET has one cubic box: the largest side contains the domain
+        for (int a = 0; a < scene.dim; ++a) box_size = std::max(box_size, scene.box.length(a));
+        write_snapshot((fs::path(req.out_dir) / name).string(), snap, box_size, params);
         o["snapshot"] = name;
         cpu_io += cpu_seconds() - c0;
       }

@@ -192,7 +192,7 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
     r.string_or("effects", "");  // absent: {"hydro"}
   }
   s.seed = (std::uint64_t)r.integer_or("seed", 1, 0, (1LL << 62));
-  s.particle_lattice = r.string_or("particles", "glass", {"glass", "lattice"});
+  s.particle_lattice = r.string_or("particles", "glass", {"glass", "lattice", "square", "cubic", "hex", "fcc"});
 
   double t_end = r.real("t_end", 0, 1e300, true);
   std::vector<double> outputs;

@@ -5,7 +5,10 @@
 //     14, 139; Athena++'s default: a donor-cell half step, then a PLM full step), or by the unsplit
 //     MUSCL-Hancock scheme (van Leer 1984; Toro 2009 §14.4, predictor in primitive variables);
 //     order = 1 gives first-order Godunov (donor cell, one stage);
-//   - HLLC (default), HLLE or exact Riemann fluxes (solvers/common/riemann.hpp);
+//   - HLLC (default), HLLE or exact Riemann fluxes (solvers/common/riemann.hpp), with HLLE on faces
+//     where the HLLC star state is unphysical (hlle_fallback) and a conservative first-order flux
+//     correction on the faces of cells an update leaves with rho or P <= 0 (positivity_fix; both
+//     counted in StepStats). What still fails stops the run with a NumericalFailure: no floors;
 //   - boundaries per axis from the scene (solvers/common/boundaries.hpp);
 //   - dt = cfl / max over cells of max(max_d r_d, sum_d r_d / 2), r_d = (|v_d| + c)/dx_d: Athena++'s
 //     per-axis rule, with the summed Courant number also capped at 2 cfl (binding in 3D only). Both

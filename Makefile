@@ -22,7 +22,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 1500
 
 report: build
-	@./scripts/report.sh $(BUILD) $(TIER)
+	@./scripts/report.sh $(BUILD) $(TIER) $(JOBS)
 
 bench: build
 	@mkdir -p reports/bench

@@ -1,24 +1,14 @@
 #!/bin/sh
-# make report: runs the tier's scenes through every available solver into reports/<tier>-<stamp>/
-# and points reports/latest at it. (The sweep/report commands of the report issue replace the loop.)
+# make report [TIER=quick|standard|thesis]: every scene of the tier through every solver
+# configuration of problems/suites/suites.json (`hydrobench sweep`, into reports/<tier>-<UTC stamp>/,
+# reports/latest pointing at it), then the report from it (`hydrobench report`: report.md,
+# index.html, figures/). Runs that fail are findings recorded in the report, not errors here.
+# Budget: the quick tier within 15 minutes on 2 cores (measured: see the commit that set the ladders).
 set -eu
 BUILD=${1:-build}
 TIER=${2:-quick}
+JOBS=${3:-$(nproc 2>/dev/null || echo 2)}
 HB="$BUILD/hydrobench"
-stamp=$(date -u +%Y%m%d-%H%M%S)
-out="reports/$TIER-$stamp"
-mkdir -p "$out"
-status=0
-for scene in sod sod_toro1 sod_arepo sound_wave sound_wave_2d gresho gresho_g53 gresho_boost sedov_2d sedov \
-             kelvin_helmholtz yee_vortex noh_2d einfeldt_123 toro3 leblanc cold_flow; do
-  for solver in cartesian exact; do
-    d="$out/$scene/$solver"
-    mkdir -p "$d"
-    if ! "$HB" run "$scene" --solver "$solver" --tier "$TIER" --out "$d" --quiet > "$d/log.txt" 2>&1; then
-      echo "  $scene/$solver: $(tail -1 "$d/log.txt")"
-    fi
-  done
-done
-ln -sfn "$(basename "$out")" reports/latest
-echo "report: reports/latest -> $out"
-exit $status
+"$HB" sweep --tier "$TIER" --jobs "$JOBS"
+"$HB" report reports/latest
+echo "report: reports/latest/report.md and reports/latest/index.html"

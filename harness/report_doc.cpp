@@ -1,0 +1,192 @@
+#include "harness/report_doc.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace hb {
+
+std::string base64_encode(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
+    out += t[v >> 18 & 63];
+    out += t[v >> 12 & 63];
+    out += t[v >> 6 & 63];
+    out += t[v & 63];
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16;
+    out += t[v >> 18 & 63];
+    out += t[v >> 12 & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8;
+    out += t[v >> 18 & 63];
+    out += t[v >> 12 & 63];
+    out += t[v >> 6 & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+namespace {
+
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|') o += "\\|";
+    else if (c == '\n') o += ' ';
+    else o += c;
+  }
+  return o.empty() ? " " : o;
+}
+
+// `code` spans become <code>; everything else is escaped text.
+std::string html_inline(const std::string& s) {
+  std::string o;
+  bool code = false;
+  std::string cur;
+  for (char c : s) {
+    if (c == '`') {
+      o += code ? "<code>" + html_escape(cur) + "</code>" : html_escape(cur);
+      cur.clear();
+      code = !code;
+    } else {
+      cur += c;
+    }
+  }
+  o += code ? "`" + html_escape(cur) : html_escape(cur);
+  return o;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+std::string render_markdown(const Doc& doc) {
+  std::ostringstream o;
+  o << "# " << doc.title << "\n\n";
+  for (auto& l : doc.header_lines) o << l << "  \n";
+  o << "\n";
+  for (auto& sec : doc.sections) {
+    o << "## " << sec.title << "\n\n";
+    for (auto& b : sec.blocks) {
+      switch (b.kind) {
+        case DocBlock::Kind::paragraph: o << b.text << "\n\n"; break;
+        case DocBlock::Kind::list:
+          for (auto& i : b.items) o << "- " << i << "\n";
+          o << "\n";
+          break;
+        case DocBlock::Kind::table: {
+          const auto& t = b.table;
+          if (!t.caption.empty()) o << t.caption << "\n\n";
+          if (t.header.empty()) break;
+          o << "|";
+          for (auto& h : t.header) o << " " << md_cell(h) << " |";
+          o << "\n|";
+          for (std::size_t i = 0; i < t.header.size(); ++i) o << (i == 0 ? "---|" : "---:|");
+          o << "\n";
+          for (auto& r : t.rows) {
+            o << "|";
+            for (std::size_t i = 0; i < t.header.size(); ++i) o << " " << md_cell(i < r.size() ? r[i] : "") << " |";
+            o << "\n";
+          }
+          o << "\n";
+          break;
+        }
+        case DocBlock::Kind::figure:
+          for (auto& f : b.figures) {
+            if (f.missing) o << "*Figure not drawn: " << f.caption << " — " << f.why << "*\n\n";
+            else o << "![" << f.caption << "](" << f.png << ")  \n*" << f.caption << "*\n\n";
+          }
+          break;
+      }
+    }
+  }
+  return o.str();
+}
+
+std::string render_html(const Doc& doc, const std::string& base_dir) {
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(doc.title) << "</title>\n"
+    << "<style>body{font-family:sans-serif;max-width:1400px;margin:1em auto;padding:0 1em;color:#222}"
+       "table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:13px}"
+       "th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}"
+       "td:first-child,th:first-child{text-align:left}"
+       "figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:680px}"
+       "figure img{max-width:100%}figcaption{font-size:12px}.missing{color:#a00}"
+       ".hdr{font-family:monospace;font-size:13px}</style></head><body>\n";
+  o << "<h1>" << html_escape(doc.title) << "</h1>\n<div class=\"hdr\">\n";
+  for (auto& l : doc.header_lines) o << html_inline(l) << "<br>\n";
+  o << "</div>\n";
+  for (auto& sec : doc.sections) {
+    o << "<h2>" << html_escape(sec.title) << "</h2>\n";
+    for (auto& b : sec.blocks) {
+      switch (b.kind) {
+        case DocBlock::Kind::paragraph: o << "<p>" << html_inline(b.text) << "</p>\n"; break;
+        case DocBlock::Kind::list:
+          o << "<ul>\n";
+          for (auto& i : b.items) o << "<li>" << html_inline(i) << "</li>\n";
+          o << "</ul>\n";
+          break;
+        case DocBlock::Kind::table: {
+          const auto& t = b.table;
+          if (!t.caption.empty()) o << "<p>" << html_inline(t.caption) << "</p>\n";
+          if (t.header.empty()) break;
+          o << "<table><tr>";
+          for (auto& h : t.header) o << "<th>" << html_inline(h) << "</th>";
+          o << "</tr>\n";
+          for (auto& r : t.rows) {
+            o << "<tr>";
+            for (std::size_t i = 0; i < t.header.size(); ++i) o << "<td>" << html_inline(i < r.size() ? r[i] : "") << "</td>";
+            o << "</tr>\n";
+          }
+          o << "</table>\n";
+          break;
+        }
+        case DocBlock::Kind::figure:
+          o << "<div>\n";
+          for (auto& f : b.figures) {
+            if (f.missing) {
+              o << "<p class=\"missing\">Figure not drawn: " << html_inline(f.caption) << " — " << html_inline(f.why) << "</p>\n";
+              continue;
+            }
+            const std::string bytes = slurp((std::filesystem::path(base_dir) / f.png).string());
+            o << "<figure><img alt=\"" << html_escape(f.caption) << "\" src=\"";
+            if (bytes.empty()) o << html_escape(f.png);  // fall back to the relative file
+            else o << "data:image/png;base64," << base64_encode(bytes);
+            o << "\"><figcaption>" << html_inline(f.caption) << "</figcaption></figure>\n";
+          }
+          o << "</div>\n";
+          break;
+      }
+    }
+  }
+  o << "</body></html>\n";
+  return o.str();
+}
+
+}  // namespace hb

@@ -1,0 +1,63 @@
+// The sweep's data file, problems/suites/suites.json: named suites of scenes, the solver
+// configurations each tier runs, IC seeds for particle solvers, per-run wall-time limits, the CI
+// subset behind the regression baseline, and the error metric the accuracy-against-cost section
+// plots per scene. Kept as data so that adding a scene to a suite or a configuration to a tier is a
+// one-line edit, not a code change. (It lives in a subfolder so list_scenes() does not see it.)
+#pragma once
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace hb {
+
+// "sph[formulation=tsph,kernel=quintic]" -> solver "sph", options {formulation: tsph, kernel: quintic}.
+struct SolverConfig {
+  std::string label;                 // as written in suites.json (the runner's label format)
+  std::string solver;
+  std::vector<std::string> opts;     // "key=value", passed as --opt
+};
+// Throws ConfigError(origin, key, ...) for a malformed label.
+SolverConfig parse_solver_config(const std::string& label, const std::string& origin = "command line");
+
+struct SuiteRun {                    // an explicit (scene, N) of a fixed-resolution suite such as "ci"
+  std::string scene;
+  int n = 0;                         // 0: the tier's N
+};
+
+struct Suite {
+  std::string name, description;
+  bool ladder = false;               // run each scene's tiers.<tier>.ladder as well
+  bool in_default = true;            // part of a sweep without --suite
+  std::vector<std::string> scenes;                             // every tier
+  std::map<std::string, std::vector<std::string>> tier_scenes; // extra scenes for one tier
+  std::vector<SuiteRun> runs;                                  // fixed (scene, N) pairs
+  std::vector<std::string> solvers;  // non-empty: this suite's own solver list (overrides the tier's)
+  std::vector<std::string> scenes_for(const std::string& tier) const;
+};
+
+struct AccuracyMetric {
+  std::string metric;                // e.g. "l1_density"
+  double target = 0;                 // the error the "CPU seconds to reach" column asks for
+  bool absolute = false;             // take |value| (signed relative errors)
+};
+
+struct SuitesFile {
+  std::string path;
+  std::vector<Suite> suites;         // in file order
+  std::vector<std::string> default_suites;
+  std::map<std::string, std::vector<std::string>> tier_solvers;  // tier -> configuration labels
+  std::vector<std::string> particle_solvers;                     // solvers that get several IC seeds
+  std::map<std::string, std::vector<int>> tier_seeds;
+  std::map<std::string, std::string> run_walltime;               // tier -> "HH:MM:SS"
+  std::map<std::string, AccuracyMetric> accuracy_metrics;        // scene -> metric
+  const Suite* find(const std::string& name) const;
+  std::string suite_of(const std::string& scene) const;          // first suite listing the scene, "" if none
+};
+
+// problems/suites/suites.json of the source tree (or HYDROBENCH_HOME).
+std::string default_suites_path();
+// Throws ConfigError naming the file and key path for anything malformed.
+SuitesFile load_suites(const std::string& path = default_suites_path());
+
+}  // namespace hb

@@ -1,0 +1,356 @@
+#include "harness/sweep.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "build_info.hpp"
+#include "harness/atomic_file.hpp"
+#include "harness/spawn.hpp"
+#include "harness/sweep_progress.hpp"
+#include "solvers/common/errors.hpp"
+
+namespace hb {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+std::string utc_stamp(const char* fmt) {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, fmt, std::gmtime(&t));
+  return buf;
+}
+
+json read_json_or_null(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return json::parse(in);
+  } catch (...) {
+    return nullptr;
+  }
+}
+
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+std::vector<std::string> child_args(const std::string& exe, const PlannedRun& r, const SweepOptions& opt,
+                                    const std::string& walltime, const fs::path& dir, bool restart) {
+  std::vector<std::string> a = {exe, "run"};
+  if (restart) {
+    a.insert(a.end(), {"--restart", (dir / "checkpoint.h5").string()});
+  } else {
+    a.insert(a.end(), {r.scene, "--solver", r.config.solver, "--tier", opt.tier, "--n", std::to_string(r.n)});
+    for (auto& o : r.config.opts) a.insert(a.end(), {"--opt", o});
+    for (auto& s : opt.sets) a.insert(a.end(), {"--set", s});
+    if (r.seed >= 0) a.insert(a.end(), {"--set", "seed=" + std::to_string(r.seed)});
+  }
+  a.insert(a.end(), {"--out", dir.string(), "--quiet"});
+  if (!r.snapshots) a.push_back("--no-snapshots");
+  if (!walltime.empty()) a.insert(a.end(), {"--walltime", walltime});
+  return a;
+}
+
+// A run that left no results.json (bad input, crash, kill) still gets one, so every planned run is
+// accounted for in the merge, the report and the regression guard.
+json stub_results(const PlannedRun& r, const std::string& tier, const std::string& error) {
+  return {{"schema", "hydrobench.results/1"}, {"scene", r.scene}, {"solver", r.config.solver}, {"label", r.config.label},
+          {"tier", tier}, {"n", r.n}, {"status", "failed"}, {"error", error}, {"failure", nullptr},
+          {"harness_error", true}, {"outputs", json::array()}, {"summary", json::object()}};
+}
+
+// reports/latest -> DIR when DIR sits directly in a folder named "reports" (the default place);
+// an --out elsewhere (tests, scratch) leaves the user's reports/latest alone.
+void point_latest(const fs::path& out) {
+  const fs::path abs = fs::absolute(out).lexically_normal();
+  fs::path parent = abs.parent_path();
+  if (abs.filename().empty()) parent = abs.parent_path().parent_path();
+  if (parent.filename() != "reports") return;
+  const fs::path link = parent / "latest";
+  const fs::path tmp = parent / (".latest.tmp." + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  fs::create_directory_symlink(abs.filename().empty() ? abs.parent_path().filename() : abs.filename(), tmp, ec);
+  if (!ec) fs::rename(tmp, link, ec);  // rename(2) replaces the old link atomically
+}
+
+// --resume into a directory that holds an earlier plan keeps that plan's runs, scenes and columns
+// and adds the new ones, so a tier can also be swept piecewise (--scenes a,b then --scenes c,d)
+// into one directory and one merged results.json.
+json union_plans(const json& old, const json& now) {
+  json u = old;
+  auto add = [&](const char* list, const char* key) {
+    if (!u.contains(list)) u[list] = json::array();
+    for (auto& x : now[list]) {
+      bool have = false;
+      for (auto& y : u[list]) have = have || (key ? y.value(key, "") == x.value(key, "") : y == x);
+      if (!have) u[list].push_back(x);
+    }
+  };
+  add("configs", "label");
+  add("scenes", "name");
+  add("runs", "dir");
+  add("skipped", nullptr);
+  return u;
+}
+
+std::string describe(const PlannedRun& r) {
+  return r.scene + " · " + r.config.label + " · N=" + std::to_string(r.n) + (r.seed >= 0 ? " seed " + std::to_string(r.seed) : "");
+}
+
+}  // namespace
+
+json merge_sweep(const std::string& dir_s) {
+  const fs::path dir(dir_s);
+  const json plan = read_json_or_null(dir / "plan.json");
+  if (plan.is_null()) throw ConfigError(dir_s, "plan.json", "not a sweep directory (no readable plan.json)");
+  const json meta = read_json_or_null(dir / "sweep.json");
+  json m;
+  m["schema"] = "hydrobench.sweep/1";
+  m["tier"] = plan["tier"];
+  m["merged"] = utc_stamp("%Y-%m-%dT%H:%M:%SZ");
+  m["sweep"] = meta.is_null() ? json::object() : meta;
+  m["build"] = {{"version", build::version}, {"git_commit", build::git_commit}, {"compiler", build::compiler},
+                {"flags", build::cxx_flags}, {"build_type", build::build_type}};
+  m["machine"] = json::object();
+  m["configs"] = plan["configs"];
+  m["scenes"] = plan["scenes"];
+  m["skipped"] = plan["skipped"];
+  m["runs"] = json::array();
+  double cpu = 0;
+  std::map<std::string, int> counts;
+  for (const json& p : plan["runs"]) {
+    json run = p;
+    json R = read_json_or_null(dir / p["dir"].get<std::string>() / "results.json");
+    if (R.is_null()) {
+      run["status"] = "not_run";
+    } else {
+      R.erase("scene_effective");  // large, and in each run's own results.json for whoever needs it
+      run["status"] = R.value("status", "failed");
+      if (m["machine"].empty() && R.contains("machine")) m["machine"] = R["machine"];
+      if (R.contains("build")) m["build"] = R["build"];  // the binary that ran, not the one merging
+      cpu += R.value("cpu_seconds", 0.0);
+      run["results"] = std::move(R);
+    }
+    ++counts[run["status"].get<std::string>()];
+    m["runs"].push_back(std::move(run));
+  }
+  m["counts"] = counts;
+  m["cpu_seconds"] = cpu;
+  write_file_atomic((dir / "results.json").string(), m.dump(1) + "\n");
+  return m;
+}
+
+SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
+  SweepOptions opt = opt_in;
+  const SuitesFile suites = load_suites();
+  const SweepPlan plan = plan_sweep(opt, suites);
+  if (opt.jobs < 1) throw ConfigError("command line", "jobs", "expected an integer >= 1");
+  if (opt.out.empty()) opt.out = "reports/" + opt.tier + "-" + utc_stamp("%Y%m%d-%H%M%S");
+  const std::string exe = opt.exe.empty() ? self_executable() : opt.exe;
+  std::string walltime = opt.walltime;
+  if (walltime.empty())
+    if (auto it = suites.run_walltime.find(opt.tier); it != suites.run_walltime.end()) walltime = it->second;
+
+  const fs::path out(opt.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw ConfigError("command line", "out", "cannot create " + opt.out + ": " + ec.message());
+  json plan_json = plan.to_json();
+  if (opt.resume) {
+    const json old = read_json_or_null(out / "plan.json");
+    if (old.is_object() && old.value("tier", "") == opt.tier) plan_json = union_plans(old, plan_json);
+  }
+  write_file_atomic((out / "plan.json").string(), plan_json.dump(1) + "\n");
+  json meta = {{"tier", opt.tier}, {"suite", opt.suite}, {"scenes", opt.scenes}, {"solvers", opt.solvers},
+               {"jobs", opt.jobs}, {"n", opt.n}, {"sets", opt.sets}, {"resume", opt.resume},
+               {"run_walltime", walltime}, {"suites_file", suites.path}, {"started", utc_stamp("%Y-%m-%dT%H:%M:%SZ")}};
+  // A resumed sweep keeps its first start time and adds up the wall time of its sessions.
+  double earlier_wall = 0;
+  if (opt.resume) {
+    const json old = read_json_or_null(out / "sweep.json");
+    if (old.is_object()) {
+      meta["started"] = old.value("started", meta["started"].get<std::string>());
+      earlier_wall = old.value("wall_seconds", 0.0);
+      meta["sessions"] = old.value("sessions", 1) + 1;
+    }
+  }
+  write_file_atomic((out / "sweep.json").string(), meta.dump(1) + "\n");
+
+  SweepSummary sum;
+  sum.out = opt.out;
+  sum.total = int(plan.runs.size());
+  std::map<std::string, double> cost_by_solver;
+  for (auto& r : plan.runs) cost_by_solver[r.config.solver] += r.cost;
+  SweepProgress progress(sum.total, cost_by_solver, opt.jobs);
+  if (!opt.quiet) {
+    int unavailable = 0;
+    for (auto& c : plan.configs) unavailable += !c.available;
+    log << "sweep " << opt.tier << ": " << plan.runs.size() << " runs, " << plan.scenes.size() << " scenes x "
+        << plan.configs.size() - unavailable << " configurations (" << unavailable << " not available), "
+        << opt.jobs << " job(s) -> " << opt.out << "\n";
+  }
+
+  // OpenMP solvers get one thread each unless the user says otherwise: CPU seconds then compare
+  // across solvers, and J jobs on J cores do not oversubscribe.
+  std::map<std::string, std::string> env;
+  if (!std::getenv("OMP_NUM_THREADS")) env["OMP_NUM_THREADS"] = "1";
+
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  auto account = [&](std::size_t i, const std::string& status, double cpu, bool calibrate) {
+    const PlannedRun& r = plan.runs[i];
+    if (status == "completed") ++sum.completed;
+    else if (status == "interrupted") ++sum.interrupted;
+    else ++sum.failed;
+    sum.cpu_seconds += cpu;
+    progress.finished(r.config.solver, r.cost, cpu, calibrate);
+    if (!opt.quiet) {
+      char cpus[32];
+      std::snprintf(cpus, sizeof cpus, "%.3g CPU s", cpu);
+      log << progress.line(describe(r) + ": " + status + (calibrate ? std::string(", ") + cpus : std::string(" (resumed)")))
+          << std::endl;
+    }
+  };
+  auto finish = [&](std::size_t i, const ChildExit& e) {
+    const PlannedRun& r = plan.runs[i];
+    const fs::path dir = out / r.dir;
+    json R = read_json_or_null(dir / "results.json");
+    // A results.json from before this attempt (resume of an interrupted run) does not count unless
+    // the child wrote it: exit codes 0 and 3 are the runner's own.
+    if (R.is_null() || (e.exit_code != 0 && e.exit_code != 3)) {
+      const std::string why = e.describe() + (last_line(dir / "log.txt").empty() ? "" : ": " + last_line(dir / "log.txt"));
+      R = stub_results(r, opt.tier, why);
+      write_file_atomic((dir / "results.json").string(), R.dump(1) + "\n");
+    }
+    account(i, R.value("status", "failed"), R.value("cpu_seconds", 0.0), true);
+  };
+
+  while (next < plan.runs.size() || !running.empty()) {
+    while (next < plan.runs.size() && int(running.size()) < opt.jobs) {
+      const std::size_t i = next++;
+      const PlannedRun& r = plan.runs[i];
+      const fs::path dir = out / r.dir;
+      fs::create_directories(dir, ec);
+      bool restart = false;
+      if (opt.resume) {
+        const json R = read_json_or_null(dir / "results.json");
+        const std::string st = R.is_null() ? "" : R.value("status", "");
+        if (st == "completed" || st == "failed") {
+          ++sum.resumed;
+          account(i, st, R.value("cpu_seconds", 0.0), false);
+          continue;
+        }
+        restart = st == "interrupted" && fs::exists(dir / "checkpoint.h5");
+      }
+      fs::remove(dir / "log.txt", ec);
+      try {
+        const pid_t pid = spawn_process(child_args(exe, r, opt, walltime, dir, restart), (dir / "log.txt").string(), env);
+        running[pid] = i;
+      } catch (const std::exception& e) {
+        const json R = stub_results(r, opt.tier, e.what());
+        write_file_atomic((dir / "results.json").string(), R.dump(1) + "\n");
+        account(i, "failed", 0, false);
+      }
+    }
+    if (running.empty()) continue;
+    const ChildExit e = wait_any_child();
+    auto it = running.find(e.pid);
+    if (it == running.end()) continue;  // not one of ours
+    const std::size_t i = it->second;
+    running.erase(it);
+    finish(i, e);
+  }
+
+  sum.wall_seconds = progress.elapsed();
+  meta["finished"] = utc_stamp("%Y-%m-%dT%H:%M:%SZ");
+  meta["wall_seconds"] = earlier_wall + sum.wall_seconds;
+  write_file_atomic((out / "sweep.json").string(), meta.dump(1) + "\n");
+  merge_sweep(opt.out);
+  point_latest(out);
+  return sum;
+}
+
+namespace {
+
+std::vector<int> parse_int_list(const std::string& flag, const std::string& v) {
+  std::vector<int> out;
+  std::stringstream ss(v);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    try {
+      std::size_t pos = 0;
+      const int n = std::stoi(item, &pos);
+      if (pos != item.size() || n < 1) throw 1;
+      out.push_back(n);
+    } catch (...) {
+      throw ConfigError("command line", flag, "expected comma-separated integers >= 1, got '" + v + "'");
+    }
+  }
+  return out;
+}
+
+int parse_positive(const std::string& flag, const std::string& v) {
+  const auto l = parse_int_list(flag, v);
+  if (l.size() != 1) throw ConfigError("command line", flag, "expected one integer >= 1, got '" + v + "'");
+  return l[0];
+}
+
+}  // namespace
+
+int sweep_cli(const std::vector<std::string>& a) {
+  SweepOptions opt;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::string f = a[i], v;
+    const auto eq = f.find('=');
+    if (f.rfind("--", 0) == 0 && eq != std::string::npos && f != "--set") {
+      v = f.substr(eq + 1);
+      f = f.substr(0, eq);
+    }
+    auto value = [&]() -> std::string {
+      if (!v.empty()) return v;
+      if (i + 1 >= a.size()) throw ConfigError("command line", f, "expected a value after " + f);
+      return a[++i];
+    };
+    if (f == "--tier") opt.tier = value();
+    else if (f == "--scenes") opt.scenes = split_labels(value());
+    else if (f == "--solvers") opt.solvers = split_labels(value());
+    else if (f == "--suite") opt.suite = value();
+    else if (f == "--jobs" || f == "-j") opt.jobs = parse_positive("jobs", value());
+    else if (f == "--out") opt.out = value();
+    else if (f == "--resume") opt.resume = true;
+    else if (f == "--n") opt.n = parse_positive("n", value());
+    else if (f == "--ladder") {
+      opt.ladder_override = true;
+      opt.ladder = parse_int_list("ladder", value());
+    }
+    else if (f == "--set") opt.sets.push_back(value());
+    else if (f == "--exe") opt.exe = value();
+    else if (f == "--walltime") opt.walltime = value();
+    else if (f == "--quiet") opt.quiet = true;
+    else throw ConfigError("command line", f, "unknown argument to sweep (see hydrobench --help)");
+  }
+  const SweepSummary s = run_sweep(opt, std::cerr);
+  std::cout << "sweep: " << s.total << " runs (" << s.completed << " completed, " << s.failed << " failed, "
+            << s.interrupted << " interrupted; " << s.resumed << " kept from before) in "
+            << SweepProgress::clock(s.wall_seconds) << " wall, " << s.cpu_seconds << " CPU s\n"
+            << "results: " << s.out << "/results.json\n";
+  return 0;
+}
+
+}  // namespace hb

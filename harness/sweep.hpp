@@ -1,0 +1,35 @@
+// `hydrobench sweep`: runs a SweepPlan (harness/sweep_plan.hpp) as separate `hydrobench run`
+// processes (harness/spawn.hpp), up to --jobs at a time, into
+//   DIR/<scene>/<label>/n<N>[_seed<k>]/{results.json, log.txt, snapshot_NNN.h5}
+// then merges every run into DIR/results.json and points reports/latest at DIR.
+// A run that fails numerically, exits with an error or is killed is recorded with its error and
+// the sweep goes on: a failure is a finding, not a reason to stop. --resume skips runs whose
+// results.json says completed or failed and continues interrupted ones from their checkpoint; into a
+// directory with an earlier plan it adds to that plan (a tier can be swept piecewise).
+#pragma once
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "harness/sweep_plan.hpp"
+
+namespace hb {
+
+struct SweepSummary {
+  std::string out;
+  int total = 0, completed = 0, failed = 0, interrupted = 0, resumed = 0;
+  double wall_seconds = 0, cpu_seconds = 0;
+};
+
+// Plans, runs and merges. Throws ConfigError for bad options (nothing is run or written).
+SweepSummary run_sweep(const SweepOptions& opt, std::ostream& progress);
+
+// DIR/results.json from DIR/plan.json and every run's results.json (the sweep calls this at the end;
+// it is also safe to call on a half-finished sweep). Returns what it wrote.
+nlohmann::json merge_sweep(const std::string& dir);
+
+// `hydrobench sweep ...` (exit 0 when the sweep ran, whatever the runs' outcome; 2 bad input).
+int sweep_cli(const std::vector<std::string>& args);
+
+}  // namespace hb

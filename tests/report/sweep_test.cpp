@@ -1,0 +1,190 @@
+// The sweep: its data file and plan (suites, ladders within the issue's quick-tier limits, the
+// solvers that are not built shown as unavailable, exact only where an exact solution exists),
+// input errors before anything runs, failures recorded while the sweep goes on, --resume, and
+// reports/latest.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "harness/convergence.hpp"
+#include "harness/paths.hpp"
+#include "harness/sweep.hpp"
+#include "harness/sweep_results.hpp"
+#include "problems/scene_loader.hpp"
+#include "solvers/common/errors.hpp"
+#include "test_util.hpp"
+
+using namespace hb;
+namespace fs = std::filesystem;
+
+namespace {
+
+const PlanScene* scene(const SweepPlan& p, const std::string& name) {
+  for (auto& s : p.scenes)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+const PlanConfig* config(const SweepPlan& p, const std::string& label) {
+  for (auto& c : p.configs)
+    if (c.config.label == label) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Suites, LabelsParse) {
+  const SolverConfig c = parse_solver_config("sph[formulation=tsph,kernel=quintic]");
+  EXPECT_EQ(c.solver, "sph");
+  EXPECT_EQ(c.opts, (std::vector<std::string>{"formulation=tsph", "kernel=quintic"}));
+  EXPECT_EQ(parse_solver_config("cartesian").opts.size(), 0u);
+  EXPECT_THROW(parse_solver_config("sph[formulation]"), ConfigError);
+  EXPECT_THROW(parse_solver_config("sph[x=1"), ConfigError);
+  EXPECT_EQ(split_labels("a,b[c=1,d=2],e"), (std::vector<std::string>{"a", "b[c=1,d=2]", "e"}));
+}
+
+TEST(Suites, EverySceneOfAccuracyAndStabilityExists) {
+  const SuitesFile f = load_suites();
+  const auto all = list_scenes(problems_dir());
+  for (const char* name : {"accuracy", "stability", "ci"}) {
+    const Suite* s = f.find(name);
+    ASSERT_NE(s, nullptr) << name;
+    for (const std::string tier : {"quick", "standard", "thesis"})
+      for (auto& sc : s->scenes_for(tier)) EXPECT_TRUE(std::count(all.begin(), all.end(), sc)) << name << ": " << sc;
+  }
+  for (auto& [scene, m] : f.accuracy_metrics) EXPECT_TRUE(std::count(all.begin(), all.end(), scene)) << scene;
+}
+
+TEST(SweepPlan, QuickTierAsTheIssueAsks) {
+  SweepOptions o;
+  const SweepPlan p = plan_sweep(o, load_suites());
+  // Every configuration of the tier is a column, built or not.
+  for (const std::string label : {"cartesian", "cartesian[order=1]", "exact", "voronoi", "sph", "mfm", "mfv"})
+    EXPECT_NE(config(p, label), nullptr) << label;
+  for (auto& c : p.configs) EXPECT_EQ(c.available, test::have_solver(c.config.solver)) << c.config.label;
+  // Ladders: at least four N per accuracy scene that has an error metric; the quick tier stops at 128^2 and 32^3.
+  const SuitesFile f = load_suites();
+  for (auto& s : p.scenes) {
+    if (s.suite != "accuracy" || !f.accuracy_metrics.count(s.name)) continue;
+    std::set<int> ns(s.ladder.begin(), s.ladder.end());
+    EXPECT_GE(ns.size(), 4u) << s.name;
+    const int cap = s.dim == 1 ? 1 << 20 : s.dim == 2 ? 128 : 32;
+    for (int n : ns) EXPECT_LE(n, cap) << s.name;
+  }
+  EXPECT_NE(scene(p, "blob_2d"), nullptr);
+  EXPECT_EQ(scene(p, "blob"), nullptr);  // 3D blob: standard and thesis only
+  EXPECT_NE(scene(p, "square"), nullptr);
+  EXPECT_EQ(scene(p, "square")->ladder.size(), 0u);  // stability scenes run at the tier's N only
+  // exact runs only where an exact solution exists, and scores on every N of the ladder.
+  std::set<std::string> dirs;
+  for (auto& r : p.runs) {
+    EXPECT_TRUE(dirs.insert(r.dir).second) << r.dir;  // one directory per run
+    if (r.config.solver == "exact") {
+      EXPECT_NE(r.scene, "kelvin_helmholtz");
+      EXPECT_NE(r.scene, "blob_2d");
+    }
+    EXPECT_EQ(r.snapshots, std::count(r.roles.begin(), r.roles.end(), "tier") == 1) << r.dir;
+  }
+  EXPECT_FALSE(p.skipped.empty());
+  // Largest first (so --jobs packs well).
+  for (std::size_t i = 1; i < p.runs.size(); ++i) EXPECT_GE(p.runs[i - 1].cost, p.runs[i].cost);
+}
+
+TEST(SweepPlan, StandardTierAddsTheThreeDimensionalBlob) {
+  SweepOptions o;
+  o.tier = "standard";
+  o.suite = "accuracy";
+  const SweepPlan p = plan_sweep(o, load_suites());
+  EXPECT_NE(scene(p, "blob"), nullptr);
+}
+
+TEST(SweepPlan, BadInputIsRejectedBeforeAnythingRuns) {
+  const SuitesFile f = load_suites();
+  SweepOptions o;
+  o.scenes = {"no_such_scene"};
+  EXPECT_THROW(plan_sweep(o, f), ConfigError);
+  o = SweepOptions{};
+  o.suite = "no_such_suite";
+  EXPECT_THROW(plan_sweep(o, f), ConfigError);
+  o = SweepOptions{};
+  o.tier = "huge";
+  EXPECT_THROW(plan_sweep(o, f), ConfigError);
+  o = SweepOptions{};
+  o.solvers = {"exact[no_such_option=1]"};
+  EXPECT_THROW(plan_sweep(o, f), ConfigError);
+  o = SweepOptions{};
+  o.solvers = {"warp_drive"};
+  EXPECT_THROW(plan_sweep(o, f), ConfigError);
+  std::string out;
+  EXPECT_EQ(test::run_hydrobench({"sweep", "--scenes", "no_such_scene", "--out", "/nonexistent/x"}, &out), 2) << out;
+  EXPECT_FALSE(fs::exists("/nonexistent/x"));
+}
+
+TEST(Sweep, FailuresAreRecordedAndTheSweepGoesOn) {
+  const fs::path dir = test::fresh_dir("fail");
+  SweepOptions o;
+  o.scenes = {"sod_toro1", "gresho"};
+  o.solvers = {"exact"};
+  o.n = 16;
+  o.out = (dir / "sweep").string();
+  o.exe = "/nonexistent/hydrobench";  // every run fails to start
+  o.quiet = true;
+  std::ostringstream log;
+  const SweepSummary s = run_sweep(o, log);
+  EXPECT_EQ(s.total, 2);
+  EXPECT_EQ(s.failed, 2);
+  const SweepData d = load_sweep_data(o.out);
+  ASSERT_EQ(d.runs.size(), 2u);
+  for (auto& r : d.runs) {
+    EXPECT_EQ(r.status, "failed");
+    ASSERT_NE(r.results, nullptr);
+    EXPECT_NE(r.results->value("error", "").find("cannot start"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, ResumeKeepsFinishedRunsAndLatestPointsAtTheSweep) {
+  const fs::path dir = test::fresh_dir("resume");
+  SweepOptions o;
+  o.scenes = {"sod_toro1", "noh_2d"};
+  o.solvers = {"exact"};
+  o.n = 16;
+  o.out = (dir / "reports" / "quick-test").string();
+  o.exe = test::hydrobench();
+  o.quiet = true;
+  std::ostringstream log;
+  const SweepSummary first = run_sweep(o, log);
+  EXPECT_EQ(first.completed, 2);
+  EXPECT_EQ(fs::read_symlink(dir / "reports" / "latest"), fs::path("quick-test"));
+  EXPECT_TRUE(fs::exists(dir / "reports" / "latest" / "results.json"));
+  o.resume = true;
+  const SweepSummary again = run_sweep(o, log);
+  EXPECT_EQ(again.resumed, 2);
+  EXPECT_EQ(again.completed, 2);
+  // An --out outside a reports/ folder leaves reports/latest alone.
+  o.resume = false;
+  o.out = (dir / "elsewhere").string();
+  run_sweep(o, log);
+  EXPECT_FALSE(fs::exists(dir / "latest"));
+  fs::remove_all(dir);
+}
+
+TEST(Convergence, FitsAndCostToReach) {
+  std::vector<double> n = {32, 64, 128, 256}, e;
+  for (double x : n) e.push_back(3.0 * std::pow(x, -2.0));
+  const PowerFit f = fit_power(n, e);
+  ASSERT_TRUE(f.ok);
+  EXPECT_NEAR(f.slope, -2.0, 1e-12);
+  std::vector<LadderPoint> pts = {{32, 1e-2, 1}, {64, 2.5e-3, 8}, {128, 6.25e-4, 64}};
+  bool extra = false;
+  EXPECT_NEAR(cpu_to_reach(pts, 5e-3, &extra), 2.8284271, 1e-6);  // halfway in log error -> halfway in log CPU
+  EXPECT_FALSE(extra);
+  EXPECT_NEAR(cpu_to_reach(pts, 6.25e-4 / 4, &extra), 512, 1e-6);  // one more doubling beyond the ladder
+  EXPECT_TRUE(extra);
+  EXPECT_DOUBLE_EQ(cpu_to_reach(pts, 0.1, &extra), 1);  // already there at the cheapest N
+  std::vector<LadderPoint> flat = {{32, 0.2, 1}, {64, 0.2, 8}};
+  EXPECT_TRUE(std::isnan(cpu_to_reach(flat, 0.01, &extra)));  // a scheme that does not converge never gets there
+}

@@ -72,7 +72,18 @@ DocSection summary_section(const SweepData& d) {
   std::vector<std::string> skipped;
   for (auto& x : d.merged.value("skipped", json::array())) skipped.push_back(x.get<std::string>());
   if (!skipped.empty()) {
-    s.paragraph("Not run by design (" + std::to_string(skipped.size()) + "): the `exact` pseudo-solver only runs scenes with an exact solution.");
+    // The exact solver skips every scene without an exact solution: one line for all of those.
+    std::vector<std::string> other;
+    int no_exact = 0;
+    for (auto& x : skipped) (x.find("no exact solution") != std::string::npos ? (void)++no_exact : other.push_back(x));
+    s.paragraph("Not run by design: " + std::to_string(no_exact) + " scene(s) without an exact solution for the `exact` pseudo-solver" +
+                (other.empty() ? "." : "; and these, over a tier budget (problems/suites/suites.json `budget`):"));
+    if (other.size() > 60) {
+      const std::size_t more = other.size() - 60;
+      other.resize(60);
+      other.push_back("... and " + std::to_string(more) + " more (plan.json `skipped`)");
+    }
+    if (!other.empty()) s.list(other);
   }
   return s;
 }

@@ -140,7 +140,7 @@ SuitesFile load_suites(const std::string& path) {
   SuitesFile f;
   f.path = path;
   static const std::set<std::string> known = {"description", "source", "suites", "default_suites", "solvers",
-                                              "particle_solvers", "seeds", "run_walltime", "accuracy_metrics"};
+                                              "particle_solvers", "seeds", "run_walltime", "accuracy_metrics", "budget"};
   for (auto& [k, v] : j.items())
     if (!known.count(k)) throw ConfigError(path, k, "unknown key");
   if (!j.contains("suites") || !j["suites"].is_object()) throw ConfigError(path, "suites", "expected {name: suite}");
@@ -171,6 +171,21 @@ SuitesFile load_suites(const std::string& path) {
       if (!v.is_string()) throw ConfigError(path, "run_walltime." + tier, "expected \"HH:MM:SS\"");
       f.run_walltime[tier] = v.get<std::string>();
     }
+  if (j.contains("budget")) {
+    if (!j["budget"].is_object()) throw ConfigError(path, "budget", "expected {tier: {solver: {\"max_elements\": N}}}");
+    for (auto& [tier, solvers] : j["budget"].items()) {
+      if (tier == "why") continue;  // a comment
+      check_tier(tier, path, "budget." + tier);
+      if (!solvers.is_object()) throw ConfigError(path, "budget." + tier, "expected {solver: {\"max_elements\": N}}");
+      for (auto& [solver, b] : solvers.items()) {
+        const std::string p = "budget." + tier + "." + solver;
+        if (solver == "why") continue;  // a comment
+        if (!b.is_object() || !b.contains("max_elements") || !b["max_elements"].is_number() || !(b["max_elements"].get<double>() > 0))
+          throw ConfigError(path, p, "expected {\"max_elements\": N > 0}");
+        f.max_elements[tier][solver] = b["max_elements"].get<double>();
+      }
+    }
+  }
   if (j.contains("accuracy_metrics"))
     for (auto& [scene, v] : j["accuracy_metrics"].items()) {
       const std::string p = "accuracy_metrics." + scene;

@@ -51,6 +51,9 @@ struct SuitesFile {
   std::map<std::string, std::vector<int>> tier_seeds;
   std::map<std::string, std::string> run_walltime;               // tier -> "HH:MM:SS"
   std::map<std::string, AccuracyMetric> accuracy_metrics;        // scene -> metric
+  // tier -> solver -> largest element count a run may have: keeps a tier within its time budget
+  // as slow solvers land (runs above it are skipped with the reason, visible in the report).
+  std::map<std::string, std::map<std::string, double>> max_elements;
   const Suite* find(const std::string& name) const;
   std::string suite_of(const std::string& scene) const;          // first suite listing the scene, "" if none
 };

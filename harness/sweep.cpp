@@ -315,6 +315,7 @@ int parse_positive(const std::string& flag, const std::string& v) {
 
 int sweep_cli(const std::vector<std::string>& a) {
   SweepOptions opt;
+  bool dry_run = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     std::string f = a[i], v;
     const auto eq = f.find('=');
@@ -343,7 +344,18 @@ int sweep_cli(const std::vector<std::string>& a) {
     else if (f == "--exe") opt.exe = value();
     else if (f == "--walltime") opt.walltime = value();
     else if (f == "--quiet") opt.quiet = true;
+    else if (f == "--dry-run") dry_run = true;
     else throw ConfigError("command line", f, "unknown argument to sweep (see hydrobench --help)");
+  }
+  if (dry_run) {
+    // The plan only: what would run (largest first, with its relative cost) and what is skipped.
+    const SweepPlan plan = plan_sweep(opt, load_suites());
+    for (auto& r : plan.runs) std::cout << r.dir << "  cost " << r.cost << "\n";
+    for (auto& x : plan.skipped) std::cout << "skipped: " << x << "\n";
+    for (auto& c : plan.configs)
+      if (!c.available) std::cout << "not available: " << c.config.label << ": " << c.reason << "\n";
+    std::cout << plan.runs.size() << " runs planned\n";
+    return 0;
   }
   const SweepSummary s = run_sweep(opt, std::cerr);
   std::cout << "sweep: " << s.total << " runs (" << s.completed << " completed, " << s.failed << " failed, "

@@ -222,7 +222,18 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
         continue;
       }
       const bool particles = std::count(suites.particle_solvers.begin(), suites.particle_solvers.end(), c.config.solver) > 0;
-      for (int n : ns)
+      double cap = 0;
+      if (auto t = suites.max_elements.find(opt.tier); t != suites.max_elements.end())
+        if (auto b = t->second.find(c.config.solver); b != t->second.end()) cap = b->second;
+      for (int n : ns) {
+        const double elements = f.elements * std::pow(double(n) / ps.n, ps.dim);
+        if (cap > 0 && elements > cap * (1 + 1e-9)) {
+          plan.skipped.push_back(w.scene + " / " + c.config.label + " / N=" + std::to_string(n) + ": " +
+                                 std::to_string((long long)std::llround(elements)) + " elements, over the " + opt.tier +
+                                 " tier's budget for " + c.config.solver + " (max_elements " +
+                                 std::to_string((long long)cap) + " in suites.json)");
+          continue;
+        }
         for (int seed : (particles ? seeds : std::vector<int>{-1})) {
           PlannedRun r;
           r.scene = w.scene;
@@ -239,6 +250,7 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
           r.cost = f.elements * scale * n * (c.config.solver == "exact" ? 1e-3 : 1.0);
           plan.runs.push_back(r);
         }
+      }
     }
   }
   std::stable_sort(plan.runs.begin(), plan.runs.end(), [](const PlannedRun& a, const PlannedRun& b) { return a.cost > b.cost; });

@@ -123,6 +123,23 @@ TEST(SweepPlan, BadInputIsRejectedBeforeAnythingRuns) {
   EXPECT_FALSE(fs::exists("/nonexistent/x"));
 }
 
+TEST(SweepPlan, BudgetSkipsRunsAboveTheSolversElementCap) {
+  SuitesFile f = load_suites();
+  f.max_elements["quick"]["exact"] = 1000;  // 32^2 = 1024 is over, 16^2 and 1D runs are not
+  SweepOptions o;
+  o.scenes = {"gresho", "sod_toro1"};
+  o.solvers = {"exact"};
+  o.ladder_override = true;
+  o.ladder = {16, 32};
+  o.n = 16;
+  const SweepPlan p = plan_sweep(o, f);
+  for (auto& r : p.runs) EXPECT_FALSE(r.scene == "gresho" && r.n == 32) << r.dir;
+  EXPECT_TRUE(std::any_of(p.skipped.begin(), p.skipped.end(), [](const std::string& s) {
+    return s.find("gresho / exact / N=32") != std::string::npos && s.find("budget") != std::string::npos;
+  }));
+  EXPECT_TRUE(std::any_of(p.runs.begin(), p.runs.end(), [](const PlannedRun& r) { return r.scene == "sod_toro1" && r.n == 32; }));
+}
+
 TEST(Sweep, FailuresAreRecordedAndTheSweepGoesOn) {
   const fs::path dir = test::fresh_dir("fail");
   SweepOptions o;

@@ -417,12 +417,19 @@ void cold_flow(const MetricContext& c, json& out, bool pressure) {
 }  // namespace
 
 Totals totals(const Snapshot& s, double gamma) {
-  Totals t;
+  // Long-double sums: the totals of 1e5-1e6 elements must not add their own round-off (~1e-12 in
+  // double) to the conservation errors they are meant to measure.
+  long double m = 0, e = 0, p[3] = {0, 0, 0};
   for (std::size_t i = 0; i < s.size(); ++i) {
-    t.mass += s.mass[i];
-    t.momentum = t.momentum + s.mass[i] * s.v[i];
-    t.energy += s.mass[i] * (s.u[i] + 0.5 * dot(s.v[i], s.v[i]));
+    m += s.mass[i];
+    for (int a = 0; a < 3; ++a) p[a] += (long double)s.mass[i] * s.v[i][a];
+    e += (long double)s.mass[i] * (s.u[i] + 0.5L * ((long double)s.v[i][0] * s.v[i][0] + (long double)s.v[i][1] * s.v[i][1] +
+                                                     (long double)s.v[i][2] * s.v[i][2]));
   }
+  Totals t;
+  t.mass = (double)m;
+  t.energy = (double)e;
+  t.momentum = {(double)p[0], (double)p[1], (double)p[2]};
   return t;
 }
 

@@ -216,7 +216,7 @@ RunResult run(const RunRequest& req) {
   const auto exact = scene.initial->exact(scene);
   Snapshot initial;
   std::size_t next_out = 0;
-  double cpu_solver = 0, cpu_metrics = 0, cpu_io = 0, prior_wall = 0;
+  double cpu_solver = 0, cpu_init = 0, cpu_metrics = 0, cpu_io = 0, prior_wall = 0;
   std::string status = "completed", error;
   json failure = nullptr;
   const double cpu0 = cpu_seconds();
@@ -260,21 +260,24 @@ RunResult run(const RunRequest& req) {
       solver->init(scene, opts);
       initial = solver->view();
     }
-    cpu_solver += cpu_seconds() - c0;
+    cpu_init = cpu_seconds() - c0;
 
     bool stop = false;
     while (next_out < scene.outputs.size() && !stop) {
       const double t_out = scene.outputs[next_out];
+      // The process CPU clock costs ~1.6 us a call here: read it per output interval and around
+      // checkpoints, not per step.
+      c0 = cpu_seconds();
       while (solver->time() < t_out) {
         // Checkpoints never shorten a step: a run with checkpoints takes the same steps as one without.
-        c0 = cpu_seconds();
         solver->advance(t_out);
-        cpu_solver += cpu_seconds() - c0;
         ++steps_this_run;
         progress.update(solver->time(), scene.t_end, solver->stats().steps, solver->stats().last_dt,
                         wall_seconds() - wall0);
         if (solver->time() >= next_checkpoint && solver->time() < t_out) {
+          cpu_solver += cpu_seconds() - c0;
           write_ckpt();
+          c0 = cpu_seconds();
           while (next_checkpoint <= solver->time()) next_checkpoint += req.checkpoint_every;
         }
         if ((req.walltime > 0 && wall_seconds() - wall0 > 0.9 * req.walltime) ||
@@ -283,6 +286,7 @@ RunResult run(const RunRequest& req) {
           break;
         }
       }
+      cpu_solver += cpu_seconds() - c0;
       if (stop && solver->time() < t_out) {
         status = "interrupted";
         write_ckpt();
@@ -330,6 +334,7 @@ RunResult run(const RunRequest& req) {
   R["element_updates"] = st.element_updates;
   R["elements"] = initial.size();
   R["cpu_seconds"] = cpu_solver;
+  R["cpu_seconds_init"] = cpu_init;  // IC sampling and set-up, not counted in updates per CPU second
   R["cpu_seconds_total"] = cpu_seconds() - cpu0;
   R["wall_seconds"] = prior_wall + wall_seconds() - wall0;
   R["updates_per_cpu_second"] = cpu_solver > 0 ? st.element_updates / cpu_solver : 0.0;

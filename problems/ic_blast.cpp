@@ -46,18 +46,27 @@ class SedovIc : public InitialCondition {
 
   void finalize(ElementSet& e, const Scene& s) const override {
     // The n_hot^d elements nearest the centre share E in proportion to their mass (a top hat in
-    // specific energy). Ties are broken by index so the choice is deterministic.
+    // specific energy). Nearest in the max-norm first, then Euclidean, then index: on a mesh centred
+    // on a cell corner this is exactly the central n_hot^d block (Euclidean order alone has a 32-way
+    // tie at the 64th cell in 3D, and breaking it by index would make the blast asymmetric).
     std::size_t k = 1;
     for (int a = 0; a < s.dim; ++a) k *= n_hot_;
     k = std::min(k, e.size());
-    std::vector<double> r2(e.size());
+    std::vector<double> r2(e.size()), rinf(e.size());
     for (std::size_t i = 0; i < e.size(); ++i) {
       const Vec3 d = periodic_offset(scene_, e.x[i] - c_);
       r2[i] = dot(d, d);
+      rinf[i] = std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])});
     }
     std::vector<std::size_t> idx(e.size());
     std::iota(idx.begin(), idx.end(), 0);
-    std::stable_sort(idx.begin(), idx.end(), [&](auto a, auto b) { return r2[a] < r2[b]; });
+    // Distances are compared to 1e-12 relative so that round-off in cell centres cannot split a shell.
+    auto less = [](double a, double b) { return a < b * (1 - 1e-12); };
+    std::stable_sort(idx.begin(), idx.end(), [&](auto a, auto b) {
+      if (less(rinf[a], rinf[b])) return true;
+      if (less(rinf[b], rinf[a])) return false;
+      return less(r2[a], r2[b]);
+    });
     double m = 0;
     for (std::size_t j = 0; j < k; ++j) m += e.mass[idx[j]];
     for (std::size_t j = 0; j < k; ++j) {

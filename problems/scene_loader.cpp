@@ -90,6 +90,7 @@ nlohmann::json load_scene_json(const std::string& name_or_path, const std::strin
     if (parent == fs::path(path).stem().string()) throw ConfigError(path, "parent", "a scene cannot derive from itself");
     nlohmann::json base = load_scene_json(parent, dir);
     base.erase("parent");
+    base.erase("name");  // the derived scene is named after its own file
     base.erase("description");
     base.erase("source");
     merge(base, j);

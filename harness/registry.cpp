@@ -2,6 +2,9 @@
 
 #include "solvers/cartesian/cartesian.hpp"
 #include "solvers/exact/exact_solver.hpp"
+#ifdef HB_HAVE_mfm
+#include "solvers/mfm/mfm.hpp"
+#endif
 #ifdef HB_HAVE_voronoi
 #include "solvers/voronoi/voronoi.hpp"
 #endif
@@ -13,6 +16,10 @@ const std::vector<SolverInfo>& solver_registry() {
     std::vector<SolverInfo> v;
     v.push_back(cartesian_info());
     v.push_back(exact_info());
+#ifdef HB_HAVE_mfm
+    v.push_back(mfm_info());
+    v.push_back(mfv_info());
+#endif
 #ifdef HB_HAVE_voronoi
     v.push_back(voronoi_info());
 #endif

@@ -70,26 +70,36 @@ struct ParticleDomain {
     return y;
   }
 
-  static int image_digit(std::uint8_t code, int axis) {
-    static constexpr int p[3] = {1, 5, 25};
-    return (code / p[axis]) % 5;
-  }
-  static bool mirrored(std::uint8_t code) {
-    for (int a = 0; a < 3; ++a)
-      if (image_digit(code, a) >= 3) return true;
-    return false;
-  }
+  static int image_digit(std::uint8_t code, int axis) { return tables().digit[code][axis]; }
+  static bool mirrored(std::uint8_t code) { return tables().mirrored[code]; }
   // The image under which particle i appears to j when j appears to i under `code` (shifts change
   // sign; mirrors are their own inverse, though a mirror pair is not one interaction seen twice).
-  static std::uint8_t inverse(std::uint8_t code) {
-    int out = 0, p = 1;
-    for (int a = 0; a < 3; ++a, p *= 5) {
-      int c = image_digit(code, a);
-      if (c == 1) c = 2;
-      else if (c == 2) c = 1;
-      out += c * p;
+  static std::uint8_t inverse(std::uint8_t code) { return tables().inverse[code]; }
+
+  struct CodeTables {
+    std::uint8_t digit[128][3];
+    std::uint8_t inverse[128];
+    bool mirrored[128];
+    constexpr CodeTables() : digit{}, inverse{}, mirrored{} {
+      for (int c = 0; c < 125; ++c) {
+        int inv = 0, p = 1;
+        bool m = false;
+        for (int a = 0; a < 3; ++a, p *= 5) {
+          int d = (c / p) % 5;
+          digit[c][a] = std::uint8_t(d);
+          m = m || d >= 3;
+          if (d == 1) d = 2;
+          else if (d == 2) d = 1;
+          inv += d * p;
+        }
+        inverse[c] = std::uint8_t(inv);
+        mirrored[c] = m;
+      }
     }
-    return std::uint8_t(out);
+  };
+  static const CodeTables& tables() {
+    static constexpr CodeTables t{};
+    return t;
   }
   // Wraps x back into [lo, hi) along the periodic axes (after a drift); other axes are left alone.
   void wrap(Vec3& x) const;

@@ -43,7 +43,8 @@ void kernel_sum(const Kernel& k, const double* r2, std::size_t count, double H, 
 }
 
 SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r2, std::size_t count, double n_target,
-                                             double H_guess, double R_max, double tol, int max_iterations) {
+                                             double H_guess, double R_max, double tol, int max_iterations,
+                                             bool final_sum) {
   SmoothingLengthResult res;
   double g, dg;
   neighbour_excess(k, r2, count, R_max, n_target, g, dg);
@@ -58,11 +59,15 @@ SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r2, 
   for (int it = 1; it <= max_iterations; ++it) {
     res.iterations = it;
     neighbour_excess(k, r2, count, H, n_target, g, dg);
+    if (g == 0) {  // exactly at the root (a lattice spacing that divides H)
+      res.converged = true;
+      break;
+    }
     if (g < 0) a = H;
     else b = H;
     double Hn = dg > 0 ? H - g / dg : -1.0;
     if (!(Hn > a && Hn < b)) Hn = 0.5 * (a + b);  // Newton left the bracket (or flat g): bisect
-    const bool done = std::abs(Hn - H) <= tol * Hn || g == 0;
+    const bool done = std::abs(Hn - H) <= tol * Hn;
     H = Hn;
     if (done) {
       res.converged = true;
@@ -70,7 +75,7 @@ SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r2, 
     }
   }
   res.H = H;
-  kernel_sum(k, r2, count, H, res.kernel_sum, res.dkernel_sum);
+  if (final_sum) kernel_sum(k, r2, count, H, res.kernel_sum, res.dkernel_sum);
   return res;
 }
 

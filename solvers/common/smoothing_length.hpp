@@ -27,9 +27,11 @@ struct SmoothingLengthResult {
   bool beyond_radius = false;  // N(R_max) < N_target: query again with a larger radius
 };
 
+// With final_sum = false, kernel_sum and dkernel_sum are left at zero (the caller sums them itself,
+// e.g. together with other moments of the same neighbours).
 SmoothingLengthResult solve_smoothing_length(const Kernel& kernel, const double* r2, std::size_t count,
                                              double n_target, double H_guess, double R_max, double tol = 1e-4,
-                                             int max_iterations = 100);
+                                             int max_iterations = 100, bool final_sum = true);
 
 // n(H) and dn/dH of a candidate set at a fixed H.
 void kernel_sum(const Kernel& kernel, const double* r2, std::size_t count, double H, double& n, double& dn_dH);

@@ -1,0 +1,1143 @@
+// Implementation of the meshless solver (method and sources: meshless.hpp).
+//
+// Data layout: structure of arrays over particles in the order build_particles() gives them (their
+// ids). Persistent state: positions x, masses m, momenta p, total energies E, support radii H (the
+// next Newton start). Everything else is per-step scratch in a Workspace, which view() also uses
+// (with its own copy) to evaluate densities at the current positions without touching the state.
+//
+// Determinism: every per-particle sum runs over that particle's neighbour list sorted by (index,
+// image); a pair's flux is evaluated by the same function with the pair in canonical order (lower
+// index first) from either side, or once and stored (pair_fluxes=stored), so results are
+// bit-identical for any thread count and for both storage modes.
+#include "solvers/mfm/meshless.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <string>
+#include <cstdio>
+#include <cstdlib>
+
+#include "problems/ic_builders.hpp"
+#include "solvers/common/errors.hpp"
+#include "solvers/common/kernels.hpp"
+#include "solvers/common/neighbours.hpp"
+#include "solvers/common/smoothing_length.hpp"
+#include "solvers/mfm/interactions.hpp"
+
+namespace hb::mfm {
+
+namespace {
+
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+constexpr double kCondDanger = 1000;  // GIZMO's CONDITION_NUMBER_DANGER
+constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread (OpenMP overhead dominates)
+constexpr double kSearchSlack = 1.15;  // gather radius / previous H (repeated with 1.6x when too small)
+
+// How an image (periodic copy or wall mirror) transforms a particle's state: spatial sign per axis
+// (gradients, B), velocity sign per component, or the fixed inflow state.
+struct ImageTransform {
+  std::array<double, 3> sx{1, 1, 1}, sv{1, 1, 1};
+  bool mirror = false, inflow = false;
+  Primitive inflow_state;
+};
+
+template <int Dim>
+using Mat = std::array<double, Dim * Dim>;
+
+// Inverse of a symmetric positive semi-definite Dim x Dim matrix and its Frobenius condition number
+// |E|_F |E^-1|_F / Dim; returns false when singular.
+template <int Dim>
+bool invert(const Mat<Dim>& e, Mat<Dim>& inv, double& cond) {
+  double det;
+  if constexpr (Dim == 1) {
+    det = e[0];
+    if (!(det > 0)) return false;
+    inv[0] = 1 / det;
+  } else if constexpr (Dim == 2) {
+    det = e[0] * e[3] - e[1] * e[2];
+    if (!(std::abs(det) > 1e-300)) return false;
+    const double id = 1 / det;
+    inv = {e[3] * id, -e[1] * id, -e[2] * id, e[0] * id};
+  } else {
+    const double c00 = e[4] * e[8] - e[5] * e[7], c01 = e[5] * e[6] - e[3] * e[8], c02 = e[3] * e[7] - e[4] * e[6];
+    det = e[0] * c00 + e[1] * c01 + e[2] * c02;
+    if (!(std::abs(det) > 1e-300)) return false;
+    const double id = 1 / det;
+    inv[0] = c00 * id;
+    inv[1] = (e[2] * e[7] - e[1] * e[8]) * id;
+    inv[2] = (e[1] * e[5] - e[2] * e[4]) * id;
+    inv[3] = c01 * id;
+    inv[4] = (e[0] * e[8] - e[2] * e[6]) * id;
+    inv[5] = (e[2] * e[3] - e[0] * e[5]) * id;
+    inv[6] = c02 * id;
+    inv[7] = (e[1] * e[6] - e[0] * e[7]) * id;
+    inv[8] = (e[0] * e[4] - e[1] * e[3]) * id;
+  }
+  double fe = 0, fi = 0;
+  for (int k = 0; k < Dim * Dim; ++k) {
+    fe += e[k] * e[k];
+    fi += inv[k] * inv[k];
+  }
+  cond = std::sqrt(fe * fi) / Dim;
+  return std::isfinite(cond);
+}
+
+// One pair's flux (through the face from the first particle to the second) and signal speed.
+template <int Dim>
+struct PairFlux {
+  double mass = 0;
+  std::array<double, Dim> mom{};
+  double energy = 0;
+  double vsig = 0;
+};
+
+struct Counters {
+  std::int64_t exact_fallbacks = 0, face_fallbacks = 0, sph_faces = 0;
+  void add(const Counters& o) {
+    exact_fallbacks += o.exact_fallbacks;
+    face_fallbacks += o.face_fallbacks;
+    sph_faces += o.sph_faces;
+  }
+};
+
+template <int Dim>
+class Meshless final : public Solver {
+ public:
+  static constexpr int NQ = Dim + 2;  // primitive quantities rho, v_0..v_{Dim-1}, P
+  using Prim = std::array<double, NQ>;
+  using Grad = std::array<double, NQ * Dim>;  // grad[q * Dim + b] = d q / d x_b
+
+  explicit Meshless(const Settings& s) : set_(s) {}
+
+  std::string_view name() const override { return set_.motion == FaceMotion::mfm ? "mfm" : "mfv"; }
+  void init(const Scene& scene, const SolverOptions& opts) override;
+  double advance(double t_stop) override;
+  double time() const override { return t_; }
+  Snapshot view() const override;
+  StepStats stats() const override;
+  void save(Checkpoint& c) const override;
+  void load(const Checkpoint& c) override;
+
+ private:
+  // Per-step scratch: geometry, primitives, gradients, neighbour lists, accumulators.
+  struct Workspace {
+    NeighbourTree tree;
+    std::vector<double> omega, vol, cond;
+    std::vector<Mat<Dim>> B;
+    std::vector<char> ill, smooth;
+    std::vector<std::uint32_t> nb_off;
+    std::vector<NeighbourEntry> nb;
+    std::vector<std::uint32_t> partner;  // stored mode: slot of the same pair in the partner's list
+    std::vector<PairFlux<Dim>> pair;     // stored mode: flux of each owned entry
+    std::vector<Prim> w;                 // centre primitives (predicted to the half step at order 2)
+    std::vector<Grad> grad;
+    std::vector<double> divv, vrel2, vsig;
+    std::vector<double> dm, dE;
+    std::vector<std::array<double, Dim>> dp;
+    std::int64_t ill_count = 0;
+    std::size_t bytes() const;
+  };
+
+  void compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const;
+  void build_lists(std::vector<std::vector<NeighbourEntry>>& parts, std::vector<std::uint32_t>& goff, Workspace& w) const;
+  void primitives(Workspace& w) const;
+  void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w) const;
+  void predict(double dt, Workspace& w) const;
+  void fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w, Counters& cnt) const;
+  PairFlux<Dim> pair_flux(std::uint32_t a, std::uint32_t b, std::uint8_t code, const std::vector<Vec3>& pos,
+                          const std::vector<double>& H, const Workspace& w, Counters& cnt) const;
+  void signal_speeds(const std::vector<Vec3>& pos, Workspace& w) const;
+  void image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const;
+  void step(double dt);
+  void fold_into_box(Vec3& x, Vec3* p);
+  double next_dt(const Workspace& w) const;
+  void health_check() const;
+  [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
+  double u_of(std::size_t i) const {
+    double v2 = 0;
+    for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
+    return E_[i] / m_[i] - 0.5 * v2 / (m_[i] * m_[i]);
+  }
+
+  Settings set_;
+  Kernel kernel_;
+  ParticleDomain dom_;
+  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0, H_cap_ = 1;
+  bool stored_ = false;
+  std::array<ImageTransform, 125> xf_{};
+
+  std::vector<Vec3> x_, p_;
+  std::vector<double> m_, E_, H_;
+  Workspace ws_;
+  std::vector<Vec3> xh_;  // half-step positions
+
+  double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
+  std::int64_t steps_ = 0, updates_ = 0, entropy_uses_ = 0, wall_reflections_ = 0;
+  Counters cnt_;
+  double sec_geometry_ = 0, sec_gradients_ = 0, sec_fluxes_ = 0, sec_update_ = 0;
+};
+
+// ------------------------------------------------------------------------------------------------ init
+
+template <int Dim>
+void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
+  if (scene.dim != Dim) throw ConfigError(scene.file, "dimension", "meshless solver built for another dimension");
+  gamma_ = scene.gamma;
+  kernel_ = Kernel(set_.kernel, Dim);
+  n_target_ = set_.neighbours > 0 ? set_.neighbours : default_neighbours(set_.kernel, Dim);
+  da_eps_ = dehnen_aly_epsilon(set_.kernel, Dim, n_target_);
+  dom_ = ParticleDomain::from_scene(scene);
+  stored_ = set_.pair_storage == 1 || (set_.pair_storage == -1 && Dim < 3);
+  double Lmax = 0;
+  for (int a = 0; a < Dim; ++a) Lmax = std::max(Lmax, dom_.L[a]);
+  H_cap_ = 2 * Lmax;
+  dt_floor_ = 1e-10 * scene.t_end;
+  // image transforms
+  for (int c = 0; c < 125; ++c) {
+    ImageTransform& t = xf_[c];
+    for (int a = 0; a < Dim; ++a) {
+      const int d = ParticleDomain::image_digit(std::uint8_t(c), a);
+      if (d < 3) continue;
+      t.mirror = true;
+      const BoundarySide& side = d == 3 ? scene.boundary[a].lo : scene.boundary[a].hi;
+      t.sx[a] = -1;
+      if (side.kind == BoundaryKind::reflective) t.sv[a] = -1;
+      if (side.kind == BoundaryKind::inflow) {
+        t.inflow = true;
+        t.inflow_state = side.inflow;
+      }
+    }
+  }
+
+  if (const char* e1 = std::getenv("MFM_PSI1")) kPsi1 = std::atof(e1);
+  if (const char* e2 = std::getenv("MFM_PSI2")) kPsi2 = std::atof(e2);
+  if (const char* e3 = std::getenv("MFM_STOL")) kStol = std::atof(e3);
+  if (const char* e4 = std::getenv("MFM_PSI2S")) kPsi2Smooth = std::atof(e4);
+  if (const char* e5 = std::getenv("MFM_RATIO")) kSmoothRatio = std::atof(e5);
+  if (const char* e6 = std::getenv("MFM_PSI1S")) kPsi1Smooth = std::atof(e6);
+  ElementSet e = build_particles(scene);
+  const std::size_t n = e.size();
+  if (n < 2) throw ConfigError(scene.file, "n", "at least 2 particles");
+  x_ = e.x;
+  m_ = e.mass;
+  p_.assign(n, Vec3{0, 0, 0});
+  E_.resize(n);
+  // First guess of H: the support that holds N neighbours at the particle's own IC density.
+  H_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    H_[i] = std::min(H_cap_, std::pow(n_target_ * e.volume[i] / unit_ball_volume(Dim), 1.0 / Dim));
+  compute_geometry(x_, H_, ws_);
+  if (set_.masses == Masses::matched) {
+    // m_i = rho_IC(x_i) V_i where rho_IC varies by less than 1% over the kernel (H15's particles carry
+    // any masses; this removes the volume noise of a glass from the initial density).
+    std::vector<double> m_new(m_);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ri = e.w[i].rho;
+      bool smooth = true;
+      for (std::uint32_t k = ws_.nb_off[i]; k < ws_.nb_off[i + 1] && smooth; ++k) {
+        const std::uint32_t j = neighbour_index(ws_.nb[k]);
+        const Vec3 d = dom_.displacement(x_[i], x_[j], neighbour_image(ws_.nb[k]));
+        if (dot(d, d) >= H_[i] * H_[i]) continue;
+        smooth = std::abs(e.w[j].rho / ri - 1) <= 0.01;
+      }
+      if (smooth) m_new[i] = ri * ws_.vol[i];
+    }
+    m_.swap(m_new);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Primitive& w = e.w[i];
+    const double u = w.P / ((gamma_ - 1) * w.rho);
+    double v2 = 0;
+    for (int a = 0; a < Dim; ++a) {
+      p_[i][a] = m_[i] * w.v[a];
+      v2 += w.v[a] * w.v[a];
+    }
+    E_[i] = m_[i] * (u + 0.5 * v2);
+  }
+  health_check();
+  primitives(ws_);
+  signal_speeds(x_, ws_);
+  dt_next_ = next_dt(ws_);
+  if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+}
+
+// ------------------------------------------------------------------------------------------------ geometry
+
+// Per particle: the support H_i (Newton/bisection on the candidates of one gather query, repeated
+// with a larger radius if needed), omega_i, V_i, E_i and B_i, and the gather list {j' : r < H_i}.
+// The symmetric lists {j' : r < max(H_i, H_j)} are then the union of each gather list with its
+// transpose, which saves a second tree query.
+template <int Dim>
+void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const {
+  const std::size_t n = pos.size();
+  w.tree.build(dom_, pos);
+  w.omega.resize(n);
+  w.vol.resize(n);
+  w.cond.resize(n);
+  w.B.resize(n);
+  w.ill.assign(n, 0);
+  std::vector<std::uint32_t> gcount(n + 1, 0);
+  const int nth = n < kParallelMin ? 1 : omp_get_max_threads();
+  std::vector<std::vector<NeighbourEntry>> parts(nth);
+  std::int64_t ill = 0;
+  const double w0 = kernel_.f(0.0);
+#pragma omp parallel num_threads(nth) reduction(+ : ill)
+  {
+    struct Cand {
+      Vec3 d;
+      double r2;
+      NeighbourEntry e;
+    };
+    std::vector<Cand> cand;
+    std::vector<double> r2s;
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
+    std::vector<NeighbourEntry>& out = parts[t];
+    out.clear();
+    for (std::size_t i = ib; i < ie; ++i) {
+      const Vec3 xi = pos[i];
+      double target = n_target_;
+      double R = std::min(H_cap_, kSearchSlack * H[i]);
+      double Hn = H[i], omega = 0, cond = 1;
+      Mat<Dim> Bi{}, Ei{};
+      for (int attempt = 0;; ++attempt) {
+        SmoothingLengthResult res;
+        for (;;) {
+          cand.clear();
+          r2s.clear();
+          const double R2 = R * R;
+          w.tree.gather(xi, R, [&](std::uint32_t j, std::uint8_t code) {
+            const Vec3 d = dom_.displacement(xi, pos[j], code);
+            const double r2 = dot(d, d);
+            if (r2 < R2) {
+              cand.push_back({d, r2, pack_neighbour(j, code)});
+              r2s.push_back(r2);
+            }
+          });
+          res = solve_smoothing_length(kernel_, r2s.data(), r2s.size(), target, std::min(Hn, R), R, set_.h_tolerance,
+                                       100, false);
+          if (res.beyond_radius && R < H_cap_) {
+            R = std::min(H_cap_, 1.6 * R);
+            continue;
+          }
+          break;
+        }
+        Hn = res.H;
+        // omega_i (H15 eq. 7) and E_i = sum_j d d^T W(r, H_i) / omega_i (H15 eq. 11) in one sweep
+        Ei = Mat<Dim>{};
+        double s = 0;
+        const double inv_h2 = 1 / (Hn * Hn);
+        for (const Cand& c : cand) {
+          const double q2 = c.r2 * inv_h2;
+          if (q2 >= 1) continue;
+          const double f = kernel_.f(std::sqrt(q2));
+          s += f;
+          for (int a = 0; a < Dim; ++a)
+            for (int b = 0; b < Dim; ++b) Ei[a * Dim + b] += f * c.d[a] * c.d[b];
+        }
+        omega = kernel_.norm(Hn) * s;
+        const double inv_s = 1 / s;
+        for (auto& e : Ei) e *= inv_s;
+        bool ok = invert<Dim>(Ei, Bi, cond);
+        if (Dim > 1 && (!ok || cond > kCondDanger) && attempt < 2) {
+          // more neighbours (H15 §2.3): x1.5, then x2 of the target
+          target = n_target_ * (attempt == 0 ? 1.5 : 2.0);
+          R = std::min(H_cap_, std::max(R, 1.3 * Hn));
+          continue;
+        }
+        if (!ok || cond > kCondDanger) {
+          // regularise with a multiple of the identity until well conditioned; faces of this
+          // particle use the SPH-like area
+          ++ill;
+          w.ill[i] = 1;
+          double tr = 0;
+          for (int a = 0; a < Dim; ++a) tr += Ei[a * Dim + a];
+          double add = (tr > 0 ? tr : 1e-300) / (Dim * kCondDanger);
+          for (int k = 0; k < 60; ++k) {
+            Mat<Dim> Er = Ei;
+            for (int a = 0; a < Dim; ++a) Er[a * Dim + a] += add;
+            if (invert<Dim>(Er, Bi, cond) && cond <= kCondDanger) break;
+            add *= 2;
+          }
+        }
+        break;
+      }
+      H[i] = Hn;
+      w.omega[i] = omega;
+      w.vol[i] = 1.0 / (omega - da_eps_ * kernel_.norm(Hn) * w0);
+      w.B[i] = Bi;
+      w.cond[i] = cond;
+      // gather list (self excluded), sorted
+      const std::size_t start = out.size();
+      const double H2 = Hn * Hn;
+      for (const Cand& c : cand)
+        if (c.r2 < H2 && !(neighbour_index(c.e) == i && neighbour_image(c.e) == 0)) out.push_back(c.e);
+      std::sort(out.begin() + std::ptrdiff_t(start), out.end());
+      gcount[i + 1] = std::uint32_t(out.size() - start);
+    }
+  }
+  w.ill_count = ill;
+  build_lists(parts, gcount, w);
+}
+
+// Symmetric neighbour lists: every image j' with |x_j' - x_i| < max(H_i, H_j), sorted, self excluded:
+// the union of the gather list of i and the transpose of all gather lists (i' appears in j's gather
+// list under the inverse image). The pair test is made with exactly antisymmetric displacements, so
+// the relation is symmetric bit for bit.
+template <int Dim>
+void Meshless<Dim>::build_lists(std::vector<std::vector<NeighbourEntry>>& parts, std::vector<std::uint32_t>& goff,
+                                Workspace& w) const {
+  const std::size_t n = goff.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) goff[i + 1] += goff[i];
+  std::vector<NeighbourEntry> g(goff[n]);
+  {
+    std::size_t at = 0;
+    for (auto& p : parts) {
+      std::copy(p.begin(), p.end(), g.begin() + std::ptrdiff_t(at));
+      at += p.size();
+      std::vector<NeighbourEntry>().swap(p);
+    }
+  }
+  // transpose (serial counting sort: targets receive sources in increasing order)
+  std::vector<std::uint32_t> toff(n + 1, 0);
+  for (NeighbourEntry e : g) ++toff[neighbour_index(e) + 1];
+  for (std::size_t i = 0; i < n; ++i) toff[i + 1] += toff[i];
+  std::vector<NeighbourEntry> tr(g.size());
+  {
+    std::vector<std::uint32_t> fill(toff.begin(), toff.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = goff[i]; k < goff[i + 1]; ++k) {
+        const std::uint32_t j = neighbour_index(g[k]);
+        tr[fill[j]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(g[k])));
+      }
+  }
+  // merge: counts, then entries
+  w.nb_off.assign(n + 1, 0);
+  const bool par = n >= kParallelMin;
+  auto merge = [&](std::size_t i, NeighbourEntry* out) {
+    NeighbourEntry* t0 = tr.data() + toff[i];
+    NeighbourEntry* t1 = tr.data() + toff[i + 1];
+    // sources arrive in increasing order; one source's images may be out of order
+    for (NeighbourEntry* p = t0 + 1; p < t1; ++p)
+      for (NeighbourEntry* q = p; q > t0 && *(q - 1) > *q; --q) std::swap(*(q - 1), *q);
+    const NeighbourEntry* a = g.data() + goff[i];
+    const NeighbourEntry* ae = g.data() + goff[i + 1];
+    const NeighbourEntry* b = t0;
+    std::uint32_t c = 0;
+    while (a < ae || b < t1) {
+      NeighbourEntry v;
+      if (b >= t1 || (a < ae && *a < *b)) v = *a++;
+      else if (a >= ae || *b < *a) v = *b++;
+      else {
+        v = *a++;
+        ++b;
+      }
+      if (out) out[c] = v;
+      ++c;
+    }
+    return c;
+  };
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t i = 0; i < n; ++i) w.nb_off[i + 1] = merge(i, nullptr);
+  for (std::size_t i = 0; i < n; ++i) w.nb_off[i + 1] += w.nb_off[i];
+  w.nb.resize(w.nb_off[n]);
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t i = 0; i < n; ++i) merge(i, w.nb.data() + w.nb_off[i]);
+  if (stored_) {
+    // partner slot of every non-mirror entry: where i appears (under the inverse image) in j's list
+    w.partner.resize(w.nb.size());
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+        const std::uint32_t j = neighbour_index(w.nb[k]);
+        const std::uint8_t code = neighbour_image(w.nb[k]);
+        if (ParticleDomain::mirrored(code)) continue;
+        const NeighbourEntry key = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(code));
+        const auto first = w.nb.begin() + w.nb_off[j], last = w.nb.begin() + w.nb_off[j + 1];
+        const auto it = std::lower_bound(first, last, key);
+        w.partner[k] = it != last && *it == key ? std::uint32_t(it - w.nb.begin()) : 0xffffffffu;
+      }
+    for (std::uint32_t p : w.partner)
+      if (p == 0xffffffffu) throw std::logic_error("mfm: neighbour lists are not symmetric");
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ primitives
+
+template <int Dim>
+void Meshless<Dim>::primitives(Workspace& w) const {
+  const std::size_t n = x_.size();
+  w.w.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    Prim& q = w.w[i];
+    const double rho = m_[i] / w.vol[i];
+    q[0] = rho;
+    double v2 = 0;
+    for (int a = 0; a < Dim; ++a) {
+      q[1 + a] = p_[i][a] / m_[i];
+      v2 += q[1 + a] * q[1 + a];
+    }
+    q[NQ - 1] = (gamma_ - 1) * rho * (E_[i] / m_[i] - 0.5 * v2);
+  }
+}
+
+template <int Dim>
+void Meshless<Dim>::image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const {
+  q = w.w[j];
+  const ImageTransform& t = xf_[code];
+  if (!t.mirror) return;
+  if (t.inflow) {
+    q[0] = t.inflow_state.rho;
+    for (int a = 0; a < Dim; ++a) q[1 + a] = t.inflow_state.v[a];
+    q[NQ - 1] = t.inflow_state.P;
+    return;
+  }
+  for (int a = 0; a < Dim; ++a) q[1 + a] *= t.sv[a];
+}
+
+// Least-squares gradients (H15 eq. 12) and the per-particle limiter; divergence and the largest
+// relative speed for the entropy switch.
+template <int Dim>
+void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w) const {
+  const std::size_t n = pos.size();
+  w.grad.resize(n);
+  w.divv.resize(n);
+  w.vrel2.resize(n);
+  w.smooth.resize(n);
+  const bool limit = set_.limiter != SlopeLimiter::none;
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Prim& qi = w.w[i];
+    const double hi = H[i], h2 = hi * hi, inv_h = 1 / hi, norm = kernel_.norm(hi) / w.omega[i];
+    const Mat<Dim>& B = w.B[i];
+    Grad g{};
+    Prim qmax = qi, qmin = qi;
+    double vrel2 = 0;
+    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.nb[k]);
+      const std::uint8_t code = neighbour_image(w.nb[k]);
+      const Vec3 d = dom_.displacement(pos[i], pos[j], code);
+      const double r2 = dot(d, d);
+      if (r2 >= h2) continue;
+      const double wk = norm * kernel_.f(std::sqrt(r2) * inv_h);
+      std::array<double, Dim> s;
+      for (int a = 0; a < Dim; ++a) {
+        double t = 0;
+        for (int b = 0; b < Dim; ++b) t += B[a * Dim + b] * d[b];
+        s[a] = t * wk;
+      }
+      Prim qj;
+      image_state(j, code, w, qj);
+      double dv2 = 0;
+      for (int q = 0; q < NQ; ++q) {
+        const double diff = qj[q] - qi[q];
+        for (int a = 0; a < Dim; ++a) g[q * Dim + a] += diff * s[a];
+        qmax[q] = std::max(qmax[q], qj[q]);
+        qmin[q] = std::min(qmin[q], qj[q]);
+        if (q >= 1 && q <= Dim) dv2 += diff * diff;
+      }
+      vrel2 = std::max(vrel2, dv2);
+    }
+    // smooth: density and pressure vary by less than kSmoothRatio over the kernel; elsewhere (shocks,
+    // contacts) the limiters allow no overshoot
+    const bool smooth = qmax[0] < kSmoothRatio * qmin[0] && qmax[NQ - 1] < kSmoothRatio * qmin[NQ - 1];
+    w.smooth[i] = smooth;
+    if (limit) {
+      // a_lim = 1/4 for well-conditioned particles, growing to 1/2 (GIZMO)
+      const double c = w.cond[i];
+      const double alim = c <= 100 ? 0.25 : std::min(0.5, 0.25 + 0.25 * (c - 100) / 100);
+      const double reach = alim * hi;
+      for (int q = 0; q < NQ; ++q) {
+        double gn = 0;
+        for (int a = 0; a < Dim; ++a) gn += g[q * Dim + a] * g[q * Dim + a];
+        const double f = gradient_limiter(std::sqrt(gn), qmax[q] - qi[q], qi[q] - qmin[q], reach, smooth ? kStol : 0.0);
+        for (int a = 0; a < Dim; ++a) g[q * Dim + a] *= f;
+      }
+    }
+    double div = 0;
+    for (int a = 0; a < Dim; ++a) div += g[(1 + a) * Dim + a];
+    w.grad[i] = g;
+    w.divv[i] = div;
+    w.vrel2[i] = vrel2;
+  }
+}
+
+// MUSCL-Hancock half-step prediction of the centre values in the particle frame (the density is
+// already time-centred by the half-step geometry): v -= dt/2 grad P / rho, u *= exp(-(gamma-1) dt/2 div v).
+template <int Dim>
+void Meshless<Dim>::predict(double dt, Workspace& w) const {
+  const std::size_t n = w.w.size();
+  const double h = 0.5 * dt;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    Prim& q = w.w[i];
+    const Grad& g = w.grad[i];
+    const double rho = q[0];
+    for (int a = 0; a < Dim; ++a) q[1 + a] -= h * g[(NQ - 1) * Dim + a] / rho;
+    q[NQ - 1] *= std::exp(-(gamma_ - 1) * h * w.divv[i]);
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ fluxes
+
+template <int Dim>
+PairFlux<Dim> Meshless<Dim>::pair_flux(std::uint32_t a, std::uint32_t b, std::uint8_t code,
+                                        const std::vector<Vec3>& pos, const std::vector<double>& H,
+                                        const Workspace& w, Counters& cnt) const {
+  PairFlux<Dim> out;
+  const Vec3 d3 = dom_.displacement(pos[a], pos[b], code);
+  std::array<double, Dim> d;
+  double r2 = 0;
+  for (int k = 0; k < Dim; ++k) {
+    d[k] = d3[k];
+    r2 += d[k] * d[k];
+  }
+  const double r = std::sqrt(r2);
+  const double ha = H[a], hb = H[b];
+  const ImageTransform& t = xf_[code];
+  // --- effective face area (H15 eq. 18)
+  const double qa = r / ha, qb = r / hb;
+  const double wa = qa < 1 ? kernel_.norm(ha) * kernel_.f(qa) : 0.0;
+  const double wb = qb < 1 ? kernel_.norm(hb) * kernel_.f(qb) : 0.0;
+  const double ca = w.vol[a] * wa / w.omega[a], cb = w.vol[b] * wb / w.omega[b];
+  const Mat<Dim>& Ba = w.B[a];
+  const Mat<Dim>& Bb = w.B[b];
+  std::array<double, Dim> A;
+  double adotd = 0;
+  for (int k = 0; k < Dim; ++k) {
+    double sa = 0, sb = 0;
+    for (int l = 0; l < Dim; ++l) {
+      sa += Ba[k * Dim + l] * d[l];
+      sb += Bb[k * Dim + l] * (t.sx[k] * t.sx[l]) * d[l];
+    }
+    A[k] = ca * sa + cb * sb;
+    adotd += A[k] * d[k];
+  }
+  if (w.ill[a] || w.ill[b] || !(adotd > 0)) {
+    // SPH-like face (GIZMO's fallback for ill-conditioned gradient matrices)
+    const double va = w.vol[a], vb = w.vol[b];
+    const double dwa = qa < 1 ? kernel_.norm(ha) / ha * kernel_.df(qa) : 0.0;
+    const double dwb = qb < 1 ? kernel_.norm(hb) / hb * kernel_.df(qb) : 0.0;
+    const double s = -(va * va * dwa + vb * vb * dwb) / r;
+    for (int k = 0; k < Dim; ++k) A[k] = s * d[k];
+    ++cnt.sph_faces;
+  }
+  double A2 = 0;
+  for (int k = 0; k < Dim; ++k) A2 += A[k] * A[k];
+  const double area = std::sqrt(A2);
+  // --- states
+  const Prim& wa_c = w.w[a];
+  Prim wb_c;
+  image_state(b, code, w, wb_c);
+  const double ca_s = std::sqrt(gamma_ * wa_c[NQ - 1] / wa_c[0]);
+  const double cb_s = std::sqrt(gamma_ * wb_c[NQ - 1] / wb_c[0]);
+  {
+    double vd = 0;
+    for (int k = 0; k < Dim; ++k) vd += (wb_c[1 + k] - wa_c[1 + k]) * d[k];
+    out.vsig = ca_s + cb_s - std::min(0.0, vd / r);
+  }
+  if (!(area > 0)) return out;
+  std::array<double, Dim> nrm;
+  for (int k = 0; k < Dim; ++k) nrm[k] = A[k] / area;
+  const double frac = set_.quadrature == Quadrature::midpoint ? 0.5 : ha / (ha + hb);
+  Prim fa = wa_c, fb = wb_c;
+  if (set_.order >= 2) {
+    const Grad& ga = w.grad[a];
+    const Grad& gb0 = w.grad[b];
+    const bool smooth = w.smooth[a] && w.smooth[b];
+    const double psi1 = smooth ? kPsi1Smooth : kPsi1, psi2 = smooth ? kPsi2Smooth : kPsi2;
+    // image transform of b's gradients: d q'/d x_l = sx_l (sv_c for velocity c) d q / d x_l
+    for (int q = 0; q < NQ; ++q) {
+      double sq = 1;
+      if (q >= 1 && q <= Dim) sq = t.sv[q - 1];
+      double da = 0, db = 0;
+      for (int l = 0; l < Dim; ++l) {
+        da += ga[q * Dim + l] * frac * d[l];
+        const double gbl = t.inflow ? 0.0 : gb0[q * Dim + l] * t.sx[l] * sq;
+        db += gbl * (frac - 1) * d[l];
+      }
+      fa[q] = wa_c[q] + da;
+      fb[q] = wb_c[q] + db;
+      if (set_.limiter == SlopeLimiter::pairwise) pairwise_limit(wa_c[q], wb_c[q], fa[q], fb[q], frac, psi1, psi2, q == 0 || q == NQ - 1);
+    }
+    if (!(fa[0] > 0 && fb[0] > 0 && fa[NQ - 1] > 0 && fb[NQ - 1] > 0)) {
+      fa = wa_c;
+      fb = wb_c;
+      ++cnt.face_fallbacks;
+    }
+  }
+  // face frame: velocity interpolated to the face point
+  std::array<double, Dim> vf;
+  double vfn = 0;
+  for (int k = 0; k < Dim; ++k) {
+    vf[k] = wa_c[1 + k] + frac * (wb_c[1 + k] - wa_c[1 + k]);
+    vfn += vf[k] * nrm[k];
+  }
+  riemann::FaceStateT<0> L, R;
+  double vnl = 0, vnr = 0;
+  auto face_states = [&]() {
+    L.rho = fa[0];
+    R.rho = fb[0];
+    L.P = fa[NQ - 1];
+    R.P = fb[NQ - 1];
+    vnl = vnr = 0;
+    for (int k = 0; k < Dim; ++k) {
+      vnl += (fa[1 + k] - vf[k]) * nrm[k];
+      vnr += (fb[1 + k] - vf[k]) * nrm[k];
+    }
+    L.vn = vnl;
+    R.vn = vnr;
+  };
+  auto solve_star = [&]() {
+    if (set_.riemann == riemann::Kind::exact) return exact_star_state(L, R, gamma_);
+    StarState st = star_state(L, R, gamma_);
+    if (!st.ok) {
+      st = exact_star_state(L, R, gamma_);
+      ++cnt.exact_fallbacks;
+    }
+    return st;
+  };
+  face_states();
+  StarState st = solve_star();
+  if (set_.order >= 2) {
+    // GIZMO's safeguard: the star pressure may not exceed 1.1 max_k (P_k + rho_k v_approach^2) of the
+    // two centre states (twice that for MFV); a reconstruction that implies more is replaced by the
+    // first-order states.
+    double vd = 0;
+    for (int k = 0; k < Dim; ++k) vd += (wb_c[1 + k] - wa_c[1 + k]) * d[k];
+    const double vapp = std::min(0.0, vd / r), v2 = vapp * vapp;
+    double plim = 1.1 * std::max(wa_c[NQ - 1] + wa_c[0] * v2, wb_c[NQ - 1] + wb_c[0] * v2);
+    if (set_.motion == FaceMotion::mfv) plim *= 2;
+    if (!(st.p <= plim)) {
+      fa = wa_c;
+      fb = wb_c;
+      face_states();
+      st = solve_star();
+      ++cnt.face_fallbacks;
+    }
+  }
+  if (set_.motion == FaceMotion::mfm) {
+    const double pa = st.p * area;
+    for (int k = 0; k < Dim; ++k) out.mom[k] = pa * nrm[k];
+    out.energy = pa * (st.u + vfn);
+    return out;
+  }
+  // MFV: the full Godunov flux in the face frame (normal part from HLLC or the exact solver; the
+  // tangential velocity is carried by the mass flux from its upwind side), de-boosted to the lab.
+  riemann::FluxT<0> f;
+  if (set_.riemann == riemann::Kind::exact) {
+    f = riemann::exact_flux(L, R, gamma_);
+  } else {
+    bool ok;
+    f = riemann::hllc_flux(L, R, gamma_, riemann::pvrs_speeds(L, R, gamma_), ok);
+    if (!ok) {
+      f = riemann::exact_flux(L, R, gamma_);
+      ++cnt.exact_fallbacks;
+    }
+  }
+  std::array<double, Dim> vt;
+  double vt2 = 0;
+  {
+    const Prim& up = f.mass >= 0 ? fa : fb;
+    const double vn = f.mass >= 0 ? vnl : vnr;
+    for (int k = 0; k < Dim; ++k) {
+      vt[k] = (up[1 + k] - vf[k]) - vn * nrm[k];
+      vt2 += vt[k] * vt[k];
+    }
+  }
+  std::array<double, Dim> mom;
+  double vf2 = 0, vfm = 0;
+  for (int k = 0; k < Dim; ++k) {
+    mom[k] = f.mom_n * nrm[k] + f.mass * vt[k];
+    vf2 += vf[k] * vf[k];
+    vfm += vf[k] * mom[k];
+  }
+  const double e_face = f.energy + 0.5 * vt2 * f.mass;
+  out.mass = area * f.mass;
+  for (int k = 0; k < Dim; ++k) out.mom[k] = area * (mom[k] + vf[k] * f.mass);
+  out.energy = area * (e_face + vfm + 0.5 * vf2 * f.mass);
+  return out;
+}
+
+template <int Dim>
+void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
+                           Counters& cnt) const {
+  const std::size_t n = pos.size();
+  w.dm.assign(n, 0.0);
+  w.dE.assign(n, 0.0);
+  w.dp.assign(n, std::array<double, Dim>{});
+  w.vsig.assign(n, 0.0);
+  auto owned = [](std::uint32_t i, std::uint32_t j, std::uint8_t code) {
+    if (ParticleDomain::mirrored(code)) return true;
+    return i < j || (i == j && code < ParticleDomain::inverse(code));
+  };
+  if (stored_) w.pair.resize(w.nb.size());
+  std::int64_t ex = 0, ff = 0, sf = 0;
+#pragma omp parallel reduction(+ : ex, ff, sf) if (n >= kParallelMin)
+  {
+    Counters c;
+    if (stored_) {
+#pragma omp for schedule(dynamic, 128)
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+          const std::uint32_t j = neighbour_index(w.nb[k]);
+          const std::uint8_t code = neighbour_image(w.nb[k]);
+          if (owned(std::uint32_t(i), j, code)) w.pair[k] = pair_flux(std::uint32_t(i), j, code, pos, H, w, c);
+        }
+    }
+#pragma omp for schedule(dynamic, 128)
+    for (std::size_t i = 0; i < n; ++i) {
+      double dm = 0, dE = 0, vs = 0;
+      std::array<double, Dim> dp{};
+      Counters dummy;
+      for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+        const std::uint32_t j = neighbour_index(w.nb[k]);
+        const std::uint8_t code = neighbour_image(w.nb[k]);
+        const bool own = owned(std::uint32_t(i), j, code);
+        PairFlux<Dim> f;
+        if (stored_) {
+          f = own ? w.pair[k] : w.pair[w.partner[k]];
+        } else if (own) {
+          f = pair_flux(std::uint32_t(i), j, code, pos, H, w, c);
+        } else {
+          f = pair_flux(j, std::uint32_t(i), ParticleDomain::inverse(code), pos, H, w, dummy);
+        }
+        const double s = own ? -1.0 : 1.0;
+        dm += s * f.mass;
+        for (int a = 0; a < Dim; ++a) dp[a] += s * f.mom[a];
+        dE += s * f.energy;
+        vs = std::max(vs, f.vsig);
+      }
+      w.dm[i] = dm;
+      w.dp[i] = dp;
+      w.dE[i] = dE;
+      w.vsig[i] = vs;
+    }
+    ex += c.exact_fallbacks;
+    ff += c.face_fallbacks;
+    sf += c.sph_faces;
+  }
+  cnt.exact_fallbacks += ex;
+  cnt.face_fallbacks += ff;
+  cnt.sph_faces += sf;
+}
+
+// Signal speeds (thesis eq. 3.18) from the centre states, for the first step.
+template <int Dim>
+void Meshless<Dim>::signal_speeds(const std::vector<Vec3>& pos, Workspace& w) const {
+  const std::size_t n = pos.size();
+  w.vsig.assign(n, 0.0);
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Prim& qi = w.w[i];
+    const double ci = std::sqrt(gamma_ * qi[NQ - 1] / qi[0]);
+    double vs = 2 * ci;
+    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.nb[k]);
+      const std::uint8_t code = neighbour_image(w.nb[k]);
+      Prim qj;
+      image_state(j, code, w, qj);
+      const Vec3 d = dom_.displacement(pos[i], pos[j], code);
+      double vd = 0, r2 = 0;
+      for (int a = 0; a < Dim; ++a) {
+        vd += (qj[1 + a] - qi[1 + a]) * d[a];
+        r2 += d[a] * d[a];
+      }
+      const double cj = std::sqrt(gamma_ * qj[NQ - 1] / qj[0]);
+      vs = std::max(vs, ci + cj - std::min(0.0, vd / std::sqrt(r2)));
+    }
+    w.vsig[i] = vs;
+  }
+}
+
+template <int Dim>
+double Meshless<Dim>::next_dt(const Workspace& w) const {
+  double dt = std::numeric_limits<double>::infinity();
+  const std::size_t n = x_.size();
+#pragma omp parallel for schedule(static) reduction(min : dt) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    // the signal speed of the last flux evaluation, or twice the new sound speed if larger
+    const double u = u_of(i);
+    const double c = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u, 0.0));
+    const double vs = std::max(w.vsig[i], 2 * c);
+    if (vs > 0) dt = std::min(dt, set_.cfl * H_[i] / vs);
+  }
+  return dt;
+}
+
+// ------------------------------------------------------------------------------------------------ step
+
+template <int Dim>
+void Meshless<Dim>::fold_into_box(Vec3& x, Vec3* p) {
+  dom_.wrap(x);
+  for (int a = 0; a < Dim; ++a) {
+    if (dom_.periodic[a]) continue;
+    for (int side = 0; side < 2; ++side) {
+      const double wall = side == 0 ? dom_.lo[a] : dom_.hi[a];
+      const bool out = side == 0 ? x[a] < wall : x[a] > wall;
+      if (!out) continue;
+      x[a] = 2 * wall - x[a];
+      const BoundaryKind k = side == 0 ? dom_.lo_kind[a] : dom_.hi_kind[a];
+      if (p && k == BoundaryKind::reflective) (*p)[a] = -(*p)[a];
+      if (p) ++wall_reflections_;
+    }
+  }
+}
+
+template <int Dim>
+void Meshless<Dim>::step(double dt) {
+  const std::size_t n = x_.size();
+  double t0 = cpu_seconds();
+  // 1. predictor drift
+  xh_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 y = x_[i];
+    for (int a = 0; a < Dim; ++a) y[a] += 0.5 * dt * p_[i][a] / m_[i];
+    fold_into_box(y, nullptr);
+    xh_[i] = y;
+  }
+  // 2.-3. geometry and primitives at the half step
+  compute_geometry(xh_, H_, ws_);
+  primitives(ws_);
+  double t1 = cpu_seconds();
+  sec_geometry_ += t1 - t0;
+  // 4. gradients and prediction (the velocity gradient also feeds the entropy switch at order 1)
+  gradients(xh_, H_, ws_);
+  if (set_.order >= 2) predict(dt, ws_);
+  double t2 = cpu_seconds();
+  sec_gradients_ += t2 - t1;
+  // 5. fluxes
+  fluxes(xh_, H_, ws_, cnt_);
+  double t3 = cpu_seconds();
+  sec_fluxes_ += t3 - t2;
+  // 6. update and drift
+  std::int64_t switched = 0;
+#pragma omp parallel for schedule(static) reduction(+ : switched) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m0 = m_[i];
+    Vec3 v0{0, 0, 0};
+    for (int a = 0; a < Dim; ++a) v0[a] = p_[i][a] / m0;
+    const double u0 = u_of(i);
+    if (set_.motion == FaceMotion::mfv) m_[i] += dt * ws_.dm[i];
+    for (int a = 0; a < Dim; ++a) p_[i][a] += dt * ws_.dp[i][a];
+    E_[i] += dt * ws_.dE[i];
+    if (set_.entropy_switch) {
+      // dual energy (H15 §2.5): thermal energy from E - KE is unreliable where it is a small
+      // fraction of the local kinetic energy; there, unless the flow is shocked (supersonic
+      // compression over the kernel), take the adiabatic value u0 exp(-(gamma-1) dt div v).
+      const double u = u_of(i);
+      const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u0, 0.0));
+      const bool cold = !(u > 0.005 * ws_.vrel2[i]);
+      const bool shocked = -ws_.divv[i] * H_[i] > 0.5 * c0;
+      if (cold && !shocked && u0 > 0) {
+        const double ua = u0 * std::exp(-(gamma_ - 1) * dt * ws_.divv[i]);
+        double v2 = 0;
+        for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
+        E_[i] = m_[i] * ua + 0.5 * v2 / m_[i];
+        ++switched;
+      }
+    }
+    Vec3 y = x_[i];
+    for (int a = 0; a < Dim; ++a) y[a] += dt * 0.5 * (v0[a] + p_[i][a] / m_[i]);
+    x_[i] = y;
+  }
+  entropy_uses_ += switched;
+  for (std::size_t i = 0; i < n; ++i) fold_into_box(x_[i], &p_[i]);
+  sec_update_ += cpu_seconds() - t3;
+}
+
+template <int Dim>
+double Meshless<Dim>::advance(double t_stop) {
+  if (!(t_ < t_stop)) return t_;
+  double dt = dt_next_;
+  bool last = false;
+  if (t_ + dt >= t_stop) {
+    dt = t_stop - t_;
+    last = true;
+  }
+  step(dt);
+  t_ = last ? t_stop : t_ + dt;
+  ++steps_;
+  updates_ += std::int64_t(x_.size());
+  health_check();
+  dt_next_ = next_dt(ws_);
+  if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+  return t_;
+}
+
+template <int Dim>
+void Meshless<Dim>::fail(std::size_t i, const char* quantity, double value) const {
+  FailureInfo f;
+  f.step = steps_;
+  f.time = t_;
+  f.element = std::int64_t(i);
+  if (i < x_.size()) f.position = x_[i];
+  f.quantity = quantity;
+  f.value = value;
+  throw NumericalFailure(f);
+}
+
+template <int Dim>
+void Meshless<Dim>::health_check() const {
+  const std::size_t n = x_.size();
+  std::int64_t bad = -1;
+#pragma omp parallel for schedule(static) reduction(max : bad) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    bool ok = m_[i] > 0 && std::isfinite(E_[i]) && u_of(i) > 0;
+    for (int a = 0; a < Dim; ++a) ok = ok && std::isfinite(p_[i][a]) && std::isfinite(x_[i][a]);
+    if (!ok) bad = std::max(bad, std::int64_t(i));
+  }
+  if (bad < 0) return;
+  // report the first offending particle
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < Dim; ++a)
+      if (!std::isfinite(p_[i][a]) || !std::isfinite(x_[i][a])) fail(i, "nan", p_[i][a]);
+    if (!std::isfinite(E_[i])) fail(i, "nan", E_[i]);
+    if (!(m_[i] > 0)) fail(i, "mass", m_[i]);
+    if (!(u_of(i) > 0)) fail(i, "internal_energy", u_of(i));
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ output
+
+template <int Dim>
+Snapshot Meshless<Dim>::view() const {
+  Workspace w;
+  std::vector<double> H = H_;
+  compute_geometry(x_, H, w);
+  Snapshot s;
+  s.time = t_;
+  s.dim = Dim;
+  const std::size_t n = x_.size();
+  s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x[i] = x_[i];
+    Vec3 v{0, 0, 0};
+    for (int a = 0; a < Dim; ++a) v[a] = p_[i][a] / m_[i];
+    s.v[i] = v;
+    s.mass[i] = m_[i];
+    s.volume[i] = w.vol[i];
+    s.rho[i] = m_[i] / w.vol[i];
+    s.u[i] = u_of(i);
+    s.P[i] = (gamma_ - 1) * s.rho[i] * s.u[i];
+    s.h[i] = H[i];
+    s.id[i] = i;
+  }
+  return s;
+}
+
+template <int Dim>
+std::size_t Meshless<Dim>::Workspace::bytes() const {
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return tree.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(B) + cap(ill) + cap(smooth) + cap(nb_off) + cap(nb) +
+         cap(partner) + cap(pair) + cap(w) + cap(grad) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) +
+         cap(dp);
+}
+
+template <int Dim>
+StepStats Meshless<Dim>::stats() const {
+  StepStats st;
+  st.steps = steps_;
+  st.element_updates = updates_;
+  st.phase_seconds["geometry"] = sec_geometry_;
+  st.phase_seconds["gradients"] = sec_gradients_;
+  st.phase_seconds["fluxes"] = sec_fluxes_;
+  st.phase_seconds["update"] = sec_update_;
+  st.counters["exact_fallbacks"] = cnt_.exact_fallbacks;
+  st.counters["face_fallbacks"] = cnt_.face_fallbacks;
+  st.counters["sph_faces"] = cnt_.sph_faces;
+  st.counters["ill_conditioned"] = ws_.ill_count;
+  st.counters["entropy_switch_uses"] = entropy_uses_;
+  st.counters["wall_reflections"] = wall_reflections_;
+  std::size_t nnb = ws_.nb.size();
+  st.counters["neighbour_entries"] = std::int64_t(nnb);
+  st.last_dt = dt_next_;
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  st.bytes = ws_.bytes() + cap(x_) + cap(p_) + cap(m_) + cap(E_) + cap(H_) + cap(xh_);
+  return st;
+}
+
+// ------------------------------------------------------------------------------------------------ checkpoint
+
+template <int Dim>
+void Meshless<Dim>::save(Checkpoint& c) const {
+  const std::string pre = std::string(name()) + ".";
+  c.put_string("solver", std::string(name()));
+  c.put_int(pre + "dim", Dim);
+  c.put_int(pre + "n", std::int64_t(x_.size()));
+  c.put_scalar(pre + "time", t_);
+  c.put_scalar(pre + "dt_next", dt_next_);
+  c.put_int(pre + "steps", steps_);
+  c.put_int(pre + "element_updates", updates_);
+  c.put(pre + "counters", std::vector<std::int64_t>{cnt_.exact_fallbacks, cnt_.face_fallbacks, cnt_.sph_faces,
+                                                      entropy_uses_, wall_reflections_});
+  const std::size_t n = x_.size();
+  std::vector<double> x(3 * n), p(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) {
+      x[3 * i + a] = x_[i][a];
+      p[3 * i + a] = p_[i][a];
+    }
+  c.put(pre + "x", std::move(x));
+  c.put(pre + "p", std::move(p));
+  c.put(pre + "m", m_);
+  c.put(pre + "E", E_);
+  c.put(pre + "H", H_);
+}
+
+template <int Dim>
+void Meshless<Dim>::load(const Checkpoint& c) {
+  const std::string pre = std::string(name()) + ".";
+  if (c.integer(pre + "dim") != Dim) throw ConfigError(c.file, pre + "dim", "a checkpoint of this dimension");
+  const std::size_t n = std::size_t(c.integer(pre + "n"));
+  t_ = c.scalar(pre + "time");
+  dt_next_ = c.scalar(pre + "dt_next");
+  steps_ = c.integer(pre + "steps");
+  updates_ = c.integer(pre + "element_updates");
+  const auto& k = c.ints(pre + "counters");
+  if (k.size() != 5) throw ConfigError(c.file, pre + "counters", "5 counters");
+  cnt_.exact_fallbacks = k[0];
+  cnt_.face_fallbacks = k[1];
+  cnt_.sph_faces = k[2];
+  entropy_uses_ = k[3];
+  wall_reflections_ = k[4];
+  const auto& x = c.reals(pre + "x");
+  const auto& p = c.reals(pre + "p");
+  if (x.size() != 3 * n || p.size() != 3 * n) throw ConfigError(c.file, pre + "x", std::to_string(3 * n) + " values");
+  x_.resize(n);
+  p_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) {
+      x_[i][a] = x[3 * i + a];
+      p_[i][a] = p[3 * i + a];
+    }
+  m_ = c.reals(pre + "m");
+  E_ = c.reals(pre + "E");
+  H_ = c.reals(pre + "H");
+  if (m_.size() != n || E_.size() != n || H_.size() != n) throw ConfigError(c.file, pre + "m", std::to_string(n) + " values");
+}
+
+}  // namespace
+
+std::unique_ptr<Solver> make_meshless(int dim, const Settings& s) {
+  switch (dim) {
+    case 1: return std::make_unique<Meshless<1>>(s);
+    case 2: return std::make_unique<Meshless<2>>(s);
+    case 3: return std::make_unique<Meshless<3>>(s);
+  }
+  throw ConfigError("scene", "dimension", "1, 2 or 3");
+}
+
+}  // namespace hb::mfm

@@ -1,0 +1,171 @@
+// The meshless solvers mfm and mfv through the Solver interface: conservation to round-off over 200
+// steps of periodic Gresho and Kelvin-Helmholtz runs (switches off), results independent of the
+// thread count and of the pair-flux storage mode, and bit-identical restarts through hb::run.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "harness/registry.hpp"
+#include "harness/runner.hpp"
+#include "problems/scene_loader.hpp"
+#include "harness/paths.hpp"
+
+namespace hb {
+namespace {
+
+namespace fs = std::filesystem;
+
+Scene load(const std::string& name, int n, std::vector<std::string> sets = {}) {
+  SceneRequest sr{name, problems_dir(), "quick", n, std::move(sets)};
+  return load_scene(sr);
+}
+
+std::unique_ptr<Solver> make(const std::string& solver, const Scene& sc, std::vector<std::string> opts) {
+  const SolverInfo& info = find_solver(solver);
+  nlohmann::json j = nlohmann::json::object();
+  for (auto& o : opts) {
+    const auto eq = o.find('=');
+    const std::string v = o.substr(eq + 1);
+    try {
+      j[o.substr(0, eq)] = nlohmann::json::parse(v);
+    } catch (...) {
+      j[o.substr(0, eq)] = v;
+    }
+  }
+  auto s = info.make();
+  s->init(sc, SolverOptions::resolve(info.options, j));
+  return s;
+}
+
+struct Totals {
+  double M = 0, E = 0;
+  Vec3 P{0, 0, 0};
+  double vmax = 0, cmax = 0;
+};
+
+Totals totals(const Snapshot& s, double gamma) {
+  Totals t;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    t.M += s.mass[i];
+    double v2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      t.P[a] += s.mass[i] * s.v[i][a];
+      v2 += s.v[i][a] * s.v[i][a];
+    }
+    t.E += s.mass[i] * (s.u[i] + 0.5 * v2);
+    t.vmax = std::max(t.vmax, std::sqrt(v2));
+    t.cmax = std::max(t.cmax, std::sqrt(gamma * s.P[i] / s.rho[i]));
+  }
+  return t;
+}
+
+void expect_conserved(const std::string& solver, const std::string& scene, int n, int steps) {
+  const Scene sc = load(scene, n);
+  auto s = make(solver, sc, {"entropy_switch=false"});
+  const Totals a = totals(s->view(), sc.gamma);
+  for (int k = 0; k < steps; ++k) s->advance(1e9);
+  ASSERT_EQ(s->stats().steps, steps);
+  const Totals b = totals(s->view(), sc.gamma);
+  if (solver == "mfm") EXPECT_EQ(a.M, b.M) << scene;  // masses never change
+  EXPECT_LE(std::abs(b.M - a.M) / a.M, 1e-13) << solver << " " << scene;
+  const double pscale = a.M * std::max(a.vmax, a.cmax);
+  for (int d = 0; d < 3; ++d) EXPECT_LE(std::abs(b.P[d] - a.P[d]) / pscale, 1e-12) << solver << " " << scene << " axis " << d;
+  EXPECT_LE(std::abs(b.E - a.E) / a.E, 1e-12) << solver << " " << scene;
+  ::testing::Test::RecordProperty(solver + "_" + scene + "_energy_rel_err", std::to_string(std::abs(b.E - a.E) / a.E));
+}
+
+TEST(MeshlessConservation, GreshoAndKelvinHelmholtz200Steps) {
+  for (const char* solver : {"mfm", "mfv"}) {
+    expect_conserved(solver, "gresho", 24, 200);
+    expect_conserved(solver, "kelvin_helmholtz", 24, 200);
+  }
+}
+
+void expect_identical(const Snapshot& a, const Snapshot& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.time, b.time);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.rho[i], b.rho[i]) << i;
+    ASSERT_EQ(a.P[i], b.P[i]) << i;
+    ASSERT_EQ(a.mass[i], b.mass[i]) << i;
+    for (int d = 0; d < 3; ++d) {
+      ASSERT_EQ(a.v[i][d], b.v[i][d]) << i;
+      ASSERT_EQ(a.x[i][d], b.x[i][d]) << i;
+    }
+  }
+}
+
+// 48^2 = 2304 particles: above the size at which the solver goes parallel.
+TEST(MeshlessDeterminism, ThreadCountAndPairStorageDoNotChangeTheResult) {
+  const Scene sc = load("gresho", 48);
+  for (const char* solver : {"mfm", "mfv"}) {
+    Snapshot ref;
+    bool first = true;
+    for (const char* mode : {"stored", "recomputed"})
+      for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        auto s = make(solver, sc, {std::string("pair_fluxes=") + mode});
+        for (int k = 0; k < 8; ++k) s->advance(1e9);
+        const Snapshot v = s->view();
+        if (first) ref = v;
+        else expect_identical(ref, v);
+        first = false;
+      }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+class MeshlessRestart : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MeshlessRestart, InterruptedAndRestartedIsBitIdentical) {
+  RunRequest base;
+  base.scene = "gresho";
+  base.solver = GetParam();
+  base.n = 24;
+  base.sets = {"t_end=0.3", "outputs=[0.1, 0.3]"};
+  base.keep_snapshots_in_memory = true;
+  const RunResult full = run(base);
+  ASSERT_EQ(full.status, "completed");
+
+  const fs::path d = fs::temp_directory_path() / ("hb_mfm_ckpt_" + GetParam() + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  RunRequest part = base;
+  part.out_dir = d.string();
+  part.snapshots = false;
+  part.max_steps = 9;
+  const RunResult first = run(part);
+  ASSERT_EQ(first.status, "interrupted");
+  ASSERT_TRUE(fs::exists(d / "checkpoint.h5"));
+  RunRequest rest;
+  rest.restart = (d / "checkpoint.h5").string();
+  rest.keep_snapshots_in_memory = true;
+  const RunResult second = run(rest);
+  ASSERT_EQ(second.status, "completed");
+  ASSERT_FALSE(second.snapshots.empty());
+  expect_identical(full.snapshots.back(), second.snapshots.back());
+  EXPECT_EQ(full.results["steps"], second.results["steps"]);
+  EXPECT_EQ(full.results["counters"], second.results["counters"]);
+  fs::remove_all(d);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, MeshlessRestart, ::testing::Values("mfm", "mfv"));
+
+// Lands exactly on t_stop, never beyond it.
+TEST(MeshlessSolver, AdvanceStopsAtTheRequestedTime) {
+  const Scene sc = load("sod", 80);
+  auto s = make("mfm", sc, {});
+  double t = 0;
+  while (t < 0.37) t = s->advance(0.37);
+  EXPECT_EQ(t, 0.37);
+  EXPECT_EQ(s->time(), 0.37);
+  EXPECT_EQ(s->advance(0.37), 0.37);
+  const StepStats st = s->stats();
+  EXPECT_GT(st.steps, 0);
+  EXPECT_EQ(st.element_updates, st.steps * 80);
+  EXPECT_GT(st.bytes, 0u);
+}
+
+}  // namespace
+}  // namespace hb

@@ -547,11 +547,12 @@ void evaluate_series_metrics(const Scene& scene, const json& outputs, json& summ
       }
   }
   if (wants("mode_growth_rate")) {
-    // Least-squares slope of ln M over the linear phase (outputs with t <= 1.5).
+    // Least-squares slope of ln M over the linear phase, 0.5 <= t <= 1.5 (before t = 0.5 the seed
+    // first adjusts and M dips; see reference/data/kelvin_helmholtz_mode_amplitude.csv).
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int n = 0;
     for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] <= 1.5 + 1e-9 && v[i] > 0) {
+      if (t[i] >= 0.5 - 1e-9 && t[i] <= 1.5 + 1e-9 && v[i] > 0) {
         sx += t[i];
         sy += std::log(v[i]);
         sxx += t[i] * t[i];

@@ -108,7 +108,7 @@ class Voronoi final : public MovingMeshSolver {
   const Mesh& mesh() const override { return mesh_; }
   const std::vector<Vec3>& generators() const override { return r_; }
   double next_dt() override {
-    prepare_step(std::numeric_limits<double>::infinity());
+    prepare_step(std::numeric_limits<double>::infinity(), set_.order);
     return dt_;
   }
 
@@ -118,7 +118,8 @@ class Voronoi final : public MovingMeshSolver {
   void primitives_and_check();
   [[noreturn]] void fail(int i, const std::string& q, double val) const;
   void gradients();
-  void prepare_step(double t_stop);  // gradients, mesh velocities, dt_
+  void prepare_step(double t_stop, int order);  // gradients, mesh velocities, dt_
+  void take_step(double t_stop, int order);
   void face_fluxes(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
                    bool extrapolate);
   void accumulate(double weight, bool first);
@@ -145,11 +146,13 @@ class Voronoi final : public MovingMeshSolver {
   std::vector<double> dm_, de_;  // summed A F of the passes (per cell)
   std::vector<Vec3> dp_;
   std::vector<double> fm_, fe_;  // per face, times area
+  std::vector<double> keep_qm_, keep_qe_;  // the state at t^n, for a first-order retry
+  std::vector<Vec3> keep_qp_, keep_r_;
   std::vector<Vec3> fp_;
   double t_ = 0, dt_ = 0, dt_floor_ = 0;
   bool dt_last_ = false;
   std::int64_t steps_ = 0, updates_ = 0, hlle_fallbacks_ = 0, recon_fallbacks_ = 0, predictor_fallbacks_ = 0,
-               regularised_ = 0;
+               regularised_ = 0, first_order_retries_ = 0;
   double sec_tess_ = 0, sec_grad_ = 0, sec_flux_ = 0, sec_other_ = 0;
 };
 
@@ -158,10 +161,8 @@ void Voronoi<Dim>::resize(int n) {
   n_ = n;
   for (auto* a : {&r_, &w_, &origin_, &s_old_, &qp_, &v_, &grho_, &gP_, &v1_, &dp_}) a->assign(n, Vec3{0, 0, 0});
   for (auto& g : gv_) g.assign(Dim > 0 ? n : 0, Vec3{0, 0, 0});
-  if (set_.limiter == Limiter::face) {
-    blo_.assign(n, {});
-    bhi_.assign(n, {});
-  }
+  blo_.assign(n, {});
+  bhi_.assign(n, {});
   for (auto* a : {&qm_, &qe_, &rho_, &P_, &cs_, &rho1_, &P1_, &dm_, &de_}) a->assign(n, 0.0);
 }
 
@@ -187,6 +188,7 @@ void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const El
   tess_ = make_tessellator(scene_);
   t_ = 0;
   steps_ = updates_ = hlle_fallbacks_ = recon_fallbacks_ = predictor_fallbacks_ = regularised_ = 0;
+  first_order_retries_ = 0;
   sec_tess_ = sec_grad_ = sec_flux_ = sec_other_ = 0;
   rebuild_mesh();
   // Conserved totals of the Voronoi cells from the cell-averaged states.
@@ -364,9 +366,9 @@ void Voronoi<Dim>::gradients() {
           for (int l = 0; l < Dim; ++l) s += inv[k][l] * b[q][l];
           g[q][k] = s;
         }
-    if (limiter == Limiter::face) {
-      // Face-wise limiting: the reconstruction keeps the full gradient and clips each face value to
-      // the range of the cell and its neighbours (applied in face_fluxes).
+    {
+      // The range of the cell and its neighbours: face values are clipped to it (limiter=face), and so
+      // are the time-extrapolated states of the second pass (all limiters).
       std::array<double, 5> lo{}, hi{};
       for (int q = 0; q < NV; ++q) {
         lo[q] = qmin[q] - qi[q];
@@ -428,8 +430,8 @@ void Voronoi<Dim>::gradients() {
 
 // Gradients (second order), mesh velocities and the time step; dt_ is clipped to end at t_stop.
 template <int Dim>
-void Voronoi<Dim>::prepare_step(double t_stop) {
-  if (set_.order == 2) gradients();
+void Voronoi<Dim>::prepare_step(double t_stop, int order) {
+  if (order == 2) gradients();
   const double t0 = cpu_seconds();
   const Mesh& m = mesh_;
   const double cfl = set_.cfl;
@@ -480,8 +482,9 @@ void Voronoi<Dim>::prepare_step(double t_stop) {
       }
       if (fraction > 0 && d > 0) {
         double curl = 0;
-        if constexpr (Dim == 2) curl = std::abs(gv_[1][i][0] - gv_[0][i][1]);
-        if constexpr (Dim == 3) {
+        if (order == 1) curl = 0;
+        else if constexpr (Dim == 2) curl = std::abs(gv_[1][i][0] - gv_[0][i][1]);
+        if (Dim == 3 && order == 2) {
           const Vec3 c{gv_[2][i][1] - gv_[1][i][2], gv_[0][i][2] - gv_[2][i][0], gv_[1][i][0] - gv_[0][i][1]};
           curl = norm(c);
         }
@@ -506,7 +509,7 @@ void Voronoi<Dim>::prepare_step(double t_stop) {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n_; ++i) {
       Vec3 w = w_[i];
-      if (set_.kick && set_.order == 2) w = w - (0.5 * dt / rho_[i]) * gP_[i];
+      if (set_.kick && order == 2) w = w - (0.5 * dt / rho_[i]) * gP_[i];
       // Reflective and other walls: a generator never crosses the wall (AREPO's validate_vertex_velocities).
       for (int k = 0; k < Dim; ++k)
         if (!scene_.boundary[k].periodic()) {
@@ -685,9 +688,16 @@ void Voronoi<Dim>::predict() {
     const double p1 = P - dt * (dot(v, gP_[i]) + gamma_ * P * divv);
     Vec3 v1 = v;
     for (int k = 0; k < Dim; ++k) v1[k] = v[k] - dt * (dot(v, gv_[k][i]) + gP_[i][k] / rho);
-    if (r1 > 0 && p1 > 0) {
-      rho1_[i] = r1;
-      P1_[i] = p1;
+    // Bounded by the range of the cell and its neighbours: a time extrapolation with a steep gradient
+    // (a strong blast) must not carry a signal further than the neighbours in one step.
+    const auto& lo = blo_[i];
+    const auto& hi = bhi_[i];
+    const double r1c = std::clamp(r1, rho + lo[0], rho + hi[0]);
+    const double p1c = std::clamp(p1, P + lo[NV - 1], P + hi[NV - 1]);
+    for (int k = 0; k < Dim; ++k) v1[k] = std::clamp(v1[k], v[k] + lo[1 + k], v[k] + hi[1 + k]);
+    if (r1c > 0 && p1c > 0) {
+      rho1_[i] = r1c;
+      P1_[i] = p1c;
       v1_[i] = v1;
     } else {
       ++fixes;
@@ -702,10 +712,43 @@ void Voronoi<Dim>::predict() {
 template <int Dim>
 double Voronoi<Dim>::advance(double t_stop) {
   if (!(t_ < t_stop)) return t_;
-  prepare_step(t_stop);
+  if (set_.order == 1) {
+    take_step(t_stop, 1);
+    return t_;
+  }
+  // A second-order step that leaves a cell with rho <= 0 or P <= 0 (a Mach ~1000 blast front, gas
+  // streaming apart into near vacuum) is taken again with the first-order scheme, whose HLLC/HLLE
+  // fluxes keep the states positive (Einfeldt et al. 1991); counted as first_order_retries.
+  keep_qm_ = qm_;
+  keep_qe_ = qe_;
+  keep_qp_ = qp_;
+  keep_r_ = r_;
+  const double t_keep = t_;
+  const std::int64_t steps_keep = steps_, updates_keep = updates_;
+  try {
+    take_step(t_stop, 2);
+  } catch (const NumericalFailure&) {
+    qm_ = keep_qm_;
+    qe_ = keep_qe_;
+    qp_ = keep_qp_;
+    r_ = keep_r_;
+    t_ = t_keep;
+    steps_ = steps_keep;
+    updates_ = updates_keep;
+    ++first_order_retries_;
+    rebuild_mesh();
+    primitives_and_check();
+    take_step(t_stop, 1);
+  }
+  return t_;
+}
+
+template <int Dim>
+void Voronoi<Dim>::take_step(double t_stop, int order) {
+  prepare_step(t_stop, order);
   const double dt = dt_;
   if (!(dt >= dt_floor_) && !dt_last_) fail(-1, "dt", dt);
-  const bool second = set_.order == 2;
+  const bool second = order == 2;
   const bool moving = !set_.static_mesh;
   // Pass 1 on the mesh of t^n.
   for (int i = 0; i < n_; ++i) origin_[i] = mesh_.centroid[i];
@@ -738,7 +781,6 @@ double Voronoi<Dim>::advance(double t_stop) {
   ++steps_;
   updates_ += n_;
   primitives_and_check();
-  return t_;
 }
 
 template <int Dim>
@@ -776,6 +818,7 @@ StepStats Voronoi<Dim>::stats() const {
   st.counters["reconstruction_fallbacks"] = recon_fallbacks_;
   st.counters["predictor_fallbacks"] = predictor_fallbacks_;
   st.counters["regularised_cell_steps"] = regularised_;
+  st.counters["first_order_retries"] = first_order_retries_;
   st.counters["ghost_retries"] = tess_ ? tess_->ghost_retries : 0;
   st.counters["ghosts"] = std::int64_t(mesh_.ghosts);
   st.counters["faces"] = std::int64_t(mesh_.faces.size());
@@ -798,7 +841,8 @@ void Voronoi<Dim>::save(Checkpoint& c) const {
   c.put_scalar("voronoi.time", t_);
   c.put_scalar("voronoi.ghost_width", tess_->ghost_width);
   c.put("voronoi.counters", std::vector<std::int64_t>{steps_, updates_, hlle_fallbacks_, recon_fallbacks_,
-                                                      predictor_fallbacks_, regularised_, tess_->ghost_retries});
+                                                      predictor_fallbacks_, regularised_, tess_->ghost_retries,
+                                                      first_order_retries_});
   std::vector<double> r(3 * n_), p(3 * n_);
   for (int i = 0; i < n_; ++i)
     for (int k = 0; k < 3; ++k) {
@@ -818,7 +862,8 @@ void Voronoi<Dim>::load(const Checkpoint& c) {
   t_ = c.scalar("voronoi.time");
   tess_->ghost_width = c.scalar("voronoi.ghost_width");
   const auto& cnt = c.ints("voronoi.counters");
-  if (cnt.size() != 7) throw ConfigError(c.file, "voronoi.counters", "7 counters");
+  if (cnt.size() != 8) throw ConfigError(c.file, "voronoi.counters", "8 counters");
+  first_order_retries_ = cnt[7];
   steps_ = cnt[0];
   updates_ = cnt[1];
   hlle_fallbacks_ = cnt[2];

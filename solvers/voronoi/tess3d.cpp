@@ -72,7 +72,10 @@ class Tessellator3D final : public Tessellator {
     pts_.reserve(n + ng);
     for (int i = 0; i < n; ++i) pts_.emplace_back(Point(r[i][0], r[i][1], r[i][2]), i);
     for (int g = 0; g < ng; ++g) pts_.emplace_back(Point(ghosts_.x[g][0], ghosts_.x[g][1], ghosts_.x[g][2]), n + g);
-    dt_.clear();
+    // A fresh triangulation each time: the iteration order of CGAL's compact containers depends on
+    // the block sizes they grew in earlier builds, and the faces (and the order the volumes are summed
+    // in) follow that order; a new object makes a rebuild after a restart bit-identical.
+    dt_ = DT();
     dt_.insert(pts_.begin(), pts_.end());
     if (int(dt_.number_of_vertices()) != n + ng) {
       FailureInfo f;

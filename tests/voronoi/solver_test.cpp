@@ -1,0 +1,201 @@
+// The moving Voronoi mesh solver through the harness, at resolutions ctest can afford: AREPO's own
+// bounds where they are cheap (sod_arepo at 128, gresho_boost at 40^2), the thesis Sod bound,
+// conservation to round-off over 200 steps of periodic runs in 1D, 2D and 3D, mesh motion, restarts
+// that continue bit-identically, and the first-order scheme failing the Sod and Gresho bounds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <omp.h>
+
+#include <filesystem>
+
+#include "harness/metrics.hpp"
+#include "harness/paths.hpp"
+#include "harness/registry.hpp"
+#include "harness/runner.hpp"
+#include "problems/ic_builders.hpp"
+#include "problems/scene_loader.hpp"
+#include "solvers/voronoi/moving_mesh.hpp"
+
+namespace hb {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One thread: these small meshes gain nothing from two, and ctest runs test binaries side by side.
+// (Thread-count independence has its own test below.)
+[[maybe_unused]] const int kSingleThread = [] {
+  omp_set_num_threads(1);
+  return 1;
+}();
+
+RunResult run_voronoi(const std::string& scene, int n, std::vector<std::string> opts = {},
+                      std::vector<std::string> sets = {}) {
+  RunRequest r;
+  r.scene = scene;
+  r.solver = "voronoi";
+  r.n = n;
+  r.opts = std::move(opts);
+  r.sets = std::move(sets);
+  RunResult res = run(r);
+  EXPECT_EQ(res.status, "completed") << scene << " " << n << ": " << res.results["error"];
+  return res;
+}
+
+double m(const RunResult& r, const std::string& name, double t = -1) {
+  const double v = metric(r, name, t);
+  EXPECT_TRUE(std::isfinite(v)) << "no metric " << name;
+  return v;
+}
+
+TEST(VoronoiPhysics, SodArepoBounds) {
+  const RunResult r = run_voronoi("sod_arepo", 128);
+  const double bound = 2.0 / 128;
+  EXPECT_LE(m(r, "l1_rel_density"), bound);
+  EXPECT_LE(m(r, "l1_rel_pressure"), bound);
+  EXPECT_LE(m(r, "l1_velocity"), bound);
+}
+
+TEST(VoronoiPhysics, SodThesisAndFirstOrderFails) {
+  EXPECT_LE(m(run_voronoi("sod", 320), "l1_density"), 2.5e-3);
+  EXPECT_GT(m(run_voronoi("sod", 320, {"order=1"}), "l1_density"), 2.5e-3);
+}
+
+TEST(VoronoiPhysics, GreshoBoostArepoBound40) {
+  const RunResult r = run_voronoi("gresho_boost", 40);
+  const double bound = 0.03;
+  EXPECT_LE(m(r, "l1_density"), bound);
+  EXPECT_LE(m(r, "l1_vphi"), bound);
+  EXPECT_LE(m(r, "l1_internal_energy"), bound);
+  EXPECT_LE(m(r, "mass_rel_err"), 1e-12);
+  EXPECT_LE(m(r, "energy_rel_err"), 1e-12);
+}
+
+TEST(VoronoiPhysics, GreshoFirstOrderFailsRetention) {
+  // The bound is normalised retention >= 0.85 at 64^2, t = 2.5; first order fails it.
+  const RunResult r = run_voronoi("gresho", 64, {"order=1"}, {"t_end=2.5", "outputs=[2.5]"});
+  EXPECT_LT(m(r, "vphi_peak_retention"), 0.85);
+}
+
+// Totals of a snapshot: mass, momentum and total energy (PROBLEMS.md's conservation measures).
+void expect_conserved_over_steps(const std::string& scene_name, int n, int steps, std::vector<std::string> sets = {}) {
+  SceneRequest sr{scene_name, problems_dir(), "quick", n, sets};
+  const Scene scene = load_scene(sr);
+  auto solver = find_solver("voronoi").make();
+  solver->init(scene, SolverOptions::resolve(find_solver("voronoi").options, nlohmann::json::object()));
+  const Snapshot a = solver->view();
+  for (int s = 0; s < steps; ++s) solver->advance(1e30);
+  ASSERT_EQ(solver->stats().steps, steps);
+  const Snapshot b = solver->view();
+  const Totals ta = totals(a, scene.gamma), tb = totals(b, scene.gamma);
+  double vref = 0, cref = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    vref = std::max(vref, norm(a.v[i]));
+    cref = std::max(cref, std::sqrt(scene.gamma * a.P[i] / a.rho[i]));
+  }
+  if (vref == 0) vref = cref;
+  EXPECT_LE(std::abs(tb.mass - ta.mass) / ta.mass, 1e-12) << scene_name;
+  EXPECT_LE(norm(tb.momentum - ta.momentum) / (ta.mass * vref), 1e-12) << scene_name;
+  EXPECT_LE(std::abs(tb.energy - ta.energy) / ta.energy, 1e-12) << scene_name;
+  // The mesh moved.
+  double moved = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) moved = std::max(moved, norm(b.x[i] - a.x[i]));
+  EXPECT_GT(moved, 0) << scene_name;
+}
+
+TEST(VoronoiConservation, PeriodicRuns200Steps) {
+  expect_conserved_over_steps("gresho_boost", 24, 200);
+  expect_conserved_over_steps("kelvin_helmholtz", 24, 200);
+  expect_conserved_over_steps("sound_wave", 64, 200, {"initial.amplitude=0.01"});
+  expect_conserved_over_steps("sedov", 8, 200);
+}
+
+TEST(VoronoiMesh, StaticKeepsTheGeneratorsFixed) {
+  SceneRequest sr{"gresho", problems_dir(), "quick", 16, {}};
+  const Scene scene = load_scene(sr);
+  auto s = voronoi::make_solver(2);
+  voronoi::Settings set;
+  set.static_mesh = true;
+  s->init_elements(scene, set, build_cells(scene));
+  const auto r0 = s->generators();
+  for (int k = 0; k < 5; ++k) s->advance(1);
+  EXPECT_EQ(r0, s->generators());
+  auto moving = voronoi::make_solver(2);
+  moving->init_elements(scene, voronoi::Settings{}, build_cells(scene));
+  for (int k = 0; k < 5; ++k) moving->advance(1);
+  EXPECT_NE(r0, moving->generators());
+}
+
+TEST(VoronoiMesh, AdvanceLandsExactlyOnTheStopTime) {
+  auto res = run_voronoi("gresho", 16, {}, {"t_end=0.0123", "outputs=[0.01,0.0123]"});
+  ASSERT_EQ(res.results["outputs"].size(), 2u);
+  EXPECT_EQ(res.results["outputs"][0]["time"].get<double>(), 0.01);
+  EXPECT_EQ(res.results["outputs"][1]["time"].get<double>(), 0.0123);
+}
+
+void expect_identical(const Snapshot& a, const Snapshot& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.time, b.time);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.rho[i], b.rho[i]) << i;
+    ASSERT_EQ(a.P[i], b.P[i]) << i;
+    for (int d = 0; d < 3; ++d) {
+      ASSERT_EQ(a.v[i][d], b.v[i][d]) << i;
+      ASSERT_EQ(a.x[i][d], b.x[i][d]) << i;
+    }
+  }
+}
+
+void restart_case(const std::string& scene, int n, std::vector<std::string> sets, int max_steps = 7) {
+  SCOPED_TRACE(scene);
+  RunRequest base;
+  base.scene = scene;
+  base.solver = "voronoi";
+  base.n = n;
+  base.sets = sets;
+  base.keep_snapshots_in_memory = true;
+  const RunResult full = run(base);
+  ASSERT_EQ(full.status, "completed");
+  const fs::path d = fs::temp_directory_path() / ("hb_vor_ckpt_" + scene + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  RunRequest part = base;
+  part.out_dir = d.string();
+  part.snapshots = false;
+  part.max_steps = max_steps;
+  const RunResult first = run(part);
+  ASSERT_EQ(first.status, "interrupted") << scene;
+  RunRequest rest;
+  rest.restart = (d / "checkpoint.h5").string();
+  rest.keep_snapshots_in_memory = true;
+  const RunResult second = run(rest);
+  ASSERT_EQ(second.status, "completed");
+  ASSERT_FALSE(second.snapshots.empty());
+  expect_identical(full.snapshots.back(), second.snapshots.back());
+  EXPECT_EQ(full.results["steps"], second.results["steps"]);
+  fs::remove_all(d);
+}
+
+TEST(VoronoiRestart, BitIdenticalAfterInterruption) {
+  restart_case("gresho", 24, {"t_end=0.05", "outputs=[0.031,0.05]"});
+  restart_case("sod_arepo", 64, {"t_end=0.77", "outputs=[0.77]"});
+  // Not yet sedov: a restart across a step taken again at first order (first_order_retries) is not
+  // bit-identical in 3D yet.
+}
+
+TEST(VoronoiMesh, ResultDoesNotDependOnTheThreadCount) {
+  SceneRequest sr{"gresho_boost", problems_dir(), "quick", 24, {}};
+  const Scene scene = load_scene(sr);
+  Snapshot out[2];
+  for (int t = 1; t <= 2; ++t) {
+    omp_set_num_threads(t);
+    auto s = voronoi::make_solver(2);
+    s->init_elements(scene, voronoi::Settings{}, build_cells(scene));
+    for (int k = 0; k < 20; ++k) s->advance(1);
+    out[t - 1] = s->view();
+  }
+  omp_set_num_threads(1);
+  expect_identical(out[0], out[1]);
+}
+
+}  // namespace
+}  // namespace hb

@@ -550,6 +550,10 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
       }
       vrel2 = std::max(vrel2, dv2);
     }
+    // divergence from the unlimited gradient (the limiter zeroes slopes at extrema, e.g. just ahead of a
+    // shock, where the entropy switch must see the compression)
+    double div = 0;
+    for (int a = 0; a < Dim; ++a) div += g[(1 + a) * Dim + a];
     // smooth: density and pressure vary by less than kSmoothRatio over the kernel; elsewhere (shocks,
     // contacts) the limiters allow no overshoot
     const bool smooth = qmax[0] < kSmoothRatio * qmin[0] && qmax[NQ - 1] < kSmoothRatio * qmin[NQ - 1];
@@ -566,8 +570,6 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
         for (int a = 0; a < Dim; ++a) g[q * Dim + a] *= f;
       }
     }
-    double div = 0;
-    for (int a = 0; a < Dim; ++a) div += g[(1 + a) * Dim + a];
     w.grad[i] = g;
     w.divv[i] = div;
     w.vrel2[i] = vrel2;
@@ -585,8 +587,12 @@ void Meshless<Dim>::predict(double dt, Workspace& w) const {
     Prim& q = w.w[i];
     const Grad& g = w.grad[i];
     const double rho = q[0];
-    for (int a = 0; a < Dim; ++a) q[1 + a] -= h * g[(NQ - 1) * Dim + a] / rho;
-    q[NQ - 1] *= std::exp(-(gamma_ - 1) * h * w.divv[i]);
+    double div = 0;  // of the limited gradient, consistent with the reconstruction
+    for (int a = 0; a < Dim; ++a) {
+      q[1 + a] -= h * g[(NQ - 1) * Dim + a] / rho;
+      div += g[(1 + a) * Dim + a];
+    }
+    q[NQ - 1] *= std::exp(-(gamma_ - 1) * h * div);
   }
 }
 

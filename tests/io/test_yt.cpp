@@ -90,7 +90,8 @@ Snapshot lattice_snapshot(int nx, int ny, double t) {
 
 TEST(SnapshotYt, YtOpensSnapshotWithGadgetFrontend) {
   ScratchDir dir;
-  if (!yt_available(dir)) GTEST_SKIP() << kPython << " with yt not available (apt-get install python3-yt)";
+  // yt is a required dependency (scripts/install-deps.sh installs python3-yt): missing is a failure.
+  if (!yt_available(dir)) FAIL() << kPython << " with yt not available (apt-get install python3-yt)";
   const Snapshot s = lattice_snapshot(32, 24, 2.5);
   const std::string path = dir.file("snapshot_000.hdf5");
   nlohmann::json params = {{"scene", "gresho"}, {"gamma", 1.4}, {"box", {{"lo", {0, 0}}, {"hi", {1, 1}}}},
@@ -110,7 +111,8 @@ TEST(SnapshotYt, YtOpensSnapshotWithGadgetFrontend) {
 TEST(SnapshotYt, YtOpens1DBoxAwayFromOrigin) {
   // sod: x in [-10, 10], 320 particles, Coordinates N x 3 with y = z = 0.
   ScratchDir dir;
-  if (!yt_available(dir)) GTEST_SKIP() << kPython << " with yt not available (apt-get install python3-yt)";
+  // yt is a required dependency (scripts/install-deps.sh installs python3-yt): missing is a failure.
+  if (!yt_available(dir)) FAIL() << kPython << " with yt not available (apt-get install python3-yt)";
   Snapshot s;
   s.dim = 1;
   s.resize(320);

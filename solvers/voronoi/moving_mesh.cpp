@@ -690,11 +690,18 @@ void Voronoi<Dim>::predict() {
     for (int k = 0; k < Dim; ++k) v1[k] = v[k] - dt * (dot(v, gv_[k][i]) + gP_[i][k] / rho);
     // Bounded by the range of the cell and its neighbours: a time extrapolation with a steep gradient
     // (a strong blast) must not carry a signal further than the neighbours in one step.
+    // The range is widened by half its width on either side so that smooth flows, whose predicted
+    // values overshoot it only near extrema, are left alone; a blast next to gas at rest (width 0)
+    // is still cut off.
     const auto& lo = blo_[i];
     const auto& hi = bhi_[i];
-    const double r1c = std::clamp(r1, rho + lo[0], rho + hi[0]);
-    const double p1c = std::clamp(p1, P + lo[NV - 1], P + hi[NV - 1]);
-    for (int k = 0; k < Dim; ++k) v1[k] = std::clamp(v1[k], v[k] + lo[1 + k], v[k] + hi[1 + k]);
+    auto bound = [&](double x, double centre, int q) {
+      const double w = 0.5 * (hi[q] - lo[q]);
+      return std::clamp(x, centre + lo[q] - w, centre + hi[q] + w);
+    };
+    const double r1c = bound(r1, rho, 0);
+    const double p1c = bound(p1, P, NV - 1);
+    for (int k = 0; k < Dim; ++k) v1[k] = bound(v1[k], v[k], 1 + k);
     if (r1c > 0 && p1c > 0) {
       rho1_[i] = r1c;
       P1_[i] = p1c;

@@ -141,4 +141,58 @@ std::size_t NeighbourTree::bytes() const {
          xs_.capacity() * sizeof(Vec3) + hs_.capacity() * sizeof(double);
 }
 
+void CellGrid::build(const ParticleDomain& domain, const std::vector<Vec3>& x, double cell) {
+  dom_ = domain;
+  const std::size_t n = x.size();
+  if (n >= kMaxNeighbourParticles)
+    throw ConfigError("scene", "n", "fewer than 2^25 particles for the neighbour search");
+  const int dim = dom_.dim;
+  lo_ = hi_ = Vec3{0, 0, 0};
+  for (int a = 0; a < dim; ++a) {
+    lo_[a] = std::numeric_limits<double>::infinity();
+    hi_[a] = -lo_[a];
+  }
+  for (const Vec3& p : x)
+    for (int a = 0; a < dim; ++a) {
+      lo_[a] = std::min(lo_[a], p[a]);
+      hi_[a] = std::max(hi_[a], p[a]);
+    }
+  if (n == 0) {
+    order_.clear();
+    return;
+  }
+  // cell side: the requested one, but no more cells than about 2 per particle (and at most 2^26)
+  double vol = 1;
+  for (int a = 0; a < dim; ++a) vol *= std::max(hi_[a] - lo_[a], 1e-300);
+  const double cmin = std::pow(vol / (2.0 * double(n)), 1.0 / dim);
+  cell_ = std::max(cell, cmin);
+  inv_cell_ = 1 / cell_;
+  std::size_t cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    n_[a] = a < dim ? std::max(1, int(std::floor((hi_[a] - lo_[a]) * inv_cell_)) + 1) : 1;
+    cells *= std::size_t(n_[a]);
+  }
+  std::vector<std::uint32_t> cell_of(n);
+  start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t c = 0, mul = 1;
+    for (int a = 0; a < dim; ++a) {
+      const int k = std::min(n_[a] - 1, std::max(0, int((x[i][a] - lo_[a]) * inv_cell_)));
+      c += mul * std::size_t(k);
+      mul *= std::size_t(n_[a]);
+    }
+    cell_of[i] = std::uint32_t(c);
+    ++start_[c + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  order_.resize(n);
+  xs_.resize(n);
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t s = fill[cell_of[i]]++;
+    order_[s] = std::uint32_t(i);
+    xs_[s] = x[i];
+  }
+}
+
 }  // namespace hb

@@ -1,6 +1,7 @@
 // Neighbour search for the particle methods (MFM/MFV here, SPH later): a kd-tree over the particle
-// positions (median splits along the widest axis, O(N log N) to build, O(log N + k) per query) that
-// knows the boundaries of the domain, so every query also returns the *images* of particles:
+// positions (median splits along the widest axis, O(N log N) to build, O(log N + k) per query; for any
+// spread of radii) and a uniform cell grid (O(N) to build, faster when radii are alike), both of which
+// know the boundaries of the domain, so every query also returns the *images* of particles:
 //   - periodic axes: copies shifted by +-L (minimum-image and beyond, whatever lies within reach);
 //   - non-periodic axes (reflective, outflow, inflow walls): mirror copies about the wall, the
 //     ghost particles of the wall (as SWIFT and GIZMO place mirror particles at reflecting walls);
@@ -152,15 +153,8 @@ class NeighbourTree {
 
   template <bool Symmetric, class F>
   void query(const Vec3& q, double R, F& f) const;
-
-  static double box_dist2(const Node& n, const Vec3& p, int dim) {
-    double d2 = 0;
-    for (int a = 0; a < dim; ++a) {
-      const double t = p[a] < n.lo[a] ? n.lo[a] - p[a] : (p[a] > n.hi[a] ? p[a] - n.hi[a] : 0.0);
-      d2 += t * t;
-    }
-    return d2;
-  }
+  template <int D, bool Symmetric, class F>
+  void query_dim(const Vec3& q, double R, F& f) const;
 
   ParticleDomain dom_;
   std::vector<Node> nodes_;
@@ -171,8 +165,16 @@ class NeighbourTree {
 
 template <bool Symmetric, class F>
 void NeighbourTree::query(const Vec3& q, double R, F& f) const {
+  switch (dom_.dim) {
+    case 1: query_dim<1, Symmetric>(q, R, f); break;
+    case 2: query_dim<2, Symmetric>(q, R, f); break;
+    default: query_dim<3, Symmetric>(q, R, f); break;
+  }
+}
+
+template <int D, bool Symmetric, class F>
+void NeighbourTree::query_dim(const Vec3& q, double R, F& f) const {
   if (nodes_.empty()) return;
-  const int dim = dom_.dim;
   const Node& root = nodes_[0];
   const double reach = Symmetric ? (R > root.hmax ? R : root.hmax) : R;
   const double slack = 1 + 1e-9;
@@ -186,7 +188,7 @@ void NeighbourTree::query(const Vec3& q, double R, F& f) const {
     codes[a][0] = 0;
     qa[a][0] = q[a];
   }
-  for (int a = 0; a < dim; ++a) {
+  for (int a = 0; a < D; ++a) {
     const int base[2] = {dom_.periodic[a] ? 1 : 3, dom_.periodic[a] ? 2 : 4};
     for (int k = 0; k < 2; ++k) {
       const int c = base[k];
@@ -206,28 +208,37 @@ void NeighbourTree::query(const Vec3& q, double R, F& f) const {
       }
     }
   }
+  auto dist2 = [](const Node& n, const double* p) {
+    double d2 = 0;
+    for (int a = 0; a < D; ++a) {
+      const double t = p[a] < n.lo[a] ? n.lo[a] - p[a] : (p[a] > n.hi[a] ? p[a] - n.hi[a] : 0.0);
+      d2 += t * t;
+    }
+    return d2;
+  };
+  auto inside = [&](const Node& n, double d2) {
+    if (Symmetric) {
+      const double r = R > n.hmax ? R : n.hmax;
+      return d2 < r * r * slack;
+    }
+    return d2 < R2;
+  };
   std::int32_t stack[128];
   static constexpr int pw[3] = {1, 5, 25};
   for (int i2 = 0; i2 < ncode[2]; ++i2)
     for (int i1 = 0; i1 < ncode[1]; ++i1)
       for (int i0 = 0; i0 < ncode[0]; ++i0) {
-        const Vec3 p{qa[0][i0], qa[1][i1], qa[2][i2]};
+        const double p[3] = {qa[0][i0], qa[1][i1], qa[2][i2]};
         const std::uint8_t code = std::uint8_t(codes[0][i0] * pw[0] + codes[1][i1] * pw[1] + codes[2][i2] * pw[2]);
+        if (!inside(root, dist2(root, p))) continue;
         int sp = 0;
         stack[sp++] = 0;
         while (sp > 0) {
           const Node& n = nodes_[stack[--sp]];
-          const double d2 = box_dist2(n, p, dim);
-          if (Symmetric) {
-            const double r = R > n.hmax ? R : n.hmax;
-            if (d2 >= r * r * slack) continue;
-          } else if (d2 >= R2) {
-            continue;
-          }
           if (n.left < 0) {
             for (std::uint32_t s = n.begin; s < n.end; ++s) {
               double r2 = 0;
-              for (int a = 0; a < dim; ++a) {
+              for (int a = 0; a < D; ++a) {
                 const double t = xs_[s][a] - p[a];
                 r2 += t * t;
               }
@@ -238,11 +249,113 @@ void NeighbourTree::query(const Vec3& q, double R, F& f) const {
                 f(order_[s], code);
               }
             }
-          } else {
-            stack[sp++] = n.left;
-            stack[sp++] = n.left + 1;
+            continue;
           }
+          // children are tested before they are pushed
+          const Node& c0 = nodes_[n.left];
+          const Node& c1 = nodes_[n.left + 1];
+          if (inside(c1, dist2(c1, p))) stack[sp++] = n.left + 1;
+          if (inside(c0, dist2(c0, p))) stack[sp++] = n.left;
         }
+      }
+}
+
+// A uniform cell-linked grid (Hockney & Eastwood 1988) with the same gather() as NeighbourTree:
+// cheaper than the tree when the query radii are similar (a query scans the cells overlapping its
+// box), still correct for any radius (a large one scans more cells). Images are found as the tree
+// finds them: the query point is transformed, then a plain range search runs in the grid.
+class CellGrid {
+ public:
+  // cell: the cell side (typically the median query radius); the grid covers the particles' bounds.
+  void build(const ParticleDomain& domain, const std::vector<Vec3>& x, double cell);
+  const ParticleDomain& domain() const { return dom_; }
+  std::size_t bytes() const {
+    return start_.capacity() * sizeof(std::uint32_t) + order_.capacity() * sizeof(std::uint32_t) +
+           xs_.capacity() * sizeof(Vec3);
+  }
+  template <class F>
+  void gather(const Vec3& q, double R, F&& f) const {
+    switch (dom_.dim) {
+      case 1: gather_dim<1>(q, R, f); break;
+      case 2: gather_dim<2>(q, R, f); break;
+      default: gather_dim<3>(q, R, f); break;
+    }
+  }
+
+ private:
+  template <int D, class F>
+  void gather_dim(const Vec3& q, double R, F& f) const;
+
+  ParticleDomain dom_;
+  double cell_ = 1, inv_cell_ = 1;
+  Vec3 lo_{0, 0, 0}, hi_{0, 0, 0};  // particle bounds
+  int n_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_;  // cell c holds slots start_[c] .. start_[c + 1]
+  std::vector<std::uint32_t> order_;  // particle index of each slot
+  std::vector<Vec3> xs_;              // positions by slot
+};
+
+template <int D, class F>
+void CellGrid::gather_dim(const Vec3& q, double R, F& f) const {
+  if (order_.empty()) return;
+  const double R2 = R * R * (1 + 1e-9);
+  int ncode[3] = {1, 1, 1};
+  int codes[3][3];
+  double qa[3][3];
+  for (int a = 0; a < 3; ++a) {
+    codes[a][0] = 0;
+    qa[a][0] = q[a];
+  }
+  for (int a = 0; a < D; ++a) {
+    const int base[2] = {dom_.periodic[a] ? 1 : 3, dom_.periodic[a] ? 2 : 4};
+    for (int k = 0; k < 2; ++k) {
+      const int c = base[k];
+      double p;
+      switch (c) {
+        case 1: p = q[a] - dom_.L[a]; break;
+        case 2: p = q[a] + dom_.L[a]; break;
+        case 3: p = 2 * dom_.lo[a] - q[a]; break;
+        default: p = 2 * dom_.hi[a] - q[a]; break;
+      }
+      const double t = p < lo_[a] ? lo_[a] - p : (p > hi_[a] ? p - hi_[a] : 0.0);
+      if (t * t < R2) {
+        codes[a][ncode[a]] = c;
+        qa[a][ncode[a]] = p;
+        ++ncode[a];
+      }
+    }
+  }
+  static constexpr int pw[3] = {1, 5, 25};
+  for (int i2 = 0; i2 < ncode[2]; ++i2)
+    for (int i1 = 0; i1 < ncode[1]; ++i1)
+      for (int i0 = 0; i0 < ncode[0]; ++i0) {
+        const double p[3] = {qa[0][i0], qa[1][i1], qa[2][i2]};
+        const std::uint8_t code = std::uint8_t(codes[0][i0] * pw[0] + codes[1][i1] * pw[1] + codes[2][i2] * pw[2]);
+        int c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+        bool empty = false;
+        for (int a = 0; a < D; ++a) {
+          const double l = (p[a] - R - lo_[a]) * inv_cell_, h = (p[a] + R - lo_[a]) * inv_cell_;
+          if (h < 0 || l >= n_[a]) {
+            empty = true;
+            break;
+          }
+          c0[a] = l < 0 ? 0 : int(l);
+          c1[a] = h >= n_[a] ? n_[a] - 1 : int(h);
+        }
+        if (empty) continue;
+        for (int k = c0[2]; k <= c1[2]; ++k)
+          for (int j = c0[1]; j <= c1[1]; ++j) {
+            const std::size_t row = std::size_t(n_[0]) * (std::size_t(j) + std::size_t(n_[1]) * std::size_t(k));
+            const std::uint32_t b = start_[row + std::size_t(c0[0])], e = start_[row + std::size_t(c1[0]) + 1];
+            for (std::uint32_t s = b; s < e; ++s) {
+              double r2 = 0;
+              for (int a = 0; a < D; ++a) {
+                const double t = xs_[s][a] - p[a];
+                r2 += t * t;
+              }
+              if (r2 < R2) f(order_[s], code);
+            }
+          }
       }
 }
 

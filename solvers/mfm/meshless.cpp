@@ -131,7 +131,7 @@ class Meshless final : public Solver {
  private:
   // Per-step scratch: geometry, primitives, gradients, neighbour lists, accumulators.
   struct Workspace {
-    NeighbourTree tree;
+    CellGrid grid;
     std::vector<double> omega, vol, cond;
     std::vector<Mat<Dim>> B;
     std::vector<char> ill, smooth;
@@ -281,7 +281,12 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
 template <int Dim>
 void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const {
   const std::size_t n = pos.size();
-  w.tree.build(dom_, pos);
+  {
+    // cells of 0.6 times the mean search radius (measured fastest for 2D and 3D glasses)
+    double hs = 0;
+    for (std::size_t i = 0; i < n; ++i) hs += H[i];
+    w.grid.build(dom_, pos, 0.6 * kSearchSlack * hs / double(n));
+  }
   w.omega.resize(n);
   w.vol.resize(n);
   w.cond.resize(n);
@@ -317,7 +322,7 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
           cand.clear();
           r2s.clear();
           const double R2 = R * R;
-          w.tree.gather(xi, R, [&](std::uint32_t j, std::uint8_t code) {
+          w.grid.gather(xi, R, [&](std::uint32_t j, std::uint8_t code) {
             const Vec3 d = dom_.displacement(xi, pos[j], code);
             const double r2 = dot(d, d);
             if (r2 < R2) {
@@ -1047,7 +1052,7 @@ Snapshot Meshless<Dim>::view() const {
 template <int Dim>
 std::size_t Meshless<Dim>::Workspace::bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return tree.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(B) + cap(ill) + cap(smooth) + cap(nb_off) + cap(nb) +
+  return grid.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(B) + cap(ill) + cap(smooth) + cap(nb_off) + cap(nb) +
          cap(partner) + cap(pair) + cap(w) + cap(grad) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) +
          cap(dp);
 }

@@ -1,6 +1,6 @@
-// The kd-tree neighbour search (solvers/common/neighbours.hpp) against brute force over every image,
-// on random sets with widely varying support radii, in 1D/2D/3D with periodic, reflective and mixed
-// boundaries (the idea of SWIFT's tests/test27cells: the optimised search must find exactly the
+// The kd-tree and cell-grid neighbour searches (solvers/common/neighbours.hpp) against brute force over
+// every image, on random sets with widely varying support radii, in 1D/2D/3D with periodic, reflective
+// and mixed boundaries (the idea of SWIFT's tests/test27cells: the optimised search must find exactly the
 // interactions the brute-force loop finds), plus the exact antisymmetry that keeps pair lists
 // symmetric.
 #include <gtest/gtest.h>
@@ -80,13 +80,19 @@ void check_case(const Case& c, std::uint64_t seed) {
   NeighbourTree tree;
   tree.build(d, x);
   tree.set_support(H);
+  CellGrid grid;
+  grid.build(d, x, 0.7 * h0);
   const auto codes = all_codes(d);
   std::size_t total_gather = 0, total_sym = 0;
   for (std::size_t i = 0; i < c.n; ++i) {
-    Found g_tree, s_tree, g_brute, s_brute;
+    Found g_tree, s_tree, g_brute, s_brute, g_grid;
     tree.gather(x[i], H[i], [&](std::uint32_t j, std::uint8_t code) {
       const Vec3 dx = d.displacement(x[i], x[j], code);
       if (dot(dx, dx) < H[i] * H[i]) g_tree.insert({j, code});
+    });
+    grid.gather(x[i], H[i], [&](std::uint32_t j, std::uint8_t code) {
+      const Vec3 dx = d.displacement(x[i], x[j], code);
+      if (dot(dx, dx) < H[i] * H[i]) g_grid.insert({j, code});
     });
     tree.symmetric(x[i], H[i], [&](std::uint32_t j, std::uint8_t code) {
       const Vec3 dx = d.displacement(x[i], x[j], code);
@@ -102,6 +108,7 @@ void check_case(const Case& c, std::uint64_t seed) {
         if (r2 < hm * hm) s_brute.insert({j, code});
       }
     ASSERT_EQ(g_tree, g_brute) << "gather, particle " << i << " dim " << c.dim;
+    ASSERT_EQ(g_grid, g_brute) << "grid gather, particle " << i << " dim " << c.dim;
     ASSERT_EQ(s_tree, s_brute) << "symmetric, particle " << i << " dim " << c.dim;
     total_gather += g_tree.size();
     total_sym += s_tree.size();

@@ -13,6 +13,7 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "solvers/common/errors.hpp"
@@ -33,6 +34,8 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 inline Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
+inline long long face_key(const Face& f) { return (long long)f.b * 64 + f.t; }
 
 inline bool canonical(int a, int b, const GhostTransform& t) {
   if (a != b) return a < b;
@@ -88,7 +91,7 @@ class Tessellator3D final : public Tessellator {
     cc_.reserve(dt_.number_of_cells());
     m.triangulation_bytes = dt_.number_of_vertices() * sizeof(DT::Vertex) + dt_.number_of_cells() * sizeof(DT::Cell) +
                             pts_.capacity() * sizeof(pts_[0]) + cc_.capacity() * sizeof(Vec3) +
-                            ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int));
+                            ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int)) + parts_.capacity() * sizeof(Part);
 
     Vec3 plo, phi;
     for (int k = 0; k < 3; ++k) {
@@ -98,10 +101,14 @@ class Tessellator3D final : public Tessellator {
     bool ok = true;
     auto centre = [&](DT::Cell_handle c) -> int {
       if (c->info() >= 0) return c->info();
-      const Vec3 p0 = to_vec(c->vertex(0)->point());
-      const Vec3 a = to_vec(c->vertex(1)->point()) - p0;
-      const Vec3 b = to_vec(c->vertex(2)->point()) - p0;
-      const Vec3 d = to_vec(c->vertex(3)->point()) - p0;
+      // From the vertices in the order of their ids, so that the rounding does not depend on how
+      // CGAL happened to store the tetrahedron.
+      std::array<DT::Vertex_handle, 4> vs{c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)};
+      std::sort(vs.begin(), vs.end(), [](auto x, auto y) { return x->info() < y->info(); });
+      const Vec3 p0 = to_vec(vs[0]->point());
+      const Vec3 a = to_vec(vs[1]->point()) - p0;
+      const Vec3 b = to_vec(vs[2]->point()) - p0;
+      const Vec3 d = to_vec(vs[3]->point()) - p0;
       const Vec3 bxd = cross(b, d), dxa = cross(d, a), axb = cross(a, b);
       const double den = 2 * dot(a, bxd);
       const Vec3 u = (1.0 / den) * (dot(a, a) * bxd + dot(b, b) * dxa + dot(d, d) * axb);
@@ -122,6 +129,7 @@ class Tessellator3D final : public Tessellator {
     m.faces.clear();
     m.faces.reserve(std::size_t(8 * n) + 16);
     m.ghosts = std::size_t(ng);
+    parts_.clear();
     std::vector<Vec3>& q = poly_;
     for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
       const DT::Vertex_handle va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
@@ -130,16 +138,19 @@ class Tessellator3D final : public Tessellator {
       if (!ra && !rb) continue;
       // Orient the edge from a real endpoint.
       DT::Vertex_handle v0 = va, v1 = vb;
-      if (!ra) {
+      if (!ra || (rb && ib < ia)) {  // from the real endpoint, or the smaller id of two real ones
         std::swap(v0, v1);
         std::swap(ia, ib);
       }
       q.clear();
-      DT::Cell_circulator cc = dt_.incident_cells(*e), done(cc);
+      // Around the edge oriented from v0 to v1 (a fixed turning sense), starting from the smallest
+      // circumcentre: the polygon, and so the rounding of its area, does not depend on CGAL's storage.
+      DT::Cell_circulator cc = dt_.incident_cells(e->first, e->first->index(v0), e->first->index(v1)), done(cc);
       do {
         if (dt_.is_infinite(cc)) return false;
         q.push_back(cc_[centre(cc)]);
       } while (++cc != done);
+      std::rotate(q.begin(), std::min_element(q.begin(), q.end()), q.end());
       const Vec3 p0 = to_vec(v0->point()), p1 = to_vec(v1->point());
       const Vec3 dp = p1 - p0;
       const double dist = norm(dp);
@@ -158,16 +169,13 @@ class Tessellator3D final : public Tessellator {
       const double A = std::abs(asum);
       const Vec3 fc = A > 0 ? q[0] + (1.0 / asum) * C : q[0];
       // Pyramids of the real endpoints.
-      auto pyramid = [&](int i, const Vec3& p, double sign) {
+      auto pyramid = [&](int i, int other, const Vec3& p, double sign) {
         const double h = sign * dot(nrm, fc - p);
         const double V = A * h / 3.0;
-        m.volume[i] += V;
-        m.centroid[i] = m.centroid[i] + (0.75 * V) * (fc - p);  // relative to the generator
-        const double angle = std::sqrt(A / M_PI) / (0.5 * dist);
-        if (angle > m.max_face_angle[i]) m.max_face_angle[i] = angle;
+        parts_.push_back({i, other, V, (0.75 * V) * (fc - p), std::sqrt(A / M_PI) / (0.5 * dist)});
       };
-      pyramid(ia, p0, 1.0);
-      if (ib < n) pyramid(ib, p1, -1.0);
+      pyramid(ia, ib, p0, 1.0);
+      if (ib < n) pyramid(ib, ia, p1, -1.0);
       // The face record.
       int b = ib, t = 0;
       if (ib >= n) {
@@ -189,6 +197,18 @@ class Tessellator3D final : public Tessellator {
       }
     }
     if (!ok) return false;
+    // Sums in the order of the generators' ids, independent of CGAL's internal order (which follows
+    // heap addresses): a rebuild from the same points is bit-identical.
+    std::sort(parts_.begin(), parts_.end(),
+              [](const Part& x, const Part& y) { return x.cell != y.cell ? x.cell < y.cell : x.other < y.other; });
+    for (const Part& pt : parts_) {
+      m.volume[pt.cell] += pt.volume;
+      m.centroid[pt.cell] = m.centroid[pt.cell] + pt.moment;
+      if (pt.angle > m.max_face_angle[pt.cell]) m.max_face_angle[pt.cell] = pt.angle;
+    }
+    std::sort(m.faces.begin(), m.faces.end(), [&](const Face& x, const Face& y) {
+      return x.a != y.a ? x.a < y.a : face_key(x) < face_key(y);
+    });
     for (int i = 0; i < n; ++i) {
       const double V = m.volume[i];
       if (!(V > 0)) {
@@ -210,6 +230,13 @@ class Tessellator3D final : public Tessellator {
   Ghosts ghosts_;
   std::vector<std::pair<Point, int>> pts_;
   std::vector<Vec3> cc_, poly_;
+  struct Part {
+    int cell, other;
+    double volume;
+    Vec3 moment;
+    double angle;
+  };
+  std::vector<Part> parts_;
   DT dt_;
 };
 

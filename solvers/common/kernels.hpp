@@ -143,8 +143,9 @@ class Kernel {
   int dim() const { return dim_; }
   double sigma() const { return sigma_; }
 
-  // The dimensionless shape f(q) and its derivative f'(q), zero for q >= 1.
-  double f(double q) const {
+  // The dimensionless shape f(q) and its derivative f'(q), zero for q >= 1. Always inlined: in a loop
+  // over neighbours with a local copy of the kernel the compiler then hoists the switch (unswitching).
+  [[gnu::always_inline]] double f(double q) const {
     switch (kind_) {
       case KernelKind::cubic: return kernel_shape::cubic(q);
       case KernelKind::quintic: return kernel_shape::quintic(q);
@@ -153,7 +154,7 @@ class Kernel {
     }
     return 0;
   }
-  double df(double q) const {
+  [[gnu::always_inline]] double df(double q) const {
     switch (kind_) {
       case KernelKind::cubic: return kernel_shape::cubic_d(q);
       case KernelKind::quintic: return kernel_shape::quintic_d(q);

@@ -7,32 +7,55 @@ namespace hb {
 
 namespace {
 
-// g(H) = V_d sigma sum_j f(q_j) - N and dg/dH = -V_d sigma sum_j f'(q_j) q_j / H.
-void neighbour_excess(const Kernel& k, const double* r2, std::size_t count, double H, double n_target, double& g,
-                      double& dg) {
-  const double ih = 1.0 / H, ih2 = ih * ih;
+// g(H) = V_d sigma sum_j f(q_j) - N and dg/dH = -V_d sigma sum_j f'(q_j) q_j / H, for one kernel shape
+// (a template, so the shape inlines into the loop).
+template <class Shape>
+void excess(const Shape& shape, double c, const double* r, std::size_t count, double H, double n_target, double& g,
+            double& dg) {
+  const double ih = 1.0 / H;
   double s = 0, ds = 0;
   for (std::size_t j = 0; j < count; ++j) {
-    const double q2 = r2[j] * ih2;
-    if (q2 >= 1) continue;
-    const double q = std::sqrt(q2);
-    s += k.f(q);
-    ds -= k.df(q) * q;
+    const double q = r[j] * ih;
+    if (q >= 1) continue;
+    s += shape.f(q);
+    ds -= shape.df(q) * q;
   }
-  const double c = unit_ball_volume(k.dim()) * k.sigma();
   g = c * s - n_target;
   dg = c * ds * ih;
 }
 
+struct Cubic {
+  double f(double q) const { return kernel_shape::cubic(q); }
+  double df(double q) const { return kernel_shape::cubic_d(q); }
+};
+struct Quintic {
+  double f(double q) const { return kernel_shape::quintic(q); }
+  double df(double q) const { return kernel_shape::quintic_d(q); }
+};
+struct Generic {
+  const Kernel& k;
+  double f(double q) const { return k.f(q); }
+  double df(double q) const { return k.df(q); }
+};
+
+void neighbour_excess(const Kernel& k, const double* r, std::size_t count, double H, double n_target, double& g,
+                      double& dg) {
+  const double c = unit_ball_volume(k.dim()) * k.sigma();
+  switch (k.kind()) {
+    case KernelKind::cubic: excess(Cubic{}, c, r, count, H, n_target, g, dg); break;
+    case KernelKind::quintic: excess(Quintic{}, c, r, count, H, n_target, g, dg); break;
+    default: excess(Generic{k}, c, r, count, H, n_target, g, dg); break;
+  }
+}
+
 }  // namespace
 
-void kernel_sum(const Kernel& k, const double* r2, std::size_t count, double H, double& n, double& dn_dH) {
-  const double ih = 1.0 / H, ih2 = ih * ih;
+void kernel_sum(const Kernel& k, const double* r, std::size_t count, double H, double& n, double& dn_dH) {
+  const double ih = 1.0 / H;
   double s = 0, ds = 0;
   for (std::size_t j = 0; j < count; ++j) {
-    const double q2 = r2[j] * ih2;
-    if (q2 >= 1) continue;
-    const double q = std::sqrt(q2);
+    const double q = r[j] * ih;
+    if (q >= 1) continue;
     s += k.f(q);
     ds += k.df(q) * q;
   }
@@ -42,23 +65,23 @@ void kernel_sum(const Kernel& k, const double* r2, std::size_t count, double H, 
   dn_dH = -(k.dim() * ih) * n - norm * ih * ds;
 }
 
-SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r2, std::size_t count, double n_target,
+SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r, std::size_t count, double n_target,
                                              double H_guess, double R_max, double tol, int max_iterations,
                                              bool final_sum) {
   SmoothingLengthResult res;
   double g, dg;
-  neighbour_excess(k, r2, count, R_max, n_target, g, dg);
+  neighbour_excess(k, r, count, R_max, n_target, g, dg);
   if (g < 0) {  // too few candidates even at the full radius
     res.H = R_max;
     res.beyond_radius = true;
-    kernel_sum(k, r2, count, R_max, res.kernel_sum, res.dkernel_sum);
+    kernel_sum(k, r, count, R_max, res.kernel_sum, res.dkernel_sum);
     return res;
   }
   double a = 0, b = R_max;  // bracket: g(a) < 0 <= g(b)
   double H = H_guess > 0 && H_guess < R_max ? H_guess : 0.5 * R_max;
   for (int it = 1; it <= max_iterations; ++it) {
     res.iterations = it;
-    neighbour_excess(k, r2, count, H, n_target, g, dg);
+    neighbour_excess(k, r, count, H, n_target, g, dg);
     if (g == 0) {  // exactly at the root (a lattice spacing that divides H)
       res.converged = true;
       break;
@@ -75,7 +98,7 @@ SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r2, 
     }
   }
   res.H = H;
-  if (final_sum) kernel_sum(k, r2, count, H, res.kernel_sum, res.dkernel_sum);
+  if (final_sum) kernel_sum(k, r, count, H, res.kernel_sum, res.dkernel_sum);
   return res;
 }
 

@@ -8,9 +8,10 @@
 // bracket whenever a Newton step would leave the bracket, stopped when the step is below `tol`
 // relative to H (1e-4 by default, as the issue asks; SWIFT's default h tolerance is the same).
 //
-// The caller passes the squared distances of every candidate within R_max (from a gather query of
-// radius R_max); if even H = R_max holds too few neighbours the result says so and the caller
-// repeats with a larger radius.
+// The caller passes the distances r of every candidate within R_max (from a gather query of radius
+// R_max; distances rather than their squares, so each square root is taken once and not at every
+// iteration); if even H = R_max holds too few neighbours the result says so and the caller repeats
+// with a larger radius.
 #pragma once
 #include <cstddef>
 
@@ -29,11 +30,11 @@ struct SmoothingLengthResult {
 
 // With final_sum = false, kernel_sum and dkernel_sum are left at zero (the caller sums them itself,
 // e.g. together with other moments of the same neighbours).
-SmoothingLengthResult solve_smoothing_length(const Kernel& kernel, const double* r2, std::size_t count,
+SmoothingLengthResult solve_smoothing_length(const Kernel& kernel, const double* r, std::size_t count,
                                              double n_target, double H_guess, double R_max, double tol = 1e-4,
                                              int max_iterations = 100, bool final_sum = true);
 
 // n(H) and dn/dH of a candidate set at a fixed H.
-void kernel_sum(const Kernel& kernel, const double* r2, std::size_t count, double H, double& n, double& dn_dH);
+void kernel_sum(const Kernel& kernel, const double* r, std::size_t count, double H, double& n, double& dn_dH);
 
 }  // namespace hb

@@ -40,6 +40,14 @@ double cpu_seconds() {
 }
 
 constexpr double kCondDanger = 1000;  // GIZMO's CONDITION_NUMBER_DANGER
+
+// resize with 1/8 headroom when growing: list sizes fluctuate from step to step, and the default
+// doubling would leave buffers twice as large as needed
+template <class V>
+void fit(V& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 8);
+  v.resize(n);
+}
 constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread (OpenMP overhead dominates)
 constexpr double kSearchSlack = 1.15;  // gather radius / previous H (repeated with 1.6x when too small)
 
@@ -130,34 +138,50 @@ class Meshless final : public Solver {
 
  private:
   // Per-step scratch: geometry, primitives, gradients, neighbour lists, accumulators.
+  // What a face needs from one particle, packed so that a pair touches two contiguous records.
+  struct Pack {
+    Vec3 x;          // evaluation position
+    double H = 1, inv_h = 1;
+    double area_k = 0;  // V sigma / (omega H^d): A_ij's weight per unit kernel shape (H15 eq. 18)
+    double sph_k = 0;   // V^2 sigma / H^(d+1): the SPH-like area's weight
+    double c = 0;       // sound speed of w
+    int ill = 0, smooth = 1;
+    Mat<Dim> B{};
+    Prim w{};           // centre primitives (predicted to the half step at order 2)
+    Grad g{};           // limited gradients
+  };
+
   struct Workspace {
     CellGrid grid;
     std::vector<double> omega, vol, cond;
-    std::vector<Mat<Dim>> B;
-    std::vector<char> ill, smooth;
+    std::vector<Pack> pk;
     std::vector<std::uint32_t> nb_off;
     std::vector<NeighbourEntry> nb;
     std::vector<std::uint32_t> partner;  // stored mode: slot of the same pair in the partner's list
     std::vector<PairFlux<Dim>> pair;     // stored mode: flux of each owned entry
-    std::vector<Prim> w;                 // centre primitives (predicted to the half step at order 2)
-    std::vector<Grad> grad;
     std::vector<double> divv, vrel2, vsig;
     std::vector<double> dm, dE;
     std::vector<std::array<double, Dim>> dp;
     std::int64_t ill_count = 0;
+    // list-building buffers, kept between steps (fresh allocations each step cost page faults)
+    std::vector<std::vector<NeighbourEntry>> parts;
+    std::vector<std::uint32_t> goff, toff, fill;
+    std::vector<NeighbourEntry> tr;
+    std::vector<const NeighbourEntry*> gptr;
     std::size_t bytes() const;
   };
 
   void compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const;
-  void build_lists(std::vector<std::vector<NeighbourEntry>>& parts, std::vector<std::uint32_t>& goff, Workspace& w) const;
+  void build_lists(int nth, Workspace& w) const;
   void primitives(Workspace& w) const;
   void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w) const;
   void predict(double dt, Workspace& w) const;
   void fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w, Counters& cnt) const;
-  PairFlux<Dim> pair_flux(std::uint32_t a, std::uint32_t b, std::uint8_t code, const std::vector<Vec3>& pos,
-                          const std::vector<double>& H, const Workspace& w, Counters& cnt) const;
+  PairFlux<Dim> pair_flux(const Pack& pa, const Pack& pb, std::uint8_t code, Counters& cnt) const;
+  void transform_image(Pack& p, std::uint8_t code) const;
   void signal_speeds(const std::vector<Vec3>& pos, Workspace& w) const;
   void image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const;
+  double sound(const Prim& q) const { return std::sqrt(gamma_ * q[NQ - 1] / q[0]); }
   void step(double dt);
   void fold_into_box(Vec3& x, Vec3* p);
   double next_dt(const Workspace& w) const;
@@ -290,13 +314,15 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
   w.omega.resize(n);
   w.vol.resize(n);
   w.cond.resize(n);
-  w.B.resize(n);
-  w.ill.assign(n, 0);
-  std::vector<std::uint32_t> gcount(n + 1, 0);
+  w.pk.resize(n);
+  std::vector<std::uint32_t>& gcount = w.goff;
+  gcount.assign(n + 1, 0);
   const int nth = n < kParallelMin ? 1 : omp_get_max_threads();
-  std::vector<std::vector<NeighbourEntry>> parts(nth);
+  std::vector<std::vector<NeighbourEntry>>& parts = w.parts;
+  if (int(parts.size()) < nth) parts.resize(nth);
   std::int64_t ill = 0;
-  const double w0 = kernel_.f(0.0);
+  const Kernel kernel = kernel_;
+  const double w0 = kernel.f(0.0);
 #pragma omp parallel num_threads(nth) reduction(+ : ill)
   {
     struct Cand {
@@ -305,32 +331,35 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
       NeighbourEntry e;
     };
     std::vector<Cand> cand;
-    std::vector<double> r2s;
+    std::vector<double> rs;  // distances
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
     std::vector<NeighbourEntry>& out = parts[t];
+    // room for this step's entries with headroom (their number hardly changes between steps)
+    if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
     out.clear();
     for (std::size_t i = ib; i < ie; ++i) {
       const Vec3 xi = pos[i];
       double target = n_target_;
       double R = std::min(H_cap_, kSearchSlack * H[i]);
       double Hn = H[i], omega = 0, cond = 1;
+      bool is_ill = false;
       Mat<Dim> Bi{}, Ei{};
       for (int attempt = 0;; ++attempt) {
         SmoothingLengthResult res;
         for (;;) {
           cand.clear();
-          r2s.clear();
+          rs.clear();
           const double R2 = R * R;
           w.grid.gather(xi, R, [&](std::uint32_t j, std::uint8_t code) {
             const Vec3 d = dom_.displacement(xi, pos[j], code);
             const double r2 = dot(d, d);
             if (r2 < R2) {
               cand.push_back({d, r2, pack_neighbour(j, code)});
-              r2s.push_back(r2);
+              rs.push_back(std::sqrt(r2));
             }
           });
-          res = solve_smoothing_length(kernel_, r2s.data(), r2s.size(), target, std::min(Hn, R), R, set_.h_tolerance,
+          res = solve_smoothing_length(kernel, rs.data(), rs.size(), target, std::min(Hn, R), R, set_.h_tolerance,
                                        100, false);
           if (res.beyond_radius && R < H_cap_) {
             R = std::min(H_cap_, 1.6 * R);
@@ -342,16 +371,17 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
         // omega_i (H15 eq. 7) and E_i = sum_j d d^T W(r, H_i) / omega_i (H15 eq. 11) in one sweep
         Ei = Mat<Dim>{};
         double s = 0;
-        const double inv_h2 = 1 / (Hn * Hn);
-        for (const Cand& c : cand) {
-          const double q2 = c.r2 * inv_h2;
-          if (q2 >= 1) continue;
-          const double f = kernel_.f(std::sqrt(q2));
+        const double inv_h = 1 / Hn;
+        for (std::size_t k = 0; k < cand.size(); ++k) {
+          const Cand& c = cand[k];
+          const double q = rs[k] * inv_h;
+          if (q >= 1) continue;
+          const double f = kernel.f(q);
           s += f;
           for (int a = 0; a < Dim; ++a)
             for (int b = 0; b < Dim; ++b) Ei[a * Dim + b] += f * c.d[a] * c.d[b];
         }
-        omega = kernel_.norm(Hn) * s;
+        omega = kernel.norm(Hn) * s;
         const double inv_s = 1 / s;
         for (auto& e : Ei) e *= inv_s;
         bool ok = invert<Dim>(Ei, Bi, cond);
@@ -365,7 +395,7 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
           // regularise with a multiple of the identity until well conditioned; faces of this
           // particle use the SPH-like area
           ++ill;
-          w.ill[i] = 1;
+          is_ill = true;
           double tr = 0;
           for (int a = 0; a < Dim; ++a) tr += Ei[a * Dim + a];
           double add = (tr > 0 ? tr : 1e-300) / (Dim * kCondDanger);
@@ -380,9 +410,17 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
       }
       H[i] = Hn;
       w.omega[i] = omega;
-      w.vol[i] = 1.0 / (omega - da_eps_ * kernel_.norm(Hn) * w0);
-      w.B[i] = Bi;
+      const double vol = 1.0 / (omega - da_eps_ * kernel.norm(Hn) * w0);
+      w.vol[i] = vol;
       w.cond[i] = cond;
+      Pack& pk = w.pk[i];
+      pk.x = xi;
+      pk.H = Hn;
+      pk.inv_h = 1 / Hn;
+      pk.area_k = vol * kernel.norm(Hn) / omega;
+      pk.sph_k = vol * vol * kernel.norm(Hn) / Hn;
+      pk.B = Bi;
+      pk.ill = is_ill;
       // gather list (self excluded), sorted
       const std::size_t start = out.size();
       const double H2 = Hn * Hn;
@@ -393,7 +431,7 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
     }
   }
   w.ill_count = ill;
-  build_lists(parts, gcount, w);
+  build_lists(nth, w);
 }
 
 // Symmetric neighbour lists: every image j' with |x_j' - x_i| < max(H_i, H_j), sorted, self excluded:
@@ -401,31 +439,36 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
 // list under the inverse image). The pair test is made with exactly antisymmetric displacements, so
 // the relation is symmetric bit for bit.
 template <int Dim>
-void Meshless<Dim>::build_lists(std::vector<std::vector<NeighbourEntry>>& parts, std::vector<std::uint32_t>& goff,
-                                Workspace& w) const {
+void Meshless<Dim>::build_lists(int nth, Workspace& w) const {
+  std::vector<std::uint32_t>& goff = w.goff;
   const std::size_t n = goff.size() - 1;
   for (std::size_t i = 0; i < n; ++i) goff[i + 1] += goff[i];
-  std::vector<NeighbourEntry> g(goff[n]);
-  {
-    std::size_t at = 0;
-    for (auto& p : parts) {
-      std::copy(p.begin(), p.end(), g.begin() + std::ptrdiff_t(at));
-      at += p.size();
-      std::vector<NeighbourEntry>().swap(p);
-    }
+  // the gather list of i, in place in its thread's buffer (threads took contiguous ranges)
+  std::vector<const NeighbourEntry*>& gp = w.gptr;
+  gp.resize(n);
+  for (int t = 0; t < nth; ++t) {
+    const std::size_t ib = n * t / nth, ie = n * (t + 1) / nth;
+    for (std::size_t i = ib; i < ie; ++i) gp[i] = w.parts[t].data() + (goff[i] - goff[ib]);
   }
   // transpose (serial counting sort: targets receive sources in increasing order)
-  std::vector<std::uint32_t> toff(n + 1, 0);
-  for (NeighbourEntry e : g) ++toff[neighbour_index(e) + 1];
+  std::vector<std::uint32_t>& toff = w.toff;
+  toff.assign(n + 1, 0);
+  for (int t = 0; t < nth; ++t)
+    for (NeighbourEntry e : w.parts[t]) ++toff[neighbour_index(e) + 1];
   for (std::size_t i = 0; i < n; ++i) toff[i + 1] += toff[i];
-  std::vector<NeighbourEntry> tr(g.size());
+  std::vector<NeighbourEntry>& tr = w.tr;
+  fit(tr, goff[n]);
   {
-    std::vector<std::uint32_t> fill(toff.begin(), toff.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t k = goff[i]; k < goff[i + 1]; ++k) {
+    std::vector<std::uint32_t>& fill = w.fill;
+    fill.assign(toff.begin(), toff.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const NeighbourEntry* g = gp[i];
+      const std::uint32_t cnt = goff[i + 1] - goff[i];
+      for (std::uint32_t k = 0; k < cnt; ++k) {
         const std::uint32_t j = neighbour_index(g[k]);
         tr[fill[j]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(g[k])));
       }
+    }
   }
   // merge: counts, then entries
   w.nb_off.assign(n + 1, 0);
@@ -436,8 +479,8 @@ void Meshless<Dim>::build_lists(std::vector<std::vector<NeighbourEntry>>& parts,
     // sources arrive in increasing order; one source's images may be out of order
     for (NeighbourEntry* p = t0 + 1; p < t1; ++p)
       for (NeighbourEntry* q = p; q > t0 && *(q - 1) > *q; --q) std::swap(*(q - 1), *q);
-    const NeighbourEntry* a = g.data() + goff[i];
-    const NeighbourEntry* ae = g.data() + goff[i + 1];
+    const NeighbourEntry* a = gp[i];
+    const NeighbourEntry* ae = a + (goff[i + 1] - goff[i]);
     const NeighbourEntry* b = t0;
     std::uint32_t c = 0;
     while (a < ae || b < t1) {
@@ -456,25 +499,71 @@ void Meshless<Dim>::build_lists(std::vector<std::vector<NeighbourEntry>>& parts,
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) w.nb_off[i + 1] = merge(i, nullptr);
   for (std::size_t i = 0; i < n; ++i) w.nb_off[i + 1] += w.nb_off[i];
-  w.nb.resize(w.nb_off[n]);
+  fit(w.nb, w.nb_off[n]);
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) merge(i, w.nb.data() + w.nb_off[i]);
   if (stored_) {
-    // partner slot of every non-mirror entry: where i appears (under the inverse image) in j's list
-    w.partner.resize(w.nb.size());
-#pragma omp parallel for schedule(static) if (par)
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-        const std::uint32_t j = neighbour_index(w.nb[k]);
-        const std::uint8_t code = neighbour_image(w.nb[k]);
-        if (ParticleDomain::mirrored(code)) continue;
-        const NeighbourEntry key = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(code));
-        const auto first = w.nb.begin() + w.nb_off[j], last = w.nb.begin() + w.nb_off[j + 1];
-        const auto it = std::lower_bound(first, last, key);
-        w.partner[k] = it != last && *it == key ? std::uint32_t(it - w.nb.begin()) : 0xffffffffu;
+    // partner slot of every non-mirror entry (i -> j'): the slot of (j -> i') in j's list. An inbox per
+    // particle collects, in increasing source order, the slots that point at it; the particle's own
+    // list is sorted by source too, so the two align run by run (a source with several images is
+    // matched by image code).
+    std::vector<std::uint32_t>& ioff = w.toff;
+    ioff.assign(n + 1, 0);
+    for (NeighbourEntry e : w.nb)
+      if (!ParticleDomain::mirrored(neighbour_image(e))) ++ioff[neighbour_index(e) + 1];
+    for (std::size_t i = 0; i < n; ++i) ioff[i + 1] += ioff[i];
+    std::vector<std::uint32_t>& inbox = w.fill;
+    std::vector<std::uint32_t>& inbox_src = w.tr;  // the particle whose list holds that slot
+    fit(inbox, ioff[n]);
+    fit(inbox_src, ioff[n]);
+    {
+      std::vector<std::uint32_t>& at = w.goff;  // reuse as a cursor
+      at.assign(ioff.begin(), ioff.end() - 1);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+          const NeighbourEntry e = w.nb[k];
+          if (ParticleDomain::mirrored(neighbour_image(e))) continue;
+          const std::uint32_t slot = at[neighbour_index(e)]++;
+          inbox[slot] = k;
+          inbox_src[slot] = std::uint32_t(i);
+        }
+    }
+    fit(w.partner, w.nb.size());
+    std::fill(w.partner.begin(), w.partner.end(), 0xffffffffu);
+    std::int64_t bad = 0;
+#pragma omp parallel for schedule(static) if (par) reduction(+ : bad)
+    for (std::size_t j = 0; j < n; ++j) {
+      std::uint32_t p = ioff[j];
+      const std::uint32_t pe = ioff[j + 1];
+      std::uint32_t m = w.nb_off[j];
+      const std::uint32_t me = w.nb_off[j + 1];
+      while (m < me) {
+        if (ParticleDomain::mirrored(neighbour_image(w.nb[m]))) {
+          ++m;
+          continue;
+        }
+        const std::uint32_t src = neighbour_index(w.nb[m]);
+        // the run of entries from this source in j's list and in j's inbox
+        std::uint32_t m1 = m;
+        while (m1 < me && neighbour_index(w.nb[m1]) == src) ++m1;
+        std::uint32_t p1 = p;
+        while (p1 < pe && inbox_src[p1] == src) ++p1;
+        for (std::uint32_t a = m; a < m1; ++a) {
+          const std::uint8_t code = neighbour_image(w.nb[a]);
+          if (ParticleDomain::mirrored(code)) continue;
+          const std::uint8_t want = ParticleDomain::inverse(code);
+          for (std::uint32_t b = p; b < p1; ++b)
+            if (neighbour_image(w.nb[inbox[b]]) == want) {
+              w.partner[a] = inbox[b];
+              break;
+            }
+          if (w.partner[a] == 0xffffffffu) ++bad;
+        }
+        m = m1;
+        p = p1;
       }
-    for (std::uint32_t p : w.partner)
-      if (p == 0xffffffffu) throw std::logic_error("mfm: neighbour lists are not symmetric");
+    }
+    if (bad) throw std::logic_error("mfm: neighbour lists are not symmetric");
   }
 }
 
@@ -483,10 +572,10 @@ void Meshless<Dim>::build_lists(std::vector<std::vector<NeighbourEntry>>& parts,
 template <int Dim>
 void Meshless<Dim>::primitives(Workspace& w) const {
   const std::size_t n = x_.size();
-  w.w.resize(n);
+  w.pk.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    Prim& q = w.w[i];
+    Prim& q = w.pk[i].w;
     const double rho = m_[i] / w.vol[i];
     q[0] = rho;
     double v2 = 0;
@@ -495,12 +584,13 @@ void Meshless<Dim>::primitives(Workspace& w) const {
       v2 += q[1 + a] * q[1 + a];
     }
     q[NQ - 1] = (gamma_ - 1) * rho * (E_[i] / m_[i] - 0.5 * v2);
+    w.pk[i].c = std::sqrt(gamma_ * std::max(q[NQ - 1], 0.0) / rho);
   }
 }
 
 template <int Dim>
 void Meshless<Dim>::image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const {
-  q = w.w[j];
+  q = w.pk[j].w;
   const ImageTransform& t = xf_[code];
   if (!t.mirror) return;
   if (t.inflow) {
@@ -517,16 +607,16 @@ void Meshless<Dim>::image_state(std::uint32_t j, std::uint8_t code, const Worksp
 template <int Dim>
 void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w) const {
   const std::size_t n = pos.size();
-  w.grad.resize(n);
+
   w.divv.resize(n);
   w.vrel2.resize(n);
-  w.smooth.resize(n);
   const bool limit = set_.limiter != SlopeLimiter::none;
+  const Kernel kernel = kernel_;
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    const Prim& qi = w.w[i];
-    const double hi = H[i], h2 = hi * hi, inv_h = 1 / hi, norm = kernel_.norm(hi) / w.omega[i];
-    const Mat<Dim>& B = w.B[i];
+    const Prim& qi = w.pk[i].w;
+    const double hi = H[i], h2 = hi * hi, inv_h = 1 / hi, norm = kernel.norm(hi) / w.omega[i];
+    const Mat<Dim>& B = w.pk[i].B;
     Grad g{};
     Prim qmax = qi, qmin = qi;
     double vrel2 = 0;
@@ -536,7 +626,7 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
       const Vec3 d = dom_.displacement(pos[i], pos[j], code);
       const double r2 = dot(d, d);
       if (r2 >= h2) continue;
-      const double wk = norm * kernel_.f(std::sqrt(r2) * inv_h);
+      const double wk = norm * kernel.f(std::sqrt(r2) * inv_h);
       std::array<double, Dim> s;
       for (int a = 0; a < Dim; ++a) {
         double t = 0;
@@ -562,7 +652,7 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
     // smooth: density and pressure vary by less than kSmoothRatio over the kernel; elsewhere (shocks,
     // contacts) the limiters allow no overshoot
     const bool smooth = qmax[0] < kSmoothRatio * qmin[0] && qmax[NQ - 1] < kSmoothRatio * qmin[NQ - 1];
-    w.smooth[i] = smooth;
+    w.pk[i].smooth = smooth;
     if (limit) {
       // a_lim = 1/4 for well-conditioned particles, growing to 1/2 (GIZMO)
       const double c = w.cond[i];
@@ -575,7 +665,7 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
         for (int a = 0; a < Dim; ++a) g[q * Dim + a] *= f;
       }
     }
-    w.grad[i] = g;
+    w.pk[i].g = g;
     w.divv[i] = div;
     w.vrel2[i] = vrel2;
   }
@@ -585,12 +675,12 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
 // already time-centred by the half-step geometry): v -= dt/2 grad P / rho, u *= exp(-(gamma-1) dt/2 div v).
 template <int Dim>
 void Meshless<Dim>::predict(double dt, Workspace& w) const {
-  const std::size_t n = w.w.size();
+  const std::size_t n = w.pk.size();
   const double h = 0.5 * dt;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    Prim& q = w.w[i];
-    const Grad& g = w.grad[i];
+    Prim& q = w.pk[i].w;
+    const Grad& g = w.pk[i].g;
     const double rho = q[0];
     double div = 0;  // of the limited gradient, consistent with the reconstruction
     for (int a = 0; a < Dim; ++a) {
@@ -598,90 +688,106 @@ void Meshless<Dim>::predict(double dt, Workspace& w) const {
       div += g[(1 + a) * Dim + a];
     }
     q[NQ - 1] *= std::exp(-(gamma_ - 1) * h * div);
+    w.pk[i].c = sound(q);
   }
 }
 
 // ------------------------------------------------------------------------------------------------ fluxes
 
+// The state of an image of a particle: gradients and B mirrored with the positions, velocity
+// reflected at reflective walls, the fixed state with zero gradients at inflow walls.
 template <int Dim>
-PairFlux<Dim> Meshless<Dim>::pair_flux(std::uint32_t a, std::uint32_t b, std::uint8_t code,
-                                        const std::vector<Vec3>& pos, const std::vector<double>& H,
-                                        const Workspace& w, Counters& cnt) const {
+void Meshless<Dim>::transform_image(Pack& p, std::uint8_t code) const {
+  const ImageTransform& t = xf_[code];
+  if (!t.mirror) return;
+  for (int k = 0; k < Dim; ++k)
+    for (int l = 0; l < Dim; ++l) p.B[k * Dim + l] *= t.sx[k] * t.sx[l];
+  if (t.inflow) {
+    p.w[0] = t.inflow_state.rho;
+    for (int a = 0; a < Dim; ++a) p.w[1 + a] = t.inflow_state.v[a];
+    p.w[NQ - 1] = t.inflow_state.P;
+    p.g = Grad{};
+    p.c = sound(p.w);
+    return;
+  }
+  for (int a = 0; a < Dim; ++a) p.w[1 + a] *= t.sv[a];
+  for (int q = 0; q < NQ; ++q) {
+    const double sq = q >= 1 && q <= Dim ? t.sv[q - 1] : 1.0;
+    for (int l = 0; l < Dim; ++l) p.g[q * Dim + l] *= t.sx[l] * sq;
+  }
+}
+
+// Flux through the face from a to the image `code` of b (b's record already transformed).
+template <int Dim>
+PairFlux<Dim> Meshless<Dim>::pair_flux(const Pack& pa, const Pack& pb, std::uint8_t code, Counters& cnt) const {
   PairFlux<Dim> out;
-  const Vec3 d3 = dom_.displacement(pos[a], pos[b], code);
   std::array<double, Dim> d;
   double r2 = 0;
-  for (int k = 0; k < Dim; ++k) {
-    d[k] = d3[k];
-    r2 += d[k] * d[k];
+  if (code == 0) {
+    for (int k = 0; k < Dim; ++k) {
+      d[k] = pb.x[k] - pa.x[k];
+      r2 += d[k] * d[k];
+    }
+  } else {
+    const Vec3 d3 = dom_.displacement(pa.x, pb.x, code);
+    for (int k = 0; k < Dim; ++k) {
+      d[k] = d3[k];
+      r2 += d[k] * d[k];
+    }
   }
-  const double r = std::sqrt(r2);
-  const double ha = H[a], hb = H[b];
-  const ImageTransform& t = xf_[code];
-  // --- effective face area (H15 eq. 18)
-  const double qa = r / ha, qb = r / hb;
-  const double wa = qa < 1 ? kernel_.norm(ha) * kernel_.f(qa) : 0.0;
-  const double wb = qb < 1 ? kernel_.norm(hb) * kernel_.f(qb) : 0.0;
-  const double ca = w.vol[a] * wa / w.omega[a], cb = w.vol[b] * wb / w.omega[b];
-  const Mat<Dim>& Ba = w.B[a];
-  const Mat<Dim>& Bb = w.B[b];
+  const double r = std::sqrt(r2), inv_r = 1 / r;
+  // --- effective face area (H15 eq. 18): A = V_a W(r,H_a)/omega_a B_a d + V_b W(r,H_b)/omega_b B_b d
+  const double qa = r * pa.inv_h, qb = r * pb.inv_h;
+  const double ca = qa < 1 ? pa.area_k * kernel_.f(qa) : 0.0;
+  const double cb = qb < 1 ? pb.area_k * kernel_.f(qb) : 0.0;
   std::array<double, Dim> A;
   double adotd = 0;
   for (int k = 0; k < Dim; ++k) {
     double sa = 0, sb = 0;
     for (int l = 0; l < Dim; ++l) {
-      sa += Ba[k * Dim + l] * d[l];
-      sb += Bb[k * Dim + l] * (t.sx[k] * t.sx[l]) * d[l];
+      sa += pa.B[k * Dim + l] * d[l];
+      sb += pb.B[k * Dim + l] * d[l];
     }
     A[k] = ca * sa + cb * sb;
     adotd += A[k] * d[k];
   }
-  if (w.ill[a] || w.ill[b] || !(adotd > 0)) {
+  if (pa.ill || pb.ill || !(adotd > 0)) {
     // SPH-like face (GIZMO's fallback for ill-conditioned gradient matrices)
-    const double va = w.vol[a], vb = w.vol[b];
-    const double dwa = qa < 1 ? kernel_.norm(ha) / ha * kernel_.df(qa) : 0.0;
-    const double dwb = qb < 1 ? kernel_.norm(hb) / hb * kernel_.df(qb) : 0.0;
-    const double s = -(va * va * dwa + vb * vb * dwb) / r;
-    for (int k = 0; k < Dim; ++k) A[k] = s * d[k];
+    const double dwa = qa < 1 ? pa.sph_k * kernel_.df(qa) : 0.0;
+    const double dwb = qb < 1 ? pb.sph_k * kernel_.df(qb) : 0.0;
+    const double sc = -(dwa + dwb) * inv_r;
+    for (int k = 0; k < Dim; ++k) A[k] = sc * d[k];
     ++cnt.sph_faces;
   }
   double A2 = 0;
   for (int k = 0; k < Dim; ++k) A2 += A[k] * A[k];
   const double area = std::sqrt(A2);
-  // --- states
-  const Prim& wa_c = w.w[a];
-  Prim wb_c;
-  image_state(b, code, w, wb_c);
-  const double ca_s = std::sqrt(gamma_ * wa_c[NQ - 1] / wa_c[0]);
-  const double cb_s = std::sqrt(gamma_ * wb_c[NQ - 1] / wb_c[0]);
-  {
-    double vd = 0;
-    for (int k = 0; k < Dim; ++k) vd += (wb_c[1 + k] - wa_c[1 + k]) * d[k];
-    out.vsig = ca_s + cb_s - std::min(0.0, vd / r);
-  }
+  // --- signal speed (thesis eq. 3.18)
+  const Prim& wa_c = pa.w;
+  const Prim& wb_c = pb.w;
+  double vd = 0;
+  for (int k = 0; k < Dim; ++k) vd += (wb_c[1 + k] - wa_c[1 + k]) * d[k];
+  const double vapp = std::min(0.0, vd * inv_r);
+  out.vsig = pa.c + pb.c - vapp;
   if (!(area > 0)) return out;
+  const double inv_area = 1 / area;
   std::array<double, Dim> nrm;
-  for (int k = 0; k < Dim; ++k) nrm[k] = A[k] / area;
-  const double frac = set_.quadrature == Quadrature::midpoint ? 0.5 : ha / (ha + hb);
+  for (int k = 0; k < Dim; ++k) nrm[k] = A[k] * inv_area;
+  const double frac = set_.quadrature == Quadrature::midpoint ? 0.5 : pa.H / (pa.H + pb.H);
   Prim fa = wa_c, fb = wb_c;
   if (set_.order >= 2) {
-    const Grad& ga = w.grad[a];
-    const Grad& gb0 = w.grad[b];
-    const bool smooth = w.smooth[a] && w.smooth[b];
+    const bool smooth = pa.smooth && pb.smooth;
     const double psi1 = smooth ? kPsi1Smooth : kPsi1, psi2 = smooth ? kPsi2Smooth : kPsi2;
-    // image transform of b's gradients: d q'/d x_l = sx_l (sv_c for velocity c) d q / d x_l
     for (int q = 0; q < NQ; ++q) {
-      double sq = 1;
-      if (q >= 1 && q <= Dim) sq = t.sv[q - 1];
       double da = 0, db = 0;
       for (int l = 0; l < Dim; ++l) {
-        da += ga[q * Dim + l] * frac * d[l];
-        const double gbl = t.inflow ? 0.0 : gb0[q * Dim + l] * t.sx[l] * sq;
-        db += gbl * (frac - 1) * d[l];
+        da += pa.g[q * Dim + l] * d[l];
+        db += pb.g[q * Dim + l] * d[l];
       }
-      fa[q] = wa_c[q] + da;
-      fb[q] = wb_c[q] + db;
-      if (set_.limiter == SlopeLimiter::pairwise) pairwise_limit(wa_c[q], wb_c[q], fa[q], fb[q], frac, psi1, psi2, q == 0 || q == NQ - 1);
+      fa[q] = wa_c[q] + frac * da;
+      fb[q] = wb_c[q] + (frac - 1) * db;
+      if (set_.limiter == SlopeLimiter::pairwise)
+        pairwise_limit(wa_c[q], wb_c[q], fa[q], fb[q], frac, psi1, psi2, q == 0 || q == NQ - 1);
     }
     if (!(fa[0] > 0 && fb[0] > 0 && fa[NQ - 1] > 0 && fb[NQ - 1] > 0)) {
       fa = wa_c;
@@ -703,11 +809,13 @@ PairFlux<Dim> Meshless<Dim>::pair_flux(std::uint32_t a, std::uint32_t b, std::ui
     R.rho = fb[0];
     L.P = fa[NQ - 1];
     R.P = fb[NQ - 1];
-    vnl = vnr = 0;
+    double sl = 0, sr = 0;
     for (int k = 0; k < Dim; ++k) {
-      vnl += (fa[1 + k] - vf[k]) * nrm[k];
-      vnr += (fb[1 + k] - vf[k]) * nrm[k];
+      sl += fa[1 + k] * nrm[k];
+      sr += fb[1 + k] * nrm[k];
     }
+    vnl = sl - vfn;
+    vnr = sr - vfn;
     L.vn = vnl;
     R.vn = vnr;
   };
@@ -726,9 +834,7 @@ PairFlux<Dim> Meshless<Dim>::pair_flux(std::uint32_t a, std::uint32_t b, std::ui
     // GIZMO's safeguard: the star pressure may not exceed 1.1 max_k (P_k + rho_k v_approach^2) of the
     // two centre states (twice that for MFV); a reconstruction that implies more is replaced by the
     // first-order states.
-    double vd = 0;
-    for (int k = 0; k < Dim; ++k) vd += (wb_c[1 + k] - wa_c[1 + k]) * d[k];
-    const double vapp = std::min(0.0, vd / r), v2 = vapp * vapp;
+    const double v2 = vapp * vapp;
     double plim = 1.1 * std::max(wa_c[NQ - 1] + wa_c[0] * v2, wb_c[NQ - 1] + wb_c[0] * v2);
     if (set_.motion == FaceMotion::mfv) plim *= 2;
     if (!(st.p <= plim)) {
@@ -740,9 +846,9 @@ PairFlux<Dim> Meshless<Dim>::pair_flux(std::uint32_t a, std::uint32_t b, std::ui
     }
   }
   if (set_.motion == FaceMotion::mfm) {
-    const double pa = st.p * area;
-    for (int k = 0; k < Dim; ++k) out.mom[k] = pa * nrm[k];
-    out.energy = pa * (st.u + vfn);
+    const double pa_ = st.p * area;
+    for (int k = 0; k < Dim; ++k) out.mom[k] = pa_ * nrm[k];
+    out.energy = pa_ * (st.u + vfn);
     return out;
   }
   // MFV: the full Godunov flux in the face frame (normal part from HLLC or the exact solver; the
@@ -794,7 +900,13 @@ void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<doubl
     if (ParticleDomain::mirrored(code)) return true;
     return i < j || (i == j && code < ParticleDomain::inverse(code));
   };
-  if (stored_) w.pair.resize(w.nb.size());
+  if (stored_) fit(w.pair, w.nb.size());
+  auto eval = [&](std::uint32_t a, std::uint32_t b, std::uint8_t code, Counters& c) {
+    if (!xf_[code].mirror) return pair_flux(w.pk[a], w.pk[b], code, c);
+    Pack pb = w.pk[b];
+    transform_image(pb, code);
+    return pair_flux(w.pk[a], pb, code, c);
+  };
   std::int64_t ex = 0, ff = 0, sf = 0;
 #pragma omp parallel reduction(+ : ex, ff, sf) if (n >= kParallelMin)
   {
@@ -805,7 +917,7 @@ void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<doubl
         for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
           const std::uint32_t j = neighbour_index(w.nb[k]);
           const std::uint8_t code = neighbour_image(w.nb[k]);
-          if (owned(std::uint32_t(i), j, code)) w.pair[k] = pair_flux(std::uint32_t(i), j, code, pos, H, w, c);
+          if (owned(std::uint32_t(i), j, code)) w.pair[k] = eval(std::uint32_t(i), j, code, c);
         }
     }
 #pragma omp for schedule(dynamic, 128)
@@ -821,9 +933,9 @@ void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<doubl
         if (stored_) {
           f = own ? w.pair[k] : w.pair[w.partner[k]];
         } else if (own) {
-          f = pair_flux(std::uint32_t(i), j, code, pos, H, w, c);
+          f = eval(std::uint32_t(i), j, code, c);
         } else {
-          f = pair_flux(j, std::uint32_t(i), ParticleDomain::inverse(code), pos, H, w, dummy);
+          f = eval(j, std::uint32_t(i), ParticleDomain::inverse(code), dummy);
         }
         const double s = own ? -1.0 : 1.0;
         dm += s * f.mass;
@@ -852,7 +964,7 @@ void Meshless<Dim>::signal_speeds(const std::vector<Vec3>& pos, Workspace& w) co
   w.vsig.assign(n, 0.0);
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    const Prim& qi = w.w[i];
+    const Prim& qi = w.pk[i].w;
     const double ci = std::sqrt(gamma_ * qi[NQ - 1] / qi[0]);
     double vs = 2 * ci;
     for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
@@ -1052,8 +1164,10 @@ Snapshot Meshless<Dim>::view() const {
 template <int Dim>
 std::size_t Meshless<Dim>::Workspace::bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return grid.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(B) + cap(ill) + cap(smooth) + cap(nb_off) + cap(nb) +
-         cap(partner) + cap(pair) + cap(w) + cap(grad) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) +
+  std::size_t pb = 0;
+  for (const auto& p : parts) pb += cap(p);
+  return pb + grid.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(pk) + cap(nb_off) + cap(nb) +
+         cap(partner) + cap(pair) + cap(goff) + cap(toff) + cap(fill) + cap(tr) + cap(gptr) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) +
          cap(dp);
 }
 

@@ -94,7 +94,7 @@ TEST(SmoothingLength, NewtonMatchesBisection) {
           const double x = 2 * u(rng);
           s += x * x;
         }
-        r2.push_back(s);
+        r2.push_back(std::sqrt(s));  // distances
       }
       const auto res = solve_smoothing_length(k, r2.data(), r2.size(), target, 0.3, 2.0);
       ASSERT_TRUE(res.converged) << kernel_name(kind) << d;
@@ -121,7 +121,7 @@ TEST(SmoothingLength, NewtonMatchesBisection) {
 
 TEST(SmoothingLength, ReportsTooFewCandidates) {
   const Kernel k(KernelKind::cubic, 3);
-  std::vector<double> r2{0.0, 0.01, 0.02};
+  std::vector<double> r2{0.0, 0.1, 0.14};
   const auto res = solve_smoothing_length(k, r2.data(), r2.size(), 32, 0.5, 1.0);
   EXPECT_TRUE(res.beyond_radius);
 }

@@ -45,6 +45,10 @@ struct ParticleDomain {
   // x_j' - x_i for the image `code` of particle j (see the file comment for the exactness).
   Vec3 displacement(const Vec3& xi, const Vec3& xj, std::uint8_t code) const {
     Vec3 d{0, 0, 0};
+    if (code == 0) {  // the particle itself, the common case
+      for (int a = 0; a < dim; ++a) d[a] = xj[a] - xi[a];
+      return d;
+    }
     for (int a = 0; a < dim; ++a) {
       switch (image_digit(code, a)) {
         case 0: d[a] = xj[a] - xi[a]; break;

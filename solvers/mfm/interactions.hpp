@@ -5,11 +5,11 @@
 //    linear interpolant at the face by psi2 |q_i - q_j|, never more; a bound that would change the
 //    sign of a positive quantity (rho, P) is taken as a logarithmic one instead, keeping them positive.
 //    psi1 = 1/2 as H15; psi2 = 3/8, the value of GIZMO's public reconstruct_face_states (H15 quotes
-//    1/4; GIZMO's comment calls 1/4 and 3/8 both good and 1/2 unstable).
+//    1/4; GIZMO's comment calls 1/4 and 3/8 both good and 1/2 unstable); relaxed in smooth flow (below).
 //  - gradient_limiter: the per-particle limiter applied to the least-squares gradients before the
 //    pairwise one (H15 §2.4 and appendix B; GIZMO's local_slopelimiter in form): the gradient is
 //    scaled so that its change over a_lim H stays within the smaller of the neighbours' largest rise
-//    and drop, with a 10% tolerance of the larger one.
+//    and drop, with a tolerance of stol times the larger one.
 //  - star_state: contact speed S* and pressure p* of the HLLC approximate Riemann solver (Toro 2009
 //    eq. 10.37; Batten et al. 1997 eq. 36) with the pressure-based wave speeds of
 //    solvers/common/riemann.hpp (Toro §10.6); exact_star_state: the same from the exact solver
@@ -24,12 +24,19 @@
 
 namespace hb::mfm {
 
-inline double kPsi1 = 0.5;
-inline double kPsi2 = 0.375;
-inline double kPsi2Smooth = 1e300;
-inline double kPsi1Smooth = 1.0;
-inline double kStol = 0.1;
-inline double kSmoothRatio = 1.5;
+// Limiter constants. Across shocks and contacts (non-smooth pairs, below) H15 appendix B's psi1 = 1/2
+// and GIZMO's psi2 = 3/8, and no overshoot in the gradient limiter. Where density and pressure vary
+// by less than kSmoothRatio over both kernels the limiters are relaxed (psi1 = 1, no midpoint bound,
+// 10% overshoot of the gradient limiter as GIZMO allows for pure hydro): smooth extrema such as the
+// Gresho vortex's peak are not clipped (its retention at 64^2, t = 1: 0.899 strict, 0.965 relaxed),
+// while the strict limits keep cold gas ahead of a Sedov shock from being fed extrapolated hot states
+// (which drove its internal energy negative).
+inline constexpr double kPsi1 = 0.5;
+inline constexpr double kPsi2 = 0.375;
+inline constexpr double kPsi1Smooth = 1.0;
+inline constexpr double kPsi2Smooth = 1e300;
+inline constexpr double kStol = 0.1;
+inline constexpr double kSmoothRatio = 1.5;
 
 // Limits the face values of one quantity of a pair. qi, qj: the two centre values; fi, fj: the face
 // values reconstructed from i and from j (modified in place); frac: |x_face - x_i| / |x_j - x_i|.

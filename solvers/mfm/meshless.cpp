@@ -19,8 +19,6 @@
 #include <ctime>
 #include <limits>
 #include <string>
-#include <cstdio>
-#include <cstdlib>
 
 #include "problems/ic_builders.hpp"
 #include "solvers/common/errors.hpp"
@@ -243,12 +241,6 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
     }
   }
 
-  if (const char* e1 = std::getenv("MFM_PSI1")) kPsi1 = std::atof(e1);
-  if (const char* e2 = std::getenv("MFM_PSI2")) kPsi2 = std::atof(e2);
-  if (const char* e3 = std::getenv("MFM_STOL")) kStol = std::atof(e3);
-  if (const char* e4 = std::getenv("MFM_PSI2S")) kPsi2Smooth = std::atof(e4);
-  if (const char* e5 = std::getenv("MFM_RATIO")) kSmoothRatio = std::atof(e5);
-  if (const char* e6 = std::getenv("MFM_PSI1S")) kPsi1Smooth = std::atof(e6);
   ElementSet e = build_particles(scene);
   const std::size_t n = e.size();
   if (n < 2) throw ConfigError(scene.file, "n", "at least 2 particles");
@@ -623,8 +615,10 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
     for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
       const std::uint32_t j = neighbour_index(w.nb[k]);
       const std::uint8_t code = neighbour_image(w.nb[k]);
-      const Vec3 d = dom_.displacement(pos[i], pos[j], code);
-      const double r2 = dot(d, d);
+      const Pack& pj = w.pk[j];
+      const Vec3 d = dom_.displacement(pos[i], pj.x, code);
+      double r2 = 0;
+      for (int a = 0; a < Dim; ++a) r2 += d[a] * d[a];
       if (r2 >= h2) continue;
       const double wk = norm * kernel.f(std::sqrt(r2) * inv_h);
       std::array<double, Dim> s;
@@ -633,8 +627,9 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
         for (int b = 0; b < Dim; ++b) t += B[a * Dim + b] * d[b];
         s[a] = t * wk;
       }
-      Prim qj;
-      image_state(j, code, w, qj);
+      Prim qm;
+      if (xf_[code].mirror) image_state(j, code, w, qm);
+      const Prim& qj = xf_[code].mirror ? qm : pj.w;
       double dv2 = 0;
       for (int q = 0; q < NQ; ++q) {
         const double diff = qj[q] - qi[q];

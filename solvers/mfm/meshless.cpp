@@ -47,7 +47,7 @@ void fit(V& v, std::size_t n) {
   v.resize(n);
 }
 constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread (OpenMP overhead dominates)
-constexpr double kSearchSlack = 1.15;  // gather radius / previous H (repeated with 1.6x when too small)
+constexpr double kSearchSlack = 1.08;  // gather radius / previous H (repeated with 1.6x when too small)
 
 // How an image (periodic copy or wall mirror) transforms a particle's state: spatial sign per axis
 // (gradients, B), velocity sign per component, or the fixed inflow state.
@@ -164,6 +164,7 @@ class Meshless final : public Solver {
     // list-building buffers, kept between steps (fresh allocations each step cost page faults)
     std::vector<std::vector<NeighbourEntry>> parts;
     std::vector<std::uint32_t> goff, toff, fill;
+    std::vector<std::vector<std::uint32_t>> tcount;
     std::vector<NeighbourEntry> tr;
     std::vector<const NeighbourEntry*> gptr;
     std::size_t bytes() const;
@@ -181,7 +182,7 @@ class Meshless final : public Solver {
   void image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const;
   double sound(const Prim& q) const { return std::sqrt(gamma_ * q[NQ - 1] / q[0]); }
   void step(double dt);
-  void fold_into_box(Vec3& x, Vec3* p);
+  int fold_into_box(Vec3& x, Vec3* p) const;  // returns the number of wall crossings folded back
   double next_dt(const Workspace& w) const;
   void health_check() const;
   [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
@@ -442,21 +443,40 @@ void Meshless<Dim>::build_lists(int nth, Workspace& w) const {
     const std::size_t ib = n * t / nth, ie = n * (t + 1) / nth;
     for (std::size_t i = ib; i < ie; ++i) gp[i] = w.parts[t].data() + (goff[i] - goff[ib]);
   }
-  // transpose (serial counting sort: targets receive sources in increasing order)
+  // transpose: a counting sort in which every target receives its sources in increasing order. Each
+  // thread counts its own (contiguous) block of sources per target; a target's slots are then laid
+  // out block after block, so the result is the serial one for any number of threads.
   std::vector<std::uint32_t>& toff = w.toff;
   toff.assign(n + 1, 0);
-  for (int t = 0; t < nth; ++t)
-    for (NeighbourEntry e : w.parts[t]) ++toff[neighbour_index(e) + 1];
-  for (std::size_t i = 0; i < n; ++i) toff[i + 1] += toff[i];
+  std::vector<std::vector<std::uint32_t>>& cnt = w.tcount;
+  if (int(cnt.size()) < nth) cnt.resize(nth);
+#pragma omp parallel num_threads(nth)
+  {
+    const int t = omp_get_thread_num();
+    std::vector<std::uint32_t>& c = cnt[t];
+    c.assign(n, 0);
+    for (NeighbourEntry e : w.parts[t]) ++c[neighbour_index(e)];
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    std::uint32_t s = toff[j];
+    for (int t = 0; t < nth; ++t) {
+      const std::uint32_t k = cnt[t][j];
+      cnt[t][j] = s;  // now the first slot of block t for target j
+      s += k;
+    }
+    toff[j + 1] = s;
+  }
   std::vector<NeighbourEntry>& tr = w.tr;
   fit(tr, goff[n]);
+#pragma omp parallel num_threads(nth)
   {
-    std::vector<std::uint32_t>& fill = w.fill;
-    fill.assign(toff.begin(), toff.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
+    const int t = omp_get_thread_num();
+    std::vector<std::uint32_t>& fill = cnt[t];
+    const std::size_t ib = n * t / nth, ie = n * (t + 1) / nth;
+    for (std::size_t i = ib; i < ie; ++i) {
       const NeighbourEntry* g = gp[i];
-      const std::uint32_t cnt = goff[i + 1] - goff[i];
-      for (std::uint32_t k = 0; k < cnt; ++k) {
+      const std::uint32_t c = goff[i + 1] - goff[i];
+      for (std::uint32_t k = 0; k < c; ++k) {
         const std::uint32_t j = neighbour_index(g[k]);
         tr[fill[j]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(g[k])));
       }
@@ -998,7 +1018,8 @@ double Meshless<Dim>::next_dt(const Workspace& w) const {
 // ------------------------------------------------------------------------------------------------ step
 
 template <int Dim>
-void Meshless<Dim>::fold_into_box(Vec3& x, Vec3* p) {
+int Meshless<Dim>::fold_into_box(Vec3& x, Vec3* p) const {
+  int folds = 0;
   dom_.wrap(x);
   for (int a = 0; a < Dim; ++a) {
     if (dom_.periodic[a]) continue;
@@ -1009,9 +1030,10 @@ void Meshless<Dim>::fold_into_box(Vec3& x, Vec3* p) {
       x[a] = 2 * wall - x[a];
       const BoundaryKind k = side == 0 ? dom_.lo_kind[a] : dom_.hi_kind[a];
       if (p && k == BoundaryKind::reflective) (*p)[a] = -(*p)[a];
-      if (p) ++wall_reflections_;
+      ++folds;
     }
   }
+  return folds;
 }
 
 template <int Dim>
@@ -1020,6 +1042,7 @@ void Meshless<Dim>::step(double dt) {
   double t0 = cpu_seconds();
   // 1. predictor drift
   xh_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 y = x_[i];
     for (int a = 0; a < Dim; ++a) y[a] += 0.5 * dt * p_[i][a] / m_[i];
@@ -1072,7 +1095,10 @@ void Meshless<Dim>::step(double dt) {
     x_[i] = y;
   }
   entropy_uses_ += switched;
-  for (std::size_t i = 0; i < n; ++i) fold_into_box(x_[i], &p_[i]);
+  std::int64_t folds = 0;
+#pragma omp parallel for schedule(static) reduction(+ : folds) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) folds += fold_into_box(x_[i], &p_[i]);
+  wall_reflections_ += folds;
   sec_update_ += cpu_seconds() - t3;
 }
 
@@ -1162,7 +1188,11 @@ std::size_t Meshless<Dim>::Workspace::bytes() const {
   std::size_t pb = 0;
   for (const auto& p : parts) pb += cap(p);
   return pb + grid.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(pk) + cap(nb_off) + cap(nb) +
-         cap(partner) + cap(pair) + cap(goff) + cap(toff) + cap(fill) + cap(tr) + cap(gptr) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) +
+         cap(partner) + cap(pair) + cap(goff) + cap(toff) + cap(fill) + [&] {
+           std::size_t b = 0;
+           for (const auto& c : tcount) b += cap(c);
+           return b;
+         }() + cap(tr) + cap(gptr) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) +
          cap(dp);
 }
 

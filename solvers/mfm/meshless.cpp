@@ -907,10 +907,10 @@ template <int Dim>
 void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
                            Counters& cnt) const {
   const std::size_t n = pos.size();
-  w.dm.assign(n, 0.0);
-  w.dE.assign(n, 0.0);
-  w.dp.assign(n, std::array<double, Dim>{});
-  w.vsig.assign(n, 0.0);
+  w.dm.resize(n);  // every entry is written below
+  w.dE.resize(n);
+  w.dp.resize(n);
+  w.vsig.resize(n);
   auto owned = [](std::uint32_t i, std::uint32_t j, std::uint8_t code) {
     if (ParticleDomain::mirrored(code)) return true;
     return i < j || (i == j && code < ParticleDomain::inverse(code));

@@ -5,6 +5,9 @@
 #ifdef HB_HAVE_mfm
 #include "solvers/mfm/mfm.hpp"
 #endif
+#ifdef HB_HAVE_sph
+#include "solvers/sph/sph.hpp"
+#endif
 #ifdef HB_HAVE_voronoi
 #include "solvers/voronoi/voronoi.hpp"
 #endif
@@ -22,6 +25,9 @@ const std::vector<SolverInfo>& solver_registry() {
 #endif
 #ifdef HB_HAVE_voronoi
     v.push_back(voronoi_info());
+#endif
+#ifdef HB_HAVE_sph
+    v.push_back(sph_info());
 #endif
     return v;
   }();

@@ -1,0 +1,756 @@
+// Implementation of the SPH solver (method and sources: sph_solver.hpp, interactions.hpp).
+//
+// Data layout: structure of arrays over particles in the order build_particles() gives them (their
+// ids). Persistent state: x, v, s (u or A), alpha, H (the next Newton start), the rates a and ds of
+// the last force evaluation, div v of the last density pass (Cullen & Dehnen's time derivative) and
+// the signal speeds. Per-step scratch lives in a Workspace; view() uses its own.
+//
+// Determinism: per-particle sums run over neighbour lists sorted by (index, image) and each pair is
+// evaluated with the lower index first, so results do not depend on the thread count.
+#include "solvers/sph/sph_solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <string>
+
+#include "problems/ic_builders.hpp"
+#include "solvers/common/errors.hpp"
+#include "solvers/common/kernels.hpp"
+#include "solvers/common/neighbours.hpp"
+#include "solvers/common/smoothing_length.hpp"
+#include "solvers/sph/interactions.hpp"
+
+namespace hb::sph {
+
+namespace {
+
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread
+constexpr double kSearchSlack = 1.08;       // gather radius / previous H (x1.6 when too small)
+
+template <class V>
+void fit(V& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 8);
+  v.resize(n);
+}
+
+struct ImageTransform {
+  std::array<double, 3> sv{1, 1, 1};
+  bool mirror = false, inflow = false;
+  Primitive inflow_state;
+};
+
+template <int Dim>
+class Sph final : public Solver {
+ public:
+  explicit Sph(const Settings& s) : set_(s) {}
+  std::string_view name() const override { return "sph"; }
+  void init(const Scene& scene, const SolverOptions& opts) override;
+  double advance(double t_stop) override;
+  double time() const override { return t_; }
+  Snapshot view() const override;
+  StepStats stats() const override;
+  void save(Checkpoint& c) const override;
+  void load(const Checkpoint& c) override;
+
+ private:
+  struct Workspace {
+    CellGrid grid;
+    std::vector<Part> pk;
+    std::vector<double> divv, curl;
+    std::vector<std::vector<NeighbourEntry>> parts;  // per-thread gather lists
+    std::vector<std::uint32_t> goff;                 // gather list sizes, then offsets
+    std::vector<std::uint32_t> nb_off, fill;         // symmetric lists
+    std::vector<NeighbourEntry> gl, nb;
+    std::size_t bytes() const;
+  };
+
+  bool psph() const { return set_.formulation == Formulation::psph; }
+  double u_from(double s, double rho) const {
+    return psph() ? s : s * std::pow(rho, gamma_ - 1) / (gamma_ - 1);
+  }
+  void density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
+               std::vector<double>& H, Workspace& w) const;
+  void build_lists(int nth, Workspace& w) const;
+  void update_alpha(double dt, Workspace& w);
+  void forces(const std::vector<Vec3>& pos, Workspace& w);
+  void image_part(Part& p, std::uint8_t code) const;
+  void step(double dt);
+  int fold_into_box(Vec3& x, Vec3* v) const;
+  double next_dt() const;
+  void health_check() const;
+  [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
+  // s after adding ds, kept positive (half of the old value where the update would cross zero)
+  double positive(double s, double ds, std::int64_t& floors) const {
+    const double t = s + ds;
+    if (t > 0) return t;
+    ++floors;
+    return 0.5 * s;
+  }
+
+  Settings set_;
+  Kernel kernel_;
+  ParticleDomain dom_;
+  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0, H_cap_ = 1;
+  std::array<ImageTransform, 125> xf_{};
+
+  std::vector<Vec3> x_, v_, acc_;
+  std::vector<double> m_, s_, ds_, H_, alpha_, divv_old_, vsig_;
+  Workspace ws_;
+  std::vector<Vec3> vp_;  // predicted velocities
+  std::vector<double> sp_;
+
+  double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
+  std::int64_t steps_ = 0, updates_ = 0, floors_ = 0, wall_reflections_ = 0;
+  double sec_density_ = 0, sec_forces_ = 0, sec_update_ = 0;
+};
+
+// ------------------------------------------------------------------------------------------------ init
+
+template <int Dim>
+void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
+  if (scene.dim != Dim) throw ConfigError(scene.file, "dimension", "sph solver built for another dimension");
+  gamma_ = scene.gamma;
+  kernel_ = Kernel(set_.kernel, Dim);
+  n_target_ = set_.neighbours > 0 ? set_.neighbours : default_neighbours(set_.kernel, Dim);
+  da_eps_ = dehnen_aly_epsilon(set_.kernel, Dim, n_target_);
+  dom_ = ParticleDomain::from_scene(scene);
+  double Lmax = 0;
+  for (int a = 0; a < Dim; ++a) Lmax = std::max(Lmax, dom_.L[a]);
+  H_cap_ = 2 * Lmax;
+  dt_floor_ = 1e-10 * scene.t_end;
+  for (int c = 0; c < 125; ++c) {
+    ImageTransform& t = xf_[c];
+    for (int a = 0; a < Dim; ++a) {
+      const int d = ParticleDomain::image_digit(std::uint8_t(c), a);
+      if (d < 3) continue;
+      t.mirror = true;
+      const BoundarySide& side = d == 3 ? scene.boundary[a].lo : scene.boundary[a].hi;
+      if (side.kind == BoundaryKind::reflective) t.sv[a] = -1;
+      if (side.kind == BoundaryKind::inflow) {
+        t.inflow = true;
+        t.inflow_state = side.inflow;
+      }
+    }
+  }
+
+  ElementSet e = build_particles(scene);
+  const std::size_t n = e.size();
+  if (n < 2) throw ConfigError(scene.file, "n", "at least 2 particles");
+  x_ = e.x;
+  m_ = e.mass;
+  v_.assign(n, Vec3{0, 0, 0});
+  s_.resize(n);
+  H_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < Dim; ++a) v_[i][a] = e.w[i].v[a];
+    s_[i] = e.w[i].P / ((gamma_ - 1) * e.w[i].rho);  // u
+    H_[i] = std::min(H_cap_, std::pow(n_target_ * e.volume[i] / unit_ball_volume(Dim), 1.0 / Dim));
+  }
+  if (!psph()) {
+    // entropy A = (gamma-1) u / rho^(gamma-1) from the SPH density (GADGET-2 converts so at start)
+    density(x_, v_, s_, H_, ws_);  // tsph: y = rho does not depend on s
+    for (std::size_t i = 0; i < n; ++i) s_[i] = (gamma_ - 1) * s_[i] / std::pow(ws_.pk[i].rho, gamma_ - 1);
+  }
+  const bool constant = set_.av_switch == ViscositySwitch::none;
+  alpha_.assign(n, constant ? set_.alpha_max : set_.alpha_min);
+  acc_.assign(n, Vec3{0, 0, 0});
+  ds_.assign(n, 0.0);
+  vsig_.assign(n, 0.0);
+  health_check();
+  density(x_, v_, s_, H_, ws_);
+  divv_old_ = ws_.divv;
+  update_alpha(0, ws_);
+  forces(x_, ws_);
+  dt_next_ = next_dt();
+  if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+}
+
+// ------------------------------------------------------------------------------------------------ density
+
+template <int Dim>
+void Sph<Dim>::image_part(Part& p, std::uint8_t code) const {
+  const ImageTransform& t = xf_[code];
+  if (!t.mirror) return;
+  if (t.inflow) {
+    for (int a = 0; a < Dim; ++a) p.v[a] = t.inflow_state.v[a];
+    return;
+  }
+  for (int a = 0; a < Dim; ++a) p.v[a] *= t.sv[a];
+}
+
+// Per particle: H_i (Newton/bisection on one gather query, repeated with a larger radius if needed),
+// the kernel sums and their H-derivatives, div v, |curl v|, and the gather list {j' : r < H_i}.
+template <int Dim>
+void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
+                       std::vector<double>& H, Workspace& w) const {
+  const std::size_t n = pos.size();
+  {
+    double hs = 0;
+    for (std::size_t i = 0; i < n; ++i) hs += H[i];
+    w.grid.build(dom_, pos, 0.6 * kSearchSlack * hs / double(n));
+  }
+  w.pk.resize(n);
+  w.divv.resize(n);
+  w.curl.resize(n);
+  w.goff.assign(n + 1, 0);
+  const int nth = n < kParallelMin ? 1 : omp_get_max_threads();
+  if (int(w.parts.size()) < nth) w.parts.resize(nth);
+  const Kernel kernel = kernel_;
+  const double gm1 = gamma_ - 1;
+  const bool ps = psph();
+  // weight x_j of particle j (H13): (gamma-1) m u (psph) or m (tsph); images carry their own u
+  auto weight = [&](std::uint32_t j, std::uint8_t code) {
+    if (!ps) return m_[j];
+    const ImageTransform& t = xf_[code];
+    if (t.inflow) return gm1 * m_[j] * t.inflow_state.P / (gm1 * t.inflow_state.rho);
+    return gm1 * m_[j] * s[j];
+  };
+#pragma omp parallel num_threads(nth)
+  {
+    struct Cand {
+      Vec3 d;
+      NeighbourEntry e;
+    };
+    std::vector<Cand> cand;
+    std::vector<double> rs;
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
+    std::vector<NeighbourEntry>& out = w.parts[t];
+    if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
+    out.clear();
+    for (std::size_t i = ib; i < ie; ++i) {
+      const Vec3 xi = pos[i];
+      double R = std::min(H_cap_, kSearchSlack * H[i]);
+      SmoothingLengthResult res;
+      for (;;) {
+        cand.clear();
+        rs.clear();
+        const double R2 = R * R;
+        w.grid.gather(xi, R, [&](std::uint32_t j, std::uint8_t code) {
+          const Vec3 d = dom_.displacement(xi, pos[j], code);
+          const double r2 = dot(d, d);
+          if (r2 < R2) {
+            cand.push_back({d, pack_neighbour(j, code)});
+            rs.push_back(std::sqrt(r2));
+          }
+        });
+        res = solve_smoothing_length(kernel, rs.data(), rs.size(), n_target_, std::min(H[i], R), R, set_.h_tolerance,
+                                     100, false);
+        if (res.beyond_radius && R < H_cap_) {
+          R = std::min(H_cap_, 1.6 * R);
+          continue;
+        }
+        break;
+      }
+      const double Hi = res.H, ih = 1 / Hi;
+      // sums of f(q) and of d f/dH terms: W = norm f, dW/dH = -(norm/H)(d f + q f')
+      double sn = 0, dsn = 0, srho = 0, dsrho = 0, sy = 0, dsy = 0, sdiv = 0;
+      std::array<double, 3> scurl{0, 0, 0};
+      const Vec3 vi = vel[i];
+      const std::size_t start = out.size();
+      for (std::size_t k = 0; k < cand.size(); ++k) {
+        const double q = rs[k] * ih;
+        if (q >= 1) continue;
+        const std::uint32_t j = neighbour_index(cand[k].e);
+        const std::uint8_t code = neighbour_image(cand[k].e);
+        const double f = kernel.f(q), fp = kernel.df(q);
+        const double g = Dim * f + q * fp;
+        const double xj = weight(j, code);
+        sn += f;
+        dsn += g;
+        srho += m_[j] * f;
+        dsrho += m_[j] * g;
+        sy += xj * f;
+        dsy += xj * g;
+        if (rs[k] > 0) {
+          // Monaghan (1992) eqs. 3.4-3.5 (with rho_i applied below): sum_j m_j (v_j - v_i) . x_ij W'/r
+          Vec3 vj = vel[j];
+          const ImageTransform& tf = xf_[code];
+          if (tf.inflow)
+            for (int a = 0; a < Dim; ++a) vj[a] = tf.inflow_state.v[a];
+          else if (tf.mirror)
+            for (int a = 0; a < Dim; ++a) vj[a] *= tf.sv[a];
+          const Vec3& d = cand[k].d;
+          const double wr = -fp / rs[k];  // -f'(q)/r (times norm/H below)
+          double dv[3] = {0, 0, 0};
+          for (int a = 0; a < Dim; ++a) dv[a] = vj[a] - vi[a];
+          double vdd = 0;
+          for (int a = 0; a < Dim; ++a) vdd += dv[a] * d[a];
+          sdiv += m_[j] * vdd * wr;
+          if constexpr (Dim == 2) {
+            scurl[2] += m_[j] * (dv[0] * d[1] - dv[1] * d[0]) * wr;
+          } else if constexpr (Dim == 3) {
+            scurl[0] += m_[j] * (dv[1] * d[2] - dv[2] * d[1]) * wr;
+            scurl[1] += m_[j] * (dv[2] * d[0] - dv[0] * d[2]) * wr;
+            scurl[2] += m_[j] * (dv[0] * d[1] - dv[1] * d[0]) * wr;
+          }
+        }
+        if (!(j == i && code == 0)) out.push_back(cand[k].e);
+      }
+      std::sort(out.begin() + std::ptrdiff_t(start), out.end());
+      w.goff[i + 1] = std::uint32_t(out.size() - start);
+      const double nrm = kernel.norm(Hi), dn = -nrm * ih;
+      // Dehnen & Aly (2012) eq. 18: remove eps times the self contribution (W(0) = norm f(0))
+      const double f0 = kernel.f(0.0), eps = da_eps_;
+      double n_i = nrm * (sn - eps * f0), dn_i = dn * (dsn - eps * Dim * f0);
+      double rho = nrm * (srho - eps * m_[i] * f0);
+      const double xi_w = weight(std::uint32_t(i), 0);
+      double y = nrm * (sy - eps * xi_w * f0), dy = dn * (dsy - eps * Dim * xi_w * f0);
+      if (!ps) {
+        y = rho;
+        dy = dn * (dsrho - eps * Dim * m_[i] * f0);
+      }
+      const double hd = Hi / (Dim * n_i);
+      Part& p = w.pk[i];
+      p.v = vi;
+      p.m = m_[i];
+      p.H = Hi;
+      p.xw = xi_w;
+      p.y = y;
+      p.corr = hd * dy / (1 + hd * dn_i);
+      p.rho = rho;
+      p.P = ps ? y : s[i] * std::pow(rho, gamma_);
+      p.u = u_from(s[i], rho);
+      // psph: the particle's own sound speed sqrt(gamma (gamma-1) u) (H13 §2.2); tsph: sqrt(gamma P / rho)
+      p.c = ps ? std::sqrt(gamma_ * gm1 * std::max(s[i], 0.0)) : std::sqrt(gamma_ * std::max(p.P, 0.0) / rho);
+      const double k = nrm * ih / rho;  // W' = norm/H f'
+      w.divv[i] = sdiv * k;
+      w.curl[i] = std::sqrt(scurl[0] * scurl[0] + scurl[1] * scurl[1] + scurl[2] * scurl[2]) * k;
+      H[i] = Hi;
+    }
+  }
+  build_lists(nth, w);
+}
+
+// Symmetric lists {j' : |x_j' - x_i| < max(H_i, H_j)}: the gather list of i united with the transpose of
+// all gather lists (i' lies in j's gather list under the inverse image), sorted, duplicates removed.
+template <int Dim>
+void Sph<Dim>::build_lists(int nth, Workspace& w) const {
+  std::vector<std::uint32_t>& goff = w.goff;
+  const std::size_t n = goff.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) goff[i + 1] += goff[i];
+  // the thread parts hold contiguous particle ranges in order: concatenated they are the gather lists
+  fit(w.gl, goff[n]);
+  {
+    std::size_t o = 0;
+    for (int t = 0; t < nth; ++t) {
+      std::copy(w.parts[t].begin(), w.parts[t].end(), w.gl.begin() + std::ptrdiff_t(o));
+      o += w.parts[t].size();
+    }
+  }
+  std::vector<std::uint32_t>& off = w.nb_off;
+  off.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) off[i + 1] = goff[i + 1] - goff[i];
+  for (NeighbourEntry e : w.gl) ++off[neighbour_index(e) + 1];
+  for (std::size_t i = 0; i < n; ++i) off[i + 1] += off[i];
+  fit(w.nb, off[n]);
+  w.fill.assign(off.begin(), off.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = goff[i]; k < goff[i + 1]; ++k) {
+      const NeighbourEntry e = w.gl[k];
+      w.nb[w.fill[i]++] = e;
+      w.nb[w.fill[neighbour_index(e)]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(e)));
+    }
+  // sort and deduplicate each list in place, then compact
+  std::vector<std::uint32_t>& len = w.fill;
+#pragma omp parallel for schedule(static) num_threads(nth)
+  for (std::size_t i = 0; i < n; ++i) {
+    NeighbourEntry* b = w.nb.data() + off[i];
+    NeighbourEntry* e = w.nb.data() + off[i + 1];
+    std::sort(b, e);
+    len[i] = std::uint32_t(std::unique(b, e) - b);
+  }
+  std::size_t o = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t b = off[i];
+    for (std::uint32_t k = 0; k < len[i]; ++k) w.nb[o + k] = w.nb[b + k];
+    off[i] = std::uint32_t(o);
+    o += len[i];
+  }
+  off[n] = std::uint32_t(o);
+  w.nb.resize(o);
+}
+
+// ------------------------------------------------------------------------------------------------ switches
+
+template <int Dim>
+void Sph<Dim>::update_alpha(double dt, Workspace& w) {
+  const std::size_t n = x_.size();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    Part& p = w.pk[i];
+    const double H = p.H, divv = w.divv[i];
+    const double vs = std::max(vsig_[i], 2 * p.c);
+    double a = alpha_[i];
+    switch (set_.av_switch) {
+      case ViscositySwitch::none: a = set_.alpha_max; break;
+      case ViscositySwitch::cullen_dehnen: {
+        // Cullen & Dehnen (2010) §3: shock indicator from the rate of change of div v
+        double S = 0;
+        if (dt > 0 && divv < 0) S = std::max(0.0, -(divv - divv_old_[i]) / dt);
+        const double hs = H * H * S;
+        const double aloc = std::max(set_.alpha_min, set_.alpha_max * hs / (hs + vs * vs));
+        if (aloc >= a) a = aloc;
+        else if (dt > 0) a = aloc + (a - aloc) * std::exp(-dt * 2 * set_.av_length * vs / H);
+        break;
+      }
+      case ViscositySwitch::morris_monaghan: {
+        // Morris & Monaghan (1997) eq. 12, implicit in alpha over the step
+        if (dt > 0) {
+          const double itau = 2 * set_.av_length * p.c / H, src = std::max(0.0, -divv);
+          a = (a + dt * (set_.alpha_min * itau + src * set_.alpha_max)) / (1 + dt * (itau + src));
+        }
+        break;
+      }
+    }
+    alpha_[i] = a;
+    double bal = 1;
+    if (set_.balsara) {
+      // Balsara (1995): suppresses viscosity in shear flows
+      const double ad = std::abs(divv);
+      bal = ad / (ad + w.curl[i] + 1e-4 * p.c / H);
+    }
+    p.alpha = a * bal;
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ forces
+
+template <int Dim>
+void Sph<Dim>::forces(const std::vector<Vec3>& pos, Workspace& w) {
+  const std::size_t n = pos.size();
+  fit(acc_, n);
+  fit(ds_, n);
+  fit(vsig_, n);
+  const Kernel kernel = kernel_;
+  PairParams pp;
+  pp.psph = psph();
+  pp.alpha_conduction = set_.alpha_conduction;
+  const double gm1 = gamma_ - 1;
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::array<double, Dim> F{};
+    double e = 0, vs = 2 * w.pk[i].c;
+    const double Hi = w.pk[i].H;
+    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.nb[k]);
+      const std::uint8_t code = neighbour_image(w.nb[k]);
+      const Vec3 d = dom_.displacement(pos[i], pos[j], code);
+      const double r2 = dot(d, d), Hm = std::max(Hi, w.pk[j].H);
+      if (!(r2 < Hm * Hm)) continue;
+      if (xf_[code].mirror || j == i) {
+        // wall ghost (or a periodic image of itself): evaluated from this side only
+        Part b = w.pk[j];
+        image_part(b, code);
+        const PairResult<Dim> r = pair_interaction<Dim>(w.pk[i], b, d, kernel, pp);
+        for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
+        e += r.eA;
+        vs = std::max(vs, r.vsig);
+        continue;
+      }
+      PairResult<Dim> r;
+      if (i < j) {
+        r = pair_interaction<Dim>(w.pk[i], w.pk[j], d, kernel, pp);
+        for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
+        e += r.eA;
+      } else {
+        const Vec3 dj = dom_.displacement(pos[j], pos[i], ParticleDomain::inverse(code));
+        r = pair_interaction<Dim>(w.pk[j], w.pk[i], dj, kernel, pp);
+        for (int a = 0; a < Dim; ++a) F[a] -= r.F[a];
+        e += r.eB;
+      }
+      vs = std::max(vs, r.vsig);
+    }
+    const double im = 1 / m_[i];
+    Vec3 ai{0, 0, 0};
+    for (int a = 0; a < Dim; ++a) ai[a] = F[a] * im;
+    acc_[i] = ai;
+    const double du = e * im;
+    // tsph: dA/dt = (gamma-1) / rho^(gamma-1) du/dt (Springel & Hernquist 2002 eq. 9)
+    ds_[i] = psph() ? du : gm1 * du / std::pow(w.pk[i].rho, gm1);
+    vsig_[i] = vs;
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ step
+
+template <int Dim>
+double Sph<Dim>::next_dt() const {
+  double dt = std::numeric_limits<double>::infinity();
+  const std::size_t n = x_.size();
+#pragma omp parallel for schedule(static) reduction(min : dt) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i)
+    if (vsig_[i] > 0) dt = std::min(dt, set_.cfl * ws_.pk[i].H / vsig_[i]);
+  return dt;
+}
+
+template <int Dim>
+int Sph<Dim>::fold_into_box(Vec3& x, Vec3* v) const {
+  int folds = 0;
+  dom_.wrap(x);
+  for (int a = 0; a < Dim; ++a) {
+    if (dom_.periodic[a]) continue;
+    for (int side = 0; side < 2; ++side) {
+      const double wall = side == 0 ? dom_.lo[a] : dom_.hi[a];
+      const bool out = side == 0 ? x[a] < wall : x[a] > wall;
+      if (!out) continue;
+      x[a] = 2 * wall - x[a];
+      const BoundaryKind k = side == 0 ? dom_.lo_kind[a] : dom_.hi_kind[a];
+      if (v && k == BoundaryKind::reflective) (*v)[a] = -(*v)[a];
+      ++folds;
+    }
+  }
+  return folds;
+}
+
+template <int Dim>
+void Sph<Dim>::step(double dt) {
+  const std::size_t n = x_.size();
+  const double t0 = cpu_seconds();
+  const double hdt = 0.5 * dt;
+  fit(vp_, n);
+  fit(sp_, n);
+  std::int64_t floors = 0, folds = 0;
+  // first half kick, drift, prediction (Springel 2005 eqs. 24-25)
+#pragma omp parallel for schedule(static) reduction(+ : floors, folds) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < Dim; ++a) v_[i][a] += hdt * acc_[i][a];
+    s_[i] = positive(s_[i], hdt * ds_[i], floors);
+    for (int a = 0; a < Dim; ++a) x_[i][a] += dt * v_[i][a];
+    folds += fold_into_box(x_[i], &v_[i]);
+    Vec3 vp = v_[i];
+    for (int a = 0; a < Dim; ++a) vp[a] += hdt * acc_[i][a];
+    vp_[i] = vp;
+    std::int64_t dummy = 0;
+    sp_[i] = positive(s_[i], hdt * ds_[i], dummy);
+  }
+  floors_ += floors;
+  wall_reflections_ += folds;
+  const double t1 = cpu_seconds();
+  sec_update_ += t1 - t0;
+  density(x_, vp_, sp_, H_, ws_);
+  update_alpha(dt, ws_);
+  const double t2 = cpu_seconds();
+  sec_density_ += t2 - t1;
+  forces(x_, ws_);
+  const double t3 = cpu_seconds();
+  sec_forces_ += t3 - t2;
+  floors = 0;
+#pragma omp parallel for schedule(static) reduction(+ : floors) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < Dim; ++a) v_[i][a] += hdt * acc_[i][a];
+    s_[i] = positive(s_[i], hdt * ds_[i], floors);
+  }
+  floors_ += floors;
+  divv_old_ = ws_.divv;
+  sec_update_ += cpu_seconds() - t3;
+}
+
+template <int Dim>
+double Sph<Dim>::advance(double t_stop) {
+  if (!(t_ < t_stop)) return t_;
+  double dt = dt_next_;
+  bool last = false;
+  if (t_ + dt >= t_stop) {
+    dt = t_stop - t_;
+    last = true;
+  }
+  step(dt);
+  t_ = last ? t_stop : t_ + dt;
+  ++steps_;
+  updates_ += std::int64_t(x_.size());
+  health_check();
+  dt_next_ = next_dt();
+  if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+  return t_;
+}
+
+template <int Dim>
+void Sph<Dim>::fail(std::size_t i, const char* quantity, double value) const {
+  FailureInfo f;
+  f.step = steps_;
+  f.time = t_;
+  f.element = std::int64_t(i);
+  if (i < x_.size()) f.position = x_[i];
+  f.quantity = quantity;
+  f.value = value;
+  throw NumericalFailure(f);
+}
+
+template <int Dim>
+void Sph<Dim>::health_check() const {
+  const std::size_t n = x_.size();
+  const bool have_rho = ws_.pk.size() == n;
+  auto ok = [&](std::size_t i) {
+    bool good = std::isfinite(s_[i]) && s_[i] > 0 && m_[i] > 0;
+    for (int a = 0; a < Dim; ++a) good = good && std::isfinite(v_[i][a]) && std::isfinite(x_[i][a]);
+    if (have_rho) good = good && ws_.pk[i].rho > 0 && std::isfinite(ws_.pk[i].P) && ws_.pk[i].P > 0;
+    return good;
+  };
+  std::int64_t bad = -1;
+#pragma omp parallel for schedule(static) reduction(max : bad) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i)
+    if (!ok(i)) bad = std::max(bad, std::int64_t(i));
+  if (bad < 0) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ok(i)) continue;
+    for (int a = 0; a < Dim; ++a)
+      if (!std::isfinite(v_[i][a]) || !std::isfinite(x_[i][a])) fail(i, "nan", v_[i][a]);
+    if (!std::isfinite(s_[i])) fail(i, "nan", s_[i]);
+    if (!(s_[i] > 0)) fail(i, psph() ? "internal_energy" : "entropy", s_[i]);
+    if (have_rho && !(ws_.pk[i].rho > 0)) fail(i, "density", ws_.pk[i].rho);
+    if (have_rho) fail(i, "pressure", ws_.pk[i].P);
+    fail(i, "mass", m_[i]);
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ output
+
+template <int Dim>
+Snapshot Sph<Dim>::view() const {
+  Workspace w;
+  std::vector<double> H = H_;
+  density(x_, v_, s_, H, w);
+  Snapshot s;
+  s.time = t_;
+  s.dim = Dim;
+  const std::size_t n = x_.size();
+  s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x[i] = x_[i];
+    s.v[i] = v_[i];
+    s.mass[i] = m_[i];
+    s.rho[i] = w.pk[i].rho;
+    s.volume[i] = m_[i] / w.pk[i].rho;
+    s.u[i] = w.pk[i].u;
+    s.P[i] = w.pk[i].P;
+    s.h[i] = H[i];
+    s.id[i] = i;
+  }
+  return s;
+}
+
+template <int Dim>
+std::size_t Sph<Dim>::Workspace::bytes() const {
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t pb = 0;
+  for (const auto& p : parts) pb += cap(p);
+  return pb + grid.bytes() + cap(pk) + cap(divv) + cap(curl) + cap(goff) + cap(nb_off) + cap(fill) + cap(gl) + cap(nb);
+}
+
+template <int Dim>
+StepStats Sph<Dim>::stats() const {
+  StepStats st;
+  st.steps = steps_;
+  st.element_updates = updates_;
+  st.phase_seconds["density"] = sec_density_;
+  st.phase_seconds["forces"] = sec_forces_;
+  st.phase_seconds["update"] = sec_update_;
+  st.counters["thermal_floor_uses"] = floors_;
+  st.counters["wall_reflections"] = wall_reflections_;
+  st.counters["neighbour_entries"] = std::int64_t(ws_.nb.size());
+  st.last_dt = dt_next_;
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  st.bytes = ws_.bytes() + cap(x_) + cap(v_) + cap(acc_) + cap(m_) + cap(s_) + cap(ds_) + cap(H_) + cap(alpha_) +
+             cap(divv_old_) + cap(vsig_) + cap(vp_) + cap(sp_);
+  return st;
+}
+
+// ------------------------------------------------------------------------------------------------ checkpoint
+
+namespace {
+std::vector<double> flat(const std::vector<Vec3>& v) {
+  std::vector<double> o(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int a = 0; a < 3; ++a) o[3 * i + a] = v[i][a];
+  return o;
+}
+std::vector<Vec3> unflat(const std::vector<double>& o) {
+  std::vector<Vec3> v(o.size() / 3);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int a = 0; a < 3; ++a) v[i][a] = o[3 * i + a];
+  return v;
+}
+}  // namespace
+
+template <int Dim>
+void Sph<Dim>::save(Checkpoint& c) const {
+  const std::string pre = "sph.";
+  c.put_string("solver", "sph");
+  c.put_string(pre + "formulation", psph() ? "psph" : "tsph");
+  c.put_int(pre + "dim", Dim);
+  c.put_int(pre + "n", std::int64_t(x_.size()));
+  c.put_scalar(pre + "time", t_);
+  c.put_scalar(pre + "dt_next", dt_next_);
+  c.put_int(pre + "steps", steps_);
+  c.put_int(pre + "element_updates", updates_);
+  c.put(pre + "counters", std::vector<std::int64_t>{floors_, wall_reflections_});
+  c.put(pre + "x", flat(x_));
+  c.put(pre + "v", flat(v_));
+  c.put(pre + "acc", flat(acc_));
+  c.put(pre + "m", m_);
+  c.put(pre + "s", s_);
+  c.put(pre + "ds", ds_);
+  c.put(pre + "H", H_);
+  c.put(pre + "alpha", alpha_);
+  c.put(pre + "divv_old", divv_old_);
+  c.put(pre + "vsig", vsig_);
+}
+
+template <int Dim>
+void Sph<Dim>::load(const Checkpoint& c) {
+  const std::string pre = "sph.";
+  if (c.integer(pre + "dim") != Dim) throw ConfigError(c.file, pre + "dim", "a checkpoint of this dimension");
+  if (c.string(pre + "formulation") != (psph() ? "psph" : "tsph"))
+    throw ConfigError(c.file, pre + "formulation", "the formulation the run was started with");
+  const std::size_t n = std::size_t(c.integer(pre + "n"));
+  t_ = c.scalar(pre + "time");
+  dt_next_ = c.scalar(pre + "dt_next");
+  steps_ = c.integer(pre + "steps");
+  updates_ = c.integer(pre + "element_updates");
+  const auto& k = c.ints(pre + "counters");
+  if (k.size() != 2) throw ConfigError(c.file, pre + "counters", "2 counters");
+  floors_ = k[0];
+  wall_reflections_ = k[1];
+  x_ = unflat(c.reals(pre + "x"));
+  v_ = unflat(c.reals(pre + "v"));
+  acc_ = unflat(c.reals(pre + "acc"));
+  m_ = c.reals(pre + "m");
+  s_ = c.reals(pre + "s");
+  ds_ = c.reals(pre + "ds");
+  H_ = c.reals(pre + "H");
+  alpha_ = c.reals(pre + "alpha");
+  divv_old_ = c.reals(pre + "divv_old");
+  vsig_ = c.reals(pre + "vsig");
+  for (const auto* v : {&m_, &s_, &ds_, &H_, &alpha_, &divv_old_, &vsig_})
+    if (v->size() != n) throw ConfigError(c.file, pre + "m", std::to_string(n) + " values");
+  if (x_.size() != n || v_.size() != n || acc_.size() != n)
+    throw ConfigError(c.file, pre + "x", std::to_string(3 * n) + " values");
+  // the time step reads the support radii of the workspace: bring it to the loaded state
+  std::vector<double> H = H_;
+  density(x_, v_, s_, H, ws_);
+}
+
+}  // namespace
+
+std::unique_ptr<Solver> make_sph(int dim, const Settings& s) {
+  switch (dim) {
+    case 1: return std::make_unique<Sph<1>>(s);
+    case 2: return std::make_unique<Sph<2>>(s);
+    case 3: return std::make_unique<Sph<3>>(s);
+  }
+  throw ConfigError("scene", "dimension", "1, 2 or 3");
+}
+
+}  // namespace hb::sph

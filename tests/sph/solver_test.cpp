@@ -1,0 +1,189 @@
+// The SPH solver through the Solver interface: momentum conserved to round-off (pairwise-symmetric
+// forces) and total energy to 1e-4 over the periodic Gresho vortex to t = 1 (PROBLEMS.md definitions)
+// for both formulations; results independent of the thread count; bit-identical restarts through
+// hb::run; advance() lands on t_stop.
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "harness/paths.hpp"
+#include "harness/registry.hpp"
+#include "harness/runner.hpp"
+#include "problems/scene_loader.hpp"
+
+namespace hb {
+namespace {
+
+namespace fs = std::filesystem;
+
+Scene load(const std::string& name, int n, std::vector<std::string> sets = {}) {
+  SceneRequest sr{name, problems_dir(), "quick", n, std::move(sets)};
+  return load_scene(sr);
+}
+
+std::unique_ptr<Solver> make(const Scene& sc, std::vector<std::string> opts) {
+  const SolverInfo& info = find_solver("sph");
+  nlohmann::json j = nlohmann::json::object();
+  for (auto& o : opts) {
+    const auto eq = o.find('=');
+    const std::string v = o.substr(eq + 1);
+    try {
+      j[o.substr(0, eq)] = nlohmann::json::parse(v);
+    } catch (...) {
+      j[o.substr(0, eq)] = v;
+    }
+  }
+  auto s = info.make();
+  s->init(sc, SolverOptions::resolve(info.options, j));
+  return s;
+}
+
+struct Totals {
+  double M = 0, E = 0;
+  Vec3 P{0, 0, 0};
+  double vmax = 0;
+};
+
+Totals totals(const Snapshot& s) {
+  Totals t;
+  long double E = 0, P[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    t.M += s.mass[i];
+    double v2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      P[a] += (long double)s.mass[i] * s.v[i][a];
+      v2 += s.v[i][a] * s.v[i][a];
+    }
+    E += (long double)s.mass[i] * (s.u[i] + 0.5 * v2);
+    t.vmax = std::max(t.vmax, std::sqrt(v2));
+  }
+  t.E = double(E);
+  for (int a = 0; a < 3; ++a) t.P[a] = double(P[a]);
+  return t;
+}
+
+// Gresho to t = 1: |dP| / (M max|v0|) <= 1e-12 and |dE| / E <= 1e-4 (issue 5).
+void expect_conserved(const std::string& formulation, const std::string& scene, int n, double energy_bound) {
+  const Scene sc = load(scene, n);
+  auto s = make(sc, {"formulation=" + formulation});
+  const Totals a = totals(s->view());
+  while (s->time() < 1.0) s->advance(1.0);
+  const Totals b = totals(s->view());
+  EXPECT_EQ(a.M, b.M);
+  for (int d = 0; d < 3; ++d)
+    EXPECT_LE(std::abs(b.P[d] - a.P[d]) / (a.M * a.vmax), 1e-12) << formulation << " " << scene << " axis " << d;
+  const double de = std::abs(b.E - a.E) / a.E;
+  EXPECT_LE(de, energy_bound) << formulation << " " << scene;
+  ::testing::Test::RecordProperty(formulation + "_" + scene + "_energy_rel_err", std::to_string(de));
+  ::testing::Test::RecordProperty(formulation + "_" + scene + "_steps", std::to_string(s->stats().steps));
+}
+
+TEST(SphConservation, GreshoToTimeOnePsph) { expect_conserved("psph", "gresho", 32, 1e-4); }
+TEST(SphConservation, GreshoToTimeOneTsph) { expect_conserved("tsph", "gresho", 32, 1e-4); }
+
+// Momentum with boosted shear flows and density contrasts (Kelvin-Helmholtz, 100 steps).
+TEST(SphConservation, KelvinHelmholtzMomentum) {
+  for (const char* f : {"psph", "tsph"}) {
+    const Scene sc = load("kelvin_helmholtz", 32);
+    auto s = make(sc, {std::string("formulation=") + f});
+    const Totals a = totals(s->view());
+    for (int k = 0; k < 100; ++k) s->advance(1e9);
+    const Totals b = totals(s->view());
+    for (int d = 0; d < 3; ++d) EXPECT_LE(std::abs(b.P[d] - a.P[d]) / (a.M * a.vmax), 1e-12) << f << " axis " << d;
+  }
+}
+
+void expect_identical(const Snapshot& a, const Snapshot& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.time, b.time);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.rho[i], b.rho[i]) << i;
+    ASSERT_EQ(a.P[i], b.P[i]) << i;
+    ASSERT_EQ(a.u[i], b.u[i]) << i;
+    for (int d = 0; d < 3; ++d) {
+      ASSERT_EQ(a.v[i][d], b.v[i][d]) << i;
+      ASSERT_EQ(a.x[i][d], b.x[i][d]) << i;
+    }
+  }
+}
+
+// 48^2 = 2304 particles: above the size at which the solver goes parallel.
+TEST(SphDeterminism, ThreadCountDoesNotChangeTheResult) {
+  const Scene sc = load("gresho", 48);
+  for (const char* f : {"psph", "tsph"}) {
+    Snapshot ref;
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      auto s = make(sc, {std::string("formulation=") + f});
+      for (int k = 0; k < 8; ++k) s->advance(1e9);
+      const Snapshot v = s->view();
+      if (threads == 1) ref = v;
+      else expect_identical(ref, v);
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+class SphRestart : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SphRestart, InterruptedAndRestartedIsBitIdentical) {
+  RunRequest base;
+  base.scene = "sedov_2d";
+  base.solver = "sph";
+  base.n = 24;
+  base.opts = {"formulation=" + GetParam()};
+  base.sets = {"t_end=0.02", "outputs=[0.01, 0.02]"};
+  base.keep_snapshots_in_memory = true;
+  const RunResult full = run(base);
+  ASSERT_EQ(full.status, "completed");
+
+  const fs::path d = fs::temp_directory_path() / ("hb_sph_ckpt_" + GetParam() + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  RunRequest part = base;
+  part.out_dir = d.string();
+  part.snapshots = false;
+  part.max_steps = 9;
+  const RunResult first = run(part);
+  ASSERT_EQ(first.status, "interrupted");
+  ASSERT_TRUE(fs::exists(d / "checkpoint.h5"));
+  RunRequest rest;
+  rest.restart = (d / "checkpoint.h5").string();
+  rest.keep_snapshots_in_memory = true;
+  const RunResult second = run(rest);
+  ASSERT_EQ(second.status, "completed");
+  ASSERT_FALSE(second.snapshots.empty());
+  expect_identical(full.snapshots.back(), second.snapshots.back());
+  EXPECT_EQ(full.results["steps"], second.results["steps"]);
+  EXPECT_EQ(full.results["counters"], second.results["counters"]);
+  fs::remove_all(d);
+}
+
+INSTANTIATE_TEST_SUITE_P(Formulations, SphRestart, ::testing::Values("psph", "tsph"));
+
+TEST(SphSolver, AdvanceStopsAtTheRequestedTime) {
+  const Scene sc = load("sod", 80);
+  auto s = make(sc, {});
+  double t = 0;
+  while (t < 0.37) t = s->advance(0.37);
+  EXPECT_EQ(t, 0.37);
+  EXPECT_EQ(s->time(), 0.37);
+  EXPECT_EQ(s->advance(0.37), 0.37);
+  const StepStats st = s->stats();
+  EXPECT_GT(st.steps, 0);
+  EXPECT_EQ(st.element_updates, st.steps * 80);
+  EXPECT_GT(st.bytes, 0u);
+}
+
+TEST(SphSolver, BadOptionsAreConfigErrors) {
+  const SolverInfo& info = find_solver("sph");
+  EXPECT_THROW(SolverOptions::resolve(info.options, {{"formulation", "xsph"}}), ConfigError);
+  EXPECT_THROW(SolverOptions::resolve(info.options, {{"cfl", 0}}), ConfigError);
+  const Scene sc = load("sod", 80);
+  EXPECT_THROW(make(sc, {"alpha_min=3", "alpha_max=1"}), ConfigError);
+}
+
+}  // namespace
+}  // namespace hb

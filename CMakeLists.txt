@@ -64,7 +64,7 @@ function(hb_library name)
 endfunction()
 
 hb_library(hb_reference DIRS reference DEPS nlohmann_json::nlohmann_json Eigen3::Eigen)
-hb_library(hb_core DIRS solvers solvers/common problems
+hb_library(hb_core DIRS solvers solvers/common solvers/effects problems
            DEPS hb_reference nlohmann_json::nlohmann_json Eigen3::Eigen OpenMP::OpenMP_CXX)
 hb_library(hb_exact DIRS solvers/exact DEPS hb_core)
 hb_library(hb_cartesian DIRS solvers/cartesian DEPS hb_core)

@@ -1,6 +1,7 @@
 // Time series read from the per-output metrics (no snapshots needed): the blob's surviving cloud
 // fraction against t/tau_KH (H15 Fig. 26 style, Agertz et al. 2007) and the KHI mode amplitude
-// against t (McNally et al. 2012 Fig. 4 style) with their converged M(1.5) = 0.1479.
+// against t (McNally et al. 2012 Fig. 4 style) with their converged M(1.5) = 0.1479; the effects
+// scenes' Rayleigh-Taylor mixing-layer height and KHI mixed volume (0.1 < c < 0.9) per solver.
 #include <cmath>
 
 #include "harness/report_figures.hpp"
@@ -79,6 +80,29 @@ void khi_mode_figure(ReportContext& c, DocSection& s) {
   s.figures({c.draw("khi_mode_amplitude", "KHI mode amplitude against t, every configuration and ladder N; the circle is "
                                           "McNally et al.'s converged M(1.5)",
                     body)});
+}
+
+// One figure per scene: `metric` against t, every run of the tier.
+void effect_series_figure(ReportContext& c, DocSection& s, const std::string& scene, const std::string& metric,
+                          const std::string& ylabel, const std::string& caption) {
+  std::vector<Series> series;
+  for (const RunRef* r : c.tier_runs(scene)) {
+    const std::string file = scene + "_" + metric + "_" + file_safe(r->label) + ".dat";
+    if (write_series(c, *r, metric, 1, file)) series.push_back({r->label + " N=" + std::to_string(r->n), file});
+  }
+  if (series.empty()) return;
+  const std::string body = "set title " + gp_quote(scene + ": " + ylabel) + "\nset xlabel 't'\nset ylabel " +
+                           gp_quote(ylabel) + "\nset key top left\nplot " + plot_lines(series);
+  s.figures({c.draw(scene + "_" + metric, caption, body)});
+}
+
+void effects_figures(ReportContext& c, DocSection& s) {
+  effect_series_figure(c, s, "rayleigh_taylor", "mixing_layer_height", "mixing-layer height",
+                       "Rayleigh-Taylor: height of the mixing layer (where the horizontally averaged heavy fraction "
+                       "crosses 5% and 95%) against t, per solver");
+  for (const std::string scene : {"kelvin_helmholtz_mixing", "kelvin_helmholtz_lecoanet"})
+    effect_series_figure(c, s, scene, "mixed_volume_fraction", "mixed volume fraction (0.1 < c < 0.9)",
+                         scene + ": fraction of the volume where the passive scalar is mixed, 0.1 < c < 0.9, per solver");
 }
 
 }  // namespace hb

@@ -393,6 +393,96 @@ double cloud_mass(const Scene& sc, const Snapshot& s) {
   return m;
 }
 
+// --- effects scenes -----------------------------------------------------------------------------------
+// max over elements of |v| / c_s (hydrostatic_box: a state in balance stays at rest).
+void velocity_over_cs(const MetricContext& c, json& out) {
+  double m = 0;
+  for (std::size_t i = 0; i < c.snap.size(); ++i)
+    m = std::max(m, norm(c.snap.v[i]) / std::sqrt(c.scene.gamma * c.snap.P[i] / c.snap.rho[i]));
+  out["velocity_max_over_cs"] = m;
+}
+
+// Rayleigh-Taylor mixing layer: the horizontal (volume-weighted) mean of the heavy-fluid fraction
+// phi = (rho - rho_below)/(rho_above - rho_below), or of the passive scalar when the run carries one,
+// in bins of one mean spacing along the gravity axis; the layer spans from where phi first exceeds 5%
+// (from below) to where it last stays under 95% (from above), crossings interpolated linearly
+// (PROBLEMS.md `rayleigh_taylor`; the 5%/95% levels as Dimonte et al. 2004, Phys. Fluids 16, 1668).
+void mixing_layer(const MetricContext& c, json& out) {
+  const Snapshot& s = c.snap;
+  const int a = c.scene.dim - 1;
+  const json& ic = ic_params(c.scene);
+  const double r1 = ic.at("rho_below").get<double>(), r2 = ic.at("rho_above").get<double>();
+  const bool use_scalar = s.scalar.size() == s.size() && !s.scalar.empty();
+  double vol = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) vol += s.volume[i];
+  const double h = std::pow(vol / std::max<std::size_t>(s.size(), 1), 1.0 / c.scene.dim);
+  const double lo = c.scene.box.lo[a], L = c.scene.box.length(a);
+  const int nb = std::max(4, (int)std::lround(L / h));
+  std::vector<double> num(nb, 0.0), den(nb, 0.0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const int b = std::clamp((int)std::floor((s.x[i][a] - lo) / L * nb), 0, nb - 1);
+    const double phi = use_scalar ? s.scalar[i] : (s.rho[i] - r1) / (r2 - r1);
+    num[b] += s.volume[i] * phi;
+    den[b] += s.volume[i];
+  }
+  std::vector<double> y(nb), phi(nb);
+  for (int b = 0; b < nb; ++b) {
+    y[b] = lo + (b + 0.5) * L / nb;
+    phi[b] = den[b] > 0 ? num[b] / den[b] : kNaN;
+  }
+  double y_lo = kNaN, y_hi = kNaN;
+  for (int b = 1; b < nb; ++b)
+    if (phi[b] >= 0.05 && phi[b - 1] < 0.05) {
+      y_lo = y[b - 1] + (0.05 - phi[b - 1]) / (phi[b] - phi[b - 1]) * (y[b] - y[b - 1]);
+      break;
+    }
+  for (int b = nb - 2; b >= 0; --b)
+    if (phi[b] <= 0.95 && phi[b + 1] > 0.95) {
+      y_hi = y[b] + (0.95 - phi[b]) / (phi[b + 1] - phi[b]) * (y[b + 1] - y[b]);
+      break;
+    }
+  out["mixing_layer_lo"] = y_lo;
+  out["mixing_layer_hi"] = y_hi;
+  out["mixing_layer_height"] = y_hi - y_lo;
+}
+
+// KHI mixing measure: the volume (fraction of the box) where the passive scalar is mixed, 0.1 < c < 0.9.
+void mixed_volume(const MetricContext& c, json& out) {
+  const Snapshot& s = c.snap;
+  if (s.scalar.size() != s.size() || s.size() == 0) {
+    out["mixed_volume_fraction"] = kNaN;
+    return;
+  }
+  double m = 0, v = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    v += s.volume[i];
+    if (s.scalar[i] > 0.1 && s.scalar[i] < 0.9) m += s.volume[i];
+  }
+  out["mixed_volume_fraction"] = m / v;
+}
+
+// Shear wave: the amplitude of v_y ~ sin(k (x - x0)) (projection) against A exp(-nu k^2 t).
+void shear_wave_amplitude(const MetricContext& c, json& out) {
+  const Snapshot& s = c.snap;
+  const double L = c.scene.box.length(0), x0 = c.scene.box.lo[0], k = 2 * M_PI / L;
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    num += s.volume[i] * s.v[i][1] * std::sin(k * (s.x[i][0] - x0));
+    den += s.volume[i];
+  }
+  const double amp = 2 * num / den;
+  const double nu = c.scene.effect_params.viscosity ? c.scene.effect_params.viscosity->nu : 0.0;
+  // The exact amplitude of the cell averages (sampled alike): cell averaging of sin(kx) over a cell of
+  // width dx scales it by sinc(k dx/2) for cells; particles are point values (factor 1).
+  double ref0 = 0;
+  for (std::size_t i = 0; i < c.initial.size(); ++i) ref0 += c.initial.volume[i] * c.initial.v[i][1] * std::sin(k * (c.initial.x[i][0] - x0));
+  ref0 = 2 * ref0 / den;
+  const double exact = ref0 * std::exp(-nu * k * k * c.t);
+  out["shear_wave_amplitude"] = amp;
+  out["shear_wave_amplitude_exact"] = exact;
+  out["shear_wave_decay_rel_err"] = amp / exact - 1;
+}
+
 // --- cold flow ----------------------------------------------------------------------------------------
 void cold_flow(const MetricContext& c, json& out, bool pressure) {
   if (pressure) {
@@ -479,6 +569,13 @@ const std::vector<MetricInfo>& metric_registry() {
        [](C c, const json&, json& o) { mode_amplitude(c, o); }},
       {"surviving_fraction", "mass with rho > 0.64 rho_cloud and T < 0.9 T_ambient / initial cloud mass", false,
        [](C c, const json&, json& o) { o["surviving_fraction"] = cloud_mass(c.scene, c.snap) / cloud_mass(c.scene, c.initial); }},
+      {"velocity_max_over_cs", "max over elements of |v| / c_s", false, [](C c, const json&, json& o) { velocity_over_cs(c, o); }},
+      {"mixing_layer", "Rayleigh-Taylor mixing layer: heights where the horizontal mean heavy fraction crosses 5% and 95%", false,
+       [](C c, const json&, json& o) { mixing_layer(c, o); }},
+      {"mixed_volume_fraction", "fraction of the volume with passive scalar 0.1 < c < 0.9 (KHI mixing)", false,
+       [](C c, const json&, json& o) { mixed_volume(c, o); }},
+      {"shear_wave_decay", "amplitude of v_y sin(kx) against its initial projection times exp(-nu k^2 t)", false,
+       [](C c, const json&, json& o) { shear_wave_amplitude(c, o); }},
       {"pressure_deviation_max", "max |P/P0 - 1|", false, [](C c, const json&, json& o) { cold_flow(c, o, true); }},
       {"internal_energy_drift", "relative drift of the mass-weighted mean specific internal energy", false,
        [](C c, const json&, json& o) { cold_flow(c, o, false); }},

@@ -155,6 +155,7 @@ ReportOutcome write_report(const std::string& dir) {
   khi_mode_figure(c, figs);
   blob_slice_figures(c, figs);
   blob_survival_figure(c, figs);
+  effects_figures(c, figs);
   doc.sections.push_back(figs);
   doc.sections.push_back(runs_section(data));
 

@@ -16,6 +16,8 @@ void sedov_slice_figures(ReportContext& c, DocSection& s);
 void khi_image_figures(ReportContext& c, DocSection& s);
 void blob_slice_figures(ReportContext& c, DocSection& s);
 void blob_survival_figure(ReportContext& c, DocSection& s);
+// Rayleigh-Taylor mixing layer and KHI mixed volume against t, per solver (effects scenes).
+void effects_figures(ReportContext& c, DocSection& s);
 void khi_mode_figure(ReportContext& c, DocSection& s);
 
 // Minimum-image offset x - centre along each periodic axis of the scene.

@@ -171,12 +171,9 @@ RunResult run(const RunRequest& req) {
     scene.tier = req.tier;
   }
   validate_metrics(scene);
-  // Effects: only Euler hydro is built so far; asking for more is a clear error, not a silent skip.
-  for (std::size_t i = 0; i < scene.effects.size(); ++i)
-    if (scene.effects[i] != "hydro")
-      throw ConfigError(scene.file, "effects." + std::to_string(i),
-                        "effect '" + scene.effects[i] + "' is not available yet; available: hydro");
   const SolverInfo& info = find_solver(solver_name);
+  // Effects the solver does not implement are a clear error, never a silent skip (effects.hpp).
+  check_effects_supported(scene, info.name);
   const SolverOptions opts = SolverOptions::resolve(info.options, given_opts);
   if (req.dry_run) {
     RunResult r;
@@ -346,7 +343,15 @@ RunResult run(const RunRequest& req) {
   phases["io"] = cpu_io;
   R["phase_seconds"] = phases;
   R["counters"] = st.counters;
-  for (auto& e : scene.effects) R["effects"].push_back({{"name", e}, {"cpu_seconds", e == "hydro" ? cpu_solver : 0.0}});
+  // Each effect's CPU seconds as the solver timed it (phase "effect:<name>"); hydro is the rest.
+  double cpu_effects = 0;
+  for (auto& e : scene.effects)
+    if (e != "hydro" && st.phase_seconds.count("effect:" + e)) cpu_effects += st.phase_seconds.at("effect:" + e);
+  for (auto& e : scene.effects) {
+    const double sec = e == "hydro" ? std::max(0.0, cpu_solver - cpu_effects)
+                                    : (st.phase_seconds.count("effect:" + e) ? st.phase_seconds.at("effect:" + e) : 0.0);
+    R["effects"].push_back({{"name", e}, {"cpu_seconds", sec}});
+  }
   json summary = R["outputs"].empty() ? json::object() : R["outputs"].back()["metrics"];
   evaluate_series_metrics(scene, R["outputs"], summary, reference_data_dir());
   R["summary"] = summary;

@@ -15,6 +15,9 @@ const std::vector<IcType>& ic_types() {
       {"blob", "cloud in a supersonic wind, Agertz et al. 2007", make_blob_ic},
       {"sound_wave", "linear acoustic wave along the box diagonal (exact: linear theory)", make_sound_wave_ic},
       {"advected", "a density pattern (sine or square) advected by a uniform flow in pressure equilibrium", make_advected_ic},
+      {"stratified", "two fluids joined smoothly along the gravity axis in hydrostatic balance (Rayleigh-Taylor, hydrostatic box)", make_stratified_ic},
+      {"kelvin_helmholtz_lecoanet", "smooth double shear layer with a passive scalar, Lecoanet et al. 2016", make_lecoanet_ic},
+      {"shear_wave", "transverse velocity wave decaying by viscosity (exact: exp(-nu k^2 t))", make_shear_wave_ic},
   };
   return types;
 }

@@ -32,6 +32,9 @@ std::shared_ptr<const InitialCondition> make_kelvin_helmholtz_ic(JsonReader&, co
 std::shared_ptr<const InitialCondition> make_blob_ic(JsonReader&, const Scene&);
 std::shared_ptr<const InitialCondition> make_sound_wave_ic(JsonReader&, const Scene&);
 std::shared_ptr<const InitialCondition> make_advected_ic(JsonReader&, const Scene&);
+std::shared_ptr<const InitialCondition> make_stratified_ic(JsonReader&, const Scene&);
+std::shared_ptr<const InitialCondition> make_lecoanet_ic(JsonReader&, const Scene&);
+std::shared_ptr<const InitialCondition> make_shear_wave_ic(JsonReader&, const Scene&);
 
 // Many scenes are known at every time (vortices, waves, advected patterns): the IC is the field at
 // t = 0 and the exact solution the field at t. FieldIc wraps such a field.

@@ -31,6 +31,11 @@ class McNallyKhi : public InitialCondition {
   }
   bool smooth() const override { return true; }
   int stretch_axis() const override { return 1; }
+  // Tracer: the concentration of the dense band's fluid, (rho - rho1)/(rho2 - rho1).
+  double scalar(const Vec3& x) const override {
+    const double y = x[1] - std::floor(x[1]);
+    return (profile(y, rho1_, rho2_, L_) - rho1_) / (rho2_ - rho1_);
+  }
 
  private:
   double rho1_, rho2_, U1_, U2_, L_, P_, amp_;
@@ -52,6 +57,12 @@ class BlobIc : public InitialCondition {
       w.v[axis_] = v_;
     }
     return w;
+  }
+  // Tracer: cloud material.
+  double scalar(const Vec3& x) const override {
+    double r2 = 0;
+    for (int a = 0; a < dim_; ++a) r2 += (x[a] - c_[a]) * (x[a] - c_[a]);
+    return r2 < R_ * R_ ? 1.0 : 0.0;
   }
 
  private:

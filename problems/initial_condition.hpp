@@ -39,6 +39,9 @@ class InitialCondition {
   virtual void finalize(ElementSet&, const Scene&) const {}
   // nullptr when the scene has no exact solution (KHI, blob...).
   virtual std::unique_ptr<ExactSolution> exact(const Scene&) const { return nullptr; }
+  // Initial value of the passive scalar (effect "scalar") at a point: the concentration of the
+  // scene's tracer fluid (KHI dense band, blob cloud material, RT upper fluid, ...); 0 by default.
+  virtual double scalar(const Vec3&) const { return 0; }
   // Directions along which `at` varies, for stretched particle lattices: -1 none/many.
   virtual int stretch_axis() const { return -1; }
 };

@@ -10,6 +10,7 @@
 
 #include "problems/initial_condition.hpp"
 #include "solvers/common/state.hpp"
+#include "solvers/effects/effects.hpp"
 
 namespace hb {
 
@@ -46,6 +47,7 @@ struct Scene {
   std::array<AxisBoundary, 3> boundary;
   double gamma = 5.0 / 3.0;
   std::vector<std::string> effects{"hydro"};
+  EffectParams effect_params;  // parameters of the listed effects (solvers/effects/effects.hpp)
   double t_end = 1;
   std::vector<double> outputs;  // output times, ascending, last == t_end
   std::string tier = "quick";

@@ -20,6 +20,7 @@ struct Snapshot {
   std::vector<double> u;            // specific internal energy
   std::vector<double> h;            // length scale: smoothing length or cell size
   std::vector<std::uint64_t> id;    // stable element identity
+  std::vector<double> scalar;       // passive scalar c (effect "scalar"); empty when the run has none
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n) {
     x.resize(n); v.resize(n); volume.resize(n); mass.resize(n); rho.resize(n); P.resize(n); u.resize(n);

@@ -21,9 +21,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "problems/ic_builders.hpp"
+#include "solvers/cartesian/effects.hpp"
 #include "solvers/cartesian/godunov.hpp"
 #include "solvers/common/boundaries.hpp"
 #include "solvers/common/errors.hpp"
@@ -197,6 +199,41 @@ class Godunov final : public CartesianSolver {
   double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
   std::int64_t steps_ = 0, updates_ = 0, fallbacks_ = 0, predictor_fallbacks_ = 0, first_order_fixes_ = 0;
   double sec_fluxes_ = 0, sec_primitives_ = 0, sec_boundaries_ = 0, sec_predict_ = 0, sec_fixes_ = 0;
+  // Effects (effects.hpp): built only when the scene lists them; hydro-only runs never touch these.
+  std::optional<GravityParams> gravity_;
+  int gravity_axis_ = -1;  // the axis whose reflective walls get hydrostatic ghosts (-1: none)
+  double nu_ = 0, chi_ = 0, dt_diffusion_ = 1e300;
+  bool diffusion_ = false, has_viscosity_ = false, has_conduction_ = false;
+  std::vector<std::vector<double>> grad_;  // viscosity: cell-centred velocity gradients
+  double sec_gravity_ = 0, sec_viscosity_ = 0;
+  void add_gravity(const Arrays& w, Arrays& u, double dt);
+  void diffuse(double dt);
+  // Passive scalar (effect "scalar"): conserved rho c at U^n (sc_) and at a stage (sc1_), the
+  // concentration c of the stage's source state (c_) and, for MUSCL-Hancock, its prediction (cp_).
+  // Reflective walls along gravity (per axis and side): their face flux is the wall's, mass, energy and
+  // tangential momentum fluxes zero, only the pressure P* of the hydrostatic ghost Riemann problem.
+  // Mirror ghosts give that by symmetry; hydrostatic ghosts are not mirror images, and their Riemann
+  // problem would otherwise let mass through the wall (checked once per face row, never per cell).
+  std::array<std::array<bool, 2>, 3> wall_{};
+  static void wall_flux(double* const* f, int i) {
+    f[0][i] = 0;
+    for (int k = 2; k < NV - 1; ++k) f[k][i] = 0;
+    f[NV - 1][i] = 0;
+  }
+  bool scalar_ = false;
+  std::vector<double> sc_, sc1_, c_, cp_;
+  double sec_scalar_ = 0;
+  void scalar_concentration(const std::vector<double>& sc, const Arrays& w, std::vector<double>& c);
+  void scalar_predict(double dt);
+  void scalar_sweeps(const Arrays& wc, const Arrays& ws, const std::vector<double>& cc, const std::vector<double>& cs,
+                     Limiter lim, const std::vector<double>& sin, std::vector<double>& sout, double dt);
+  template <Limiter Lim, Flux F>
+  void scalar_sweep(int d, const Arrays& wc, const Arrays& ws, const std::vector<double>& cc,
+                    const std::vector<double>& cs, const std::vector<double>& sin, std::vector<double>& sout, double a);
+  template <Limiter Lim>
+  void scalar_sweep_flux(int d, const Arrays& wc, const Arrays& ws, const std::vector<double>& cc,
+                         const std::vector<double>& cs, const std::vector<double>& sin, std::vector<double>& sout,
+                         double a);
 };
 
 template <int Dim>
@@ -247,7 +284,190 @@ void Godunov<Dim>::init_cells(const Scene& scene, const Settings& s, const Eleme
   steps_ = updates_ = fallbacks_ = predictor_fallbacks_ = first_order_fixes_ = 0;
   sec_fluxes_ = sec_primitives_ = sec_boundaries_ = sec_predict_ = sec_fixes_ = 0;
   dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
+  const EffectParams& fx = scene.effect_params;
+  gravity_ = fx.gravity;
+  gravity_axis_ = -1;
+  if (gravity_)
+    for (int d = 0; d < Dim; ++d)
+      if ((*gravity_).g[d] != 0) gravity_axis_ = d;
+  wall_ = {};
+  if (gravity_axis_ >= 0) {
+    wall_[gravity_axis_][0] = bc_[gravity_axis_].lo.kind == BoundaryKind::reflective;
+    wall_[gravity_axis_][1] = bc_[gravity_axis_].hi.kind == BoundaryKind::reflective;
+  }
+  diffusion_ = fx.viscosity || fx.conduction;
+  has_viscosity_ = fx.viscosity.has_value();
+  has_conduction_ = fx.conduction.has_value();
+  nu_ = fx.viscosity ? fx.viscosity->nu : 0.0;
+  chi_ = fx.conduction ? fx.conduction->chi : 0.0;
+  if (diffusion_) {
+    double dxmin = dx_[0];
+    for (int d = 1; d < Dim; ++d) dxmin = std::min(dxmin, dx_[d]);
+    dt_diffusion_ = diffusion_dt(fx, dxmin, Dim);
+    grad_.assign(Dim * Dim, std::vector<double>(ntot_, 0.0));
+  }
+  sec_gravity_ = sec_viscosity_ = sec_scalar_ = 0;
+  scalar_ = fx.scalar.has_value();
+  if (scalar_) {
+    // rho c from the cell-average density and the point concentration at the centre (second order).
+    sc_.assign(ntot_, 0.0);
+    sc1_.assign(ntot_, 0.0);
+    c_.assign(ntot_, 0.0);
+    cp_.assign(ntot_, 0.0);
+    for (int k = 0; k < blk_.n[2]; ++k)
+      for (int j = 0; j < blk_.n[1]; ++j)
+        for (int i = 0; i < blk_.n[0]; ++i) {
+          const std::ptrdiff_t c = cell_index(i, j, k);
+          sc_[c] = u_[0][c] * (fx.scalar->uniform ? *fx.scalar->uniform : scene.initial->scalar(centre(i, j, k)));
+        }
+  }
   update_dt();
+}
+
+// c = (rho c) / rho on the interior, then its ghosts (periodic copies, mirrors, zero gradient).
+template <int Dim>
+void Godunov<Dim>::scalar_concentration(const std::vector<double>& sc, const Arrays& w, std::vector<double>& c) {
+  for (int k = 0; k < blk_.n[2]; ++k)
+    for (int j = 0; j < blk_.n[1]; ++j) {
+      const std::ptrdiff_t c0 = cell_index(0, j, k);
+      for (int i = 0; i < blk_.n[0]; ++i) c[c0 + i] = sc[c0 + i] / w[0][c0 + i];
+    }
+  for (int d = 0; d < Dim; ++d) fill_gradient_ghosts<Dim>(c.data(), blk_, d, bc_[d], -1, -1);
+}
+
+// MUSCL-Hancock predictor of the concentration: c^{n+1/2} = c - dt/2 sum_d v_d dc_d/dx_d (the
+// advection equation's primitive form, as the hydro predictor; Toro 2009 §14.4).
+template <int Dim>
+void Godunov<Dim>::scalar_predict(double dt) {
+  for (int k = 0; k < blk_.n[2]; ++k)
+    for (int j = 0; j < blk_.n[1]; ++j)
+      for (int i = 0; i < blk_.n[0]; ++i) {
+        const std::ptrdiff_t c = cell_index(i, j, k);
+        double p = c_[c];
+        for (int d = 0; d < Dim; ++d) {
+          const std::ptrdiff_t st = blk_.stride[d];
+          p -= 0.5 * dt / dx_[d] * w_[1 + d][c] * limited_slope(set_.limiter, c_[c] - c_[c - st], c_[c + st] - c_[c]);
+        }
+        cp_[c] = p;
+      }
+  for (int d = 0; d < Dim; ++d) fill_gradient_ghosts<Dim>(cp_.data(), blk_, d, bc_[d], -1, -1);
+}
+
+// The scalar flux of a face is the hydro mass flux of that face (the same reconstruction and Riemann
+// solver, recomputed here so the hydro loops stay untouched) times the upwind reconstructed
+// concentration: F_c = F_m c_L if F_m >= 0, else F_m c_R. A uniform c therefore stays uniform to
+// round-off in any flow (consistency with the mass flux; Larrouturou 1991, J. Comput. Phys. 95, 59,
+// for why it must be the same flux).
+template <int Dim>
+template <Limiter Lim, Flux F>
+void Godunov<Dim>::scalar_sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const std::vector<double>& cc,
+                                const std::vector<double>& cs, const std::vector<double>& sin,
+                                std::vector<double>& sout, double a) {
+  const auto role = roles(d);
+  std::array<const double*, NV> wc, ws;
+  for (int v = 0; v < NV; ++v) {
+    wc[v] = wc_a[role[v]].data();
+    ws[v] = ws_a[role[v]].data();
+  }
+  const std::ptrdiff_t s = blk_.stride[d];
+  const int nx = blk_.n[0], rows = blk_.n[1] * blk_.n[2];
+  const int nf = d == 0 ? nx + 1 : nx;
+#pragma omp parallel if (ntot_ > 8192) num_threads(threads_)
+  {
+    std::vector<double> buf(2 * NV * std::size_t(nx + 1));
+    std::vector<double> fc(2 * std::size_t(nx + 1));
+    double* f[2][NV];
+    for (int h = 0; h < 2; ++h)
+      for (int v = 0; v < NV; ++v) f[h][v] = buf.data() + (h * NV + v) * std::size_t(nx + 1);
+    std::int64_t unused = 0;
+    // Wall faces carry no mass flux (as the hydro sweep's wall_flux): the whole row (d > 0) or its ends.
+    auto face_fluxes = [&](std::ptrdiff_t c0, int h, bool wall_row, bool wall_first, bool wall_last) {
+      face_row<Dim, Lim, F>(wc.data(), ws.data(), c0, s, nf, gamma_, f[h], unused);
+      if (wall_row)
+        for (int i = 0; i < nf; ++i) f[h][0][i] = 0;
+      if (wall_first) f[h][0][0] = 0;
+      if (wall_last) f[h][0][nf - 1] = 0;
+      double* out = fc.data() + h * std::size_t(nx + 1);
+      for (int i = 0; i < nf; ++i) {
+        const std::ptrdiff_t c = c0 + i;
+        double cl, cr;
+        if constexpr (Lim == Limiter::none) {
+          cl = cc[c - s];
+          cr = cc[c];
+        } else {
+          cl = cc[c - s] + 0.5 * limited_slope<Lim>(cs[c - s] - cs[c - 2 * s], cs[c] - cs[c - s]);
+          cr = cc[c] - 0.5 * limited_slope<Lim>(cs[c] - cs[c - s], cs[c + s] - cs[c]);
+        }
+        const double m = f[h][0][i];
+        out[i] = m >= 0 ? m * cl : m * cr;
+      }
+      return out;
+    };
+#pragma omp for schedule(dynamic, 4)
+    for (int row = 0; row < rows; ++row) {
+      const std::ptrdiff_t c0 = cell_index(0, row % blk_.n[1], row / blk_.n[1]);
+      if (d == 0) {
+        const double* fl = face_fluxes(c0, 0, false, wall_[0][0], wall_[0][1]);
+        for (int i = 0; i < nx; ++i) sout[c0 + i] = sin[c0 + i] - a * (fl[i + 1] - fl[i]);
+      } else {
+        const int q = d == 1 ? row % blk_.n[1] : row / blk_.n[1];
+        const double* lo = face_fluxes(c0, 0, wall_[d][0] && q == 0, false, false);
+        const double* hi = face_fluxes(c0 + s, 1, wall_[d][1] && q == blk_.n[d] - 1, false, false);
+        for (int i = 0; i < nx; ++i) sout[c0 + i] = sin[c0 + i] - a * (hi[i] - lo[i]);
+      }
+    }
+  }
+}
+
+template <int Dim>
+template <Limiter Lim>
+void Godunov<Dim>::scalar_sweep_flux(int d, const Arrays& wc, const Arrays& ws, const std::vector<double>& cc,
+                                     const std::vector<double>& cs, const std::vector<double>& sin,
+                                     std::vector<double>& sout, double a) {
+  switch (set_.riemann) {
+    case riemann::Kind::hllc:
+      if (set_.hlle_fallback) scalar_sweep<Lim, Flux::hllc_fallback>(d, wc, ws, cc, cs, sin, sout, a);
+      else scalar_sweep<Lim, Flux::hllc>(d, wc, ws, cc, cs, sin, sout, a);
+      break;
+    case riemann::Kind::hlle: scalar_sweep<Lim, Flux::hlle>(d, wc, ws, cc, cs, sin, sout, a); break;
+    case riemann::Kind::exact: scalar_sweep<Lim, Flux::exact>(d, wc, ws, cc, cs, sin, sout, a); break;
+  }
+}
+
+// sout = sin - dt sum_d (F_c,hi - F_c,lo)/dx_d, axis by axis as the hydro sweeps (sout may be sin).
+template <int Dim>
+void Godunov<Dim>::scalar_sweeps(const Arrays& wc, const Arrays& ws, const std::vector<double>& cc,
+                                 const std::vector<double>& cs, Limiter lim, const std::vector<double>& sin,
+                                 std::vector<double>& sout, double dt) {
+  const double t0 = cpu_seconds();
+  for (int d = 0; d < Dim; ++d) {
+    const std::vector<double>& in = d == 0 ? sin : sout;
+    const double a = dt / dx_[d];
+    switch (lim) {
+      case Limiter::none: scalar_sweep_flux<Limiter::none>(d, wc, ws, cc, cs, in, sout, a); break;
+      case Limiter::minmod: scalar_sweep_flux<Limiter::minmod>(d, wc, ws, cc, cs, in, sout, a); break;
+      case Limiter::van_leer: scalar_sweep_flux<Limiter::van_leer>(d, wc, ws, cc, cs, in, sout, a); break;
+      case Limiter::mc: scalar_sweep_flux<Limiter::mc>(d, wc, ws, cc, cs, in, sout, a); break;
+    }
+  }
+  sec_scalar_ += cpu_seconds() - t0;
+}
+
+template <int Dim>
+void Godunov<Dim>::add_gravity(const Arrays& w, Arrays& u, double dt) {
+  const double t0 = cpu_seconds();
+  gravity_source<Dim>(cptrs(w).data(), ptrs(u).data(), blk_, gravity_->g, dt);
+  sec_gravity_ += cpu_seconds() - t0;
+}
+
+// Viscous and conductive fluxes of the state after the hydro step (operator split, effects.hpp).
+template <int Dim>
+void Godunov<Dim>::diffuse(double dt) {
+  const double t0 = cpu_seconds();
+  primitives(u_, &w_, false);
+  fill_ghosts(w_);
+  diffusion_update<Dim>(cptrs(w_).data(), ptrs(u_).data(), blk_, bc_, dx_, gamma_, nu_, chi_, grad_, dt);
+  sec_viscosity_ += cpu_seconds() - t0;
 }
 
 template <int Dim>
@@ -255,6 +475,9 @@ void Godunov<Dim>::fill_ghosts(Arrays& w) {
   const double t0 = cpu_seconds();
   auto p = ptrs(w);
   for (int d = 0; d < Dim; ++d) hb::fill_ghosts<Dim>(p.data(), blk_, d, bc_[d]);
+  if (gravity_axis_ >= 0)
+    hydrostatic_ghosts<Dim>(p.data(), blk_, gravity_axis_, bc_[gravity_axis_], gravity_->g[gravity_axis_],
+                            dx_[gravity_axis_]);
   sec_boundaries_ += cpu_seconds() - t0;
 }
 
@@ -548,6 +771,8 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
         const std::ptrdiff_t c0 = cell_index(i0, row % n[1], row / n[1]);
         const int m = i1 - i0;
         face_row<Dim, Lim, F>(wc.data(), ws.data(), c0, 1, m + 1, gamma, f, fallbacks);
+        if (wall_[0][0] && i0 == 0) wall_flux(f, 0);
+        if (wall_[0][1] && i1 == n[0]) wall_flux(f, m);
         for (int v = 0; v < NV; ++v) {
           const double* in = uin[v] + c0;
           double* out = uout[v] + c0;
@@ -587,9 +812,13 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
         double** lo = fa;
         double** hi = fb;
         face_row<Dim, Lim, F>(wc.data(), ws.data(), base(q0), s, nx, gamma, lo, fallbacks);
+        if (wall_[d][0] && q0 == 0)
+          for (int i = 0; i < nx; ++i) wall_flux(lo, i);
         for (int q = q0; q < q1; ++q) {
           const std::ptrdiff_t c0 = base(q);
           face_row<Dim, Lim, F>(wc.data(), ws.data(), c0 + s, s, nx, gamma, hi, fallbacks);
+          if (wall_[d][1] && q + 1 == n[d])
+            for (int i = 0; i < nx; ++i) wall_flux(hi, i);
           for (int v = 0; v < NV; ++v) {
             const double* in = uin[v] + c0;
             double* out = uout[v] + c0;
@@ -696,15 +925,26 @@ template <int Dim>
 void Godunov<Dim>::step(double dt) {
   fill_ghosts(w_);
   const bool fix = set_.positivity_fix;
+  // Gravity enters each stage from that stage's source state (w_, then W^{n+1/2}), after its fluxes.
+  if (scalar_) scalar_concentration(sc_, w_, c_);
   if (set_.order == 1) {
+    if (scalar_) scalar_sweeps(w_, w_, c_, c_, Limiter::none, sc_, sc_, dt);
     if (sweeps(w_, w_, Limiter::none, u_, u_, dt) > 0 && fix) first_order_fix(Limiter::none, true, w_, w_, w_, u_, dt);
+    if (gravity_) add_gravity(w_, u_, dt);
   } else if (set_.integrator == Integrator::vl2) {
     // Stone & Gardiner (2009) §4.2: donor-cell fluxes to the half step, then PLM fluxes of the
     // half-step state for the full step from U^n.
+    if (scalar_) scalar_sweeps(w_, w_, c_, c_, Limiter::none, sc_, sc1_, 0.5 * dt);
     if (sweeps(w_, w_, Limiter::none, u_, u1_, 0.5 * dt) > 0 && fix)
       first_order_fix(Limiter::none, true, w_, w_, w_, u1_, 0.5 * dt);
+    if (gravity_) add_gravity(w_, u1_, 0.5 * dt);
     primitives(u1_, &w_, false);
     fill_ghosts(w_);
+    if (scalar_) {
+      scalar_concentration(sc1_, w_, c_);
+      scalar_sweeps(w_, w_, c_, c_, set_.limiter, sc_, sc1_, dt);
+      std::swap(sc_, sc1_);
+    }
     if (sweeps(w_, w_, set_.limiter, u_, u1_, dt) > 0 && fix) {
       Arrays wn;
       for (int v = 0; v < NV; ++v) wn[v].assign(ntot_, 0.0);
@@ -712,12 +952,27 @@ void Godunov<Dim>::step(double dt) {
       fill_ghosts(wn);
       first_order_fix(set_.limiter, true, w_, w_, wn, u1_, dt);
     }
+    if (gravity_) add_gravity(w_, u1_, dt);
     std::swap(u_, u1_);
   } else {
     predict_muscl_hancock(dt);
+    if (gravity_) {
+      // The predictor's half-step kick v += g dt/2 (Toro 2009 §15.2 for source terms in MUSCL-Hancock).
+      auto H = ptrs(u1_);
+      for (int k = 0; k < blk_.n[2]; ++k)
+        for (int j = 0; j < blk_.n[1]; ++j)
+          for (int i = 0; i < blk_.n[0]; ++i)
+            for (int d = 0; d < Dim; ++d) H[1 + d][cell_index(i, j, k)] += 0.5 * dt * gravity_->g[d];
+    }
     fill_ghosts(u1_);
+    if (scalar_) {
+      scalar_predict(dt);
+      scalar_sweeps(u1_, w_, cp_, c_, set_.limiter, sc_, sc_, dt);
+    }
     if (sweeps(u1_, w_, set_.limiter, u_, u_, dt) > 0 && fix) first_order_fix(set_.limiter, true, u1_, w_, w_, u_, dt);
+    if (gravity_) add_gravity(u1_, u_, dt);
   }
+  if (diffusion_) diffuse(dt);
 }
 
 template <int Dim>
@@ -745,6 +1000,7 @@ void Godunov<Dim>::update_dt() {
   if (scan.bad > 0 || !(scan.rate < std::numeric_limits<double>::infinity())) report_failure(u_, w_);
   const double rate = scan.rate;
   dt_next_ = set_.cfl / rate;
+  if (diffusion_) dt_next_ = std::min(dt_next_, dt_diffusion_);  // Delta t <= C Delta x^2 / nu joins the CFL step
   if (!(dt_next_ >= dt_floor_)) {
     FailureInfo f;
     f.step = steps_;
@@ -782,6 +1038,13 @@ Snapshot Godunov<Dim>::view() const {
         s.h[id] = h;
         s.id[id] = std::uint64_t(id);
       }
+  if (scalar_) {
+    s.scalar.resize(n);
+    for (int k = 0; k < blk_.n[2]; ++k)
+      for (int j = 0; j < blk_.n[1]; ++j)
+        for (int i = 0; i < blk_.n[0]; ++i)
+          s.scalar[interior_id(i, j, k)] = sc_[cell_index(i, j, k)] / u_[0][cell_index(i, j, k)];
+  }
   return s;
 }
 
@@ -795,6 +1058,14 @@ StepStats Godunov<Dim>::stats() const {
   st.phase_seconds["boundaries"] = sec_boundaries_;
   st.phase_seconds["positivity_fix"] = sec_fixes_;
   if (set_.integrator == Integrator::muscl_hancock) st.phase_seconds["predict"] = sec_predict_;
+  if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
+  if (scalar_) st.phase_seconds["effect:scalar"] = sec_scalar_;
+  // Viscosity and conduction share one face loop: listed together, each is charged half of it.
+  if (diffusion_) {
+    const bool both = has_viscosity_ && has_conduction_;
+    if (has_viscosity_) st.phase_seconds["effect:viscosity"] = both ? 0.5 * sec_viscosity_ : sec_viscosity_;
+    if (has_conduction_) st.phase_seconds["effect:conduction"] = both ? 0.5 * sec_viscosity_ : sec_viscosity_;
+  }
   st.counters["hlle_fallbacks"] = fallbacks_;
   st.counters["first_order_fixes"] = first_order_fixes_;
   if (set_.integrator == Integrator::muscl_hancock) st.counters["predictor_fallbacks"] = predictor_fallbacks_;
@@ -826,6 +1097,13 @@ void Godunov<Dim>::save(Checkpoint& c) const {
         for (int i = 0; i < blk_.n[0]; ++i) a[interior_id(i, j, k)] = u_[v][cell_index(i, j, k)];
     c.put("cartesian.U" + std::to_string(v), std::move(a));
   }
+  if (scalar_) {
+    std::vector<double> a(n);
+    for (int k = 0; k < blk_.n[2]; ++k)
+      for (int j = 0; j < blk_.n[1]; ++j)
+        for (int i = 0; i < blk_.n[0]; ++i) a[interior_id(i, j, k)] = sc_[cell_index(i, j, k)];
+    c.put("cartesian.scalar0", std::move(a));
+  }
 }
 
 template <int Dim>
@@ -848,6 +1126,13 @@ void Godunov<Dim>::load(const Checkpoint& c) {
     for (int k = 0; k < blk_.n[2]; ++k)
       for (int j = 0; j < blk_.n[1]; ++j)
         for (int i = 0; i < blk_.n[0]; ++i) u_[v][cell_index(i, j, k)] = a[interior_id(i, j, k)];
+  }
+  if (scalar_) {
+    const auto& a = c.reals("cartesian.scalar0");
+    if (a.size() != n) throw ConfigError(c.file, "cartesian.scalar0", std::to_string(n) + " values");
+    for (int k = 0; k < blk_.n[2]; ++k)
+      for (int j = 0; j < blk_.n[1]; ++j)
+        for (int i = 0; i < blk_.n[0]; ++i) sc_[cell_index(i, j, k)] = a[interior_id(i, j, k)];
   }
   update_dt();
 }

@@ -17,6 +17,10 @@
 // The state lives in structure-of-arrays form (one contiguous array per variable, ghost layers of
 // two cells) and each sweep works face row by face row with per-thread scratch, so no full-size flux
 // array exists: conserved U, a half-step or predicted copy, and the primitives W make up the memory.
+// Effects (solvers/effects/effects.hpp, solvers/cartesian/effects.hpp) are built only when the scene
+// lists them: gravity.uniform as an unsplit source per stage with hydrostatic wall ghosts, a passive
+// scalar advected with the stage's mass fluxes, viscosity and conduction as explicit face fluxes after
+// the step (their Delta t <= C Delta x^2 / D joins the CFL step). Hydro-only runs execute none of it.
 // This header is the solver's internal interface, for the tests and the benchmark; the harness sees
 // only cartesian_info() (cartesian.hpp).
 #pragma once

@@ -1,0 +1,119 @@
+// The effect registry and the parsing of a scene's effect parameters (see effects.hpp).
+#include "solvers/effects/effects.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "problems/json_reader.hpp"
+#include "problems/scene.hpp"
+
+namespace hb {
+
+const std::vector<EffectInfo>& effect_registry() {
+  // `exact` returns the reference solution whatever the physics, so it takes every effect.
+  static const std::vector<EffectInfo> r = {
+      {"hydro", "Euler hydrodynamics (always on)", {"*"}},
+      {"gravity.uniform", "constant acceleration g with the energy source rho v.g; parameters {\"g\": [..]}",
+       {"cartesian", "exact"}},
+      {"scalar", "one passive scalar (concentration) advected with the mass flux; the IC gives c",
+       {"cartesian", "exact"}},
+      {"viscosity", "explicit Navier-Stokes shear viscosity; parameters {\"nu\": kinematic viscosity}",
+       {"cartesian", "exact"}},
+      {"conduction", "explicit thermal diffusion of the specific internal energy; parameters {\"chi\": diffusivity}",
+       {"cartesian", "exact"}},
+  };
+  return r;
+}
+
+namespace {
+
+const EffectInfo* find_effect(const std::string& name) {
+  for (auto& e : effect_registry())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+std::string effect_names() {
+  std::string s;
+  for (auto& e : effect_registry()) s += (s.empty() ? "" : ", ") + e.name;
+  return s;
+}
+
+}  // namespace
+
+void parse_effect_parameters(const nlohmann::json* params, const std::string& file, Scene& scene) {
+  EffectParams p;
+  bool hydro = false;
+  for (std::size_t i = 0; i < scene.effects.size(); ++i) {
+    const std::string& n = scene.effects[i];
+    const std::string path = "effects." + std::to_string(i);
+    if (!find_effect(n)) throw ConfigError(file, path, "unknown effect '" + n + "'; known: " + effect_names());
+    if (std::count(scene.effects.begin(), scene.effects.end(), n) > 1)
+      throw ConfigError(file, path, "effect '" + n + "' listed twice");
+    hydro = hydro || n == "hydro";
+  }
+  if (!hydro) throw ConfigError(file, "effects", "the list must contain \"hydro\" (every solver is a hydro solver)");
+  auto listed = [&](const std::string& n) {
+    return std::find(scene.effects.begin(), scene.effects.end(), n) != scene.effects.end();
+  };
+  nlohmann::json empty = nlohmann::json::object();
+  const nlohmann::json& pj = params ? *params : empty;
+  JsonReader r(pj, file, "effect_parameters");
+  for (auto& [k, v] : pj.items())
+    if (!listed(k))
+      throw ConfigError(file, "effect_parameters." + k,
+                        "parameters of an effect the scene does not list in \"effects\" (or an unknown effect)");
+  if (listed("gravity.uniform")) {
+    JsonReader g = r.child("gravity.uniform");
+    p.gravity = GravityParams{g.vec("g", scene.dim)};
+    g.finish();
+  }
+  if (listed("scalar")) {
+    ScalarParams s;
+    if (r.has("scalar")) {
+      JsonReader c = r.child("scalar");
+      s.count = (int)c.integer_or("count", 1, 1, 1);
+      if (c.has("uniform")) s.uniform = c.real("uniform");
+      c.finish();
+    }
+    p.scalar = s;
+  }
+  if (listed("viscosity")) {
+    JsonReader c = r.child("viscosity");
+    p.viscosity = ViscosityParams{c.real("nu", 0, 1e300)};
+    c.finish();
+  }
+  if (listed("conduction")) {
+    JsonReader c = r.child("conduction");
+    p.conduction = ConductionParams{c.real("chi", 0, 1e300)};
+    c.finish();
+  }
+  r.finish();
+  scene.effect_params = p;
+}
+
+void check_effects_supported(const Scene& scene, const std::string& solver) {
+  for (std::size_t i = 0; i < scene.effects.size(); ++i) {
+    const EffectInfo* e = find_effect(scene.effects[i]);
+    if (!e) throw ConfigError(scene.file, "effects." + std::to_string(i), "unknown effect '" + scene.effects[i] + "'");
+    const bool ok = std::find(e->solvers.begin(), e->solvers.end(), "*") != e->solvers.end() ||
+                    std::find(e->solvers.begin(), e->solvers.end(), solver) != e->solvers.end();
+    if (!ok) {
+      std::string who;
+      for (auto& s : e->solvers) who += (who.empty() ? "" : ", ") + s;
+      throw ConfigError(scene.file, "effects." + std::to_string(i),
+                        "effect '" + e->name + "' is not implemented by solver '" + solver + "' (implemented by: " +
+                            who + ")");
+    }
+  }
+}
+
+double diffusion_dt(const EffectParams& p, double dx, int dim, double safety) {
+  double D = 0;
+  if (p.viscosity) D = std::max(D, 4.0 / 3.0 * p.viscosity->nu);
+  if (p.conduction) D = std::max(D, p.conduction->chi);
+  if (!(D > 0)) return 1e300;
+  return safety * dx * dx / (2.0 * dim * D);
+}
+
+}  // namespace hb

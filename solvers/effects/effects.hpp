@@ -1,0 +1,107 @@
+// Effects: physics beyond Euler hydro that a scene asks for by name (DESIGN.md "Effects").
+//
+//   "effects": ["hydro", "gravity.uniform", "scalar", "viscosity", "conduction"]
+//   "effect_parameters": {"gravity.uniform": {"g": [0, -0.5]}, "viscosity": {"nu": 2e-5}, ...}
+//
+// What this file holds is solver-neutral: the registry of effect names (with the parameters each
+// reads and the solvers that implement it), the parsed parameters a Scene carries, and the source
+// kernels that need no discretisation of their own (uniform gravity acts on the conserved state of
+// any element: cell, Voronoi cell or particle alike).
+//
+// Cost of an unlisted effect: nothing. A solver builds an effect object only when
+// Scene::effect_params holds it (std::optional, filled from the scene's list only); the hydro loops
+// never test for an effect. Where an effect must enter a hot loop (the passive scalar flux of a face),
+// the solver instantiates a separate compile-time specialisation, so the hydro-only code path is the
+// same machine code as before effects existed (tests/effects checks it bit for bit).
+//
+// Adopting an effect in a solver (how SPH, solvers/sph, takes them up later):
+//   1. gravity.uniform: after each (half-)kick of the particle velocities, call uniform_gravity_kick on
+//      the particles' momentum and energy (or, for an entropy/internal-energy formulation, add g dt to
+//      the velocity only: the v.g work is then kinetic energy, u is untouched); freeze the particles of
+//      the hydrostatic wall layer (frozen_layer below) by not drifting or kicking them.
+//   2. scalar: a particle carries its tracer value c unchanged (Lagrangian, exact).
+//   3. viscosity / conduction: SPH's pairwise Navier-Stokes terms (e.g. Monaghan 1997, Cleary &
+//      Monaghan 1999 for conduction) behind the same names; their dt limit joins the CFL step.
+//   4. list "sph" in the effect's `solvers` in effects.cpp. The runner refuses an effect a solver does
+//      not list, with a clear ConfigError, so no scene runs with an effect silently dropped.
+// Each solver reports the CPU seconds of an effect as phase_seconds["effect:<name>"]; the runner
+// lists every effect of the scene with its seconds ("hydro" = the rest of the solver time).
+#pragma once
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "solvers/common/vec.hpp"
+
+namespace hb {
+
+class JsonReader;
+struct Scene;
+
+struct GravityParams {
+  Vec3 g{0, 0, 0};  // constant acceleration
+};
+struct ScalarParams {
+  int count = 1;  // passive scalars (concentrations) carried by the flow; only 1 is implemented
+  std::optional<double> uniform;  // a constant c everywhere instead of the IC's tracer (consistency tests)
+};
+struct ViscosityParams {
+  double nu = 0;  // kinematic shear viscosity: stress = rho nu (grad v + grad v^T - 2/3 div v I)
+};
+struct ConductionParams {
+  double chi = 0;  // thermal diffusivity: heat flux = -rho chi grad u (diffusion of specific energy)
+};
+
+// The parsed parameters of the effects a scene lists; an effect not listed stays empty.
+struct EffectParams {
+  std::optional<GravityParams> gravity;
+  std::optional<ScalarParams> scalar;
+  std::optional<ViscosityParams> viscosity;
+  std::optional<ConductionParams> conduction;
+  bool any_beyond_hydro() const { return gravity || scalar || viscosity || conduction; }
+};
+
+struct EffectInfo {
+  std::string name;
+  std::string help;
+  std::vector<std::string> solvers;  // solvers that implement it ("*": all)
+};
+
+const std::vector<EffectInfo>& effect_registry();
+
+// Reads the scene's `effects` list (already in scene.effects) and its `effect_parameters` object into
+// scene.effect_params. Unknown effect names, parameters of effects not listed, and unknown keys are
+// ConfigErrors with the key path. `params` is the reader of `effect_parameters` (may be absent).
+void parse_effect_parameters(const nlohmann::json* params, const std::string& file, Scene& scene);
+
+// Throws ConfigError when `solver` does not implement an effect of the scene.
+void check_effects_supported(const Scene& scene, const std::string& solver);
+
+// Explicit diffusion step limit, Delta t <= C Delta x^2 / (2 d D), D the largest diffusivity (nu, chi,
+// and 4/3 nu for the compressive part of the stress): the von Neumann bound of the explicit
+// forward-Euler central scheme in d dimensions is Delta t <= Delta x^2 / (2 d D); C = 0.8 leaves margin
+// (as Athena++'s viscous dt, hydro/hydro_diffusion, uses a safety factor of the same size).
+double diffusion_dt(const EffectParams& p, double dx, int dim, double safety = 0.8);
+
+// Uniform gravity on one element's conserved state (per unit volume or per element alike):
+//   d(rho v)/dt = rho g,  dE/dt = rho v . g   (the energy source of the work done by gravity).
+// `mom` is the momentum the energy source uses (the stage's state, for second order in time).
+inline void uniform_gravity_kick(double mass, const Vec3& mom_stage, const Vec3& g, int dim, double dt,
+                                 double* mom_out, double& energy_out) {
+  double work = 0;
+  for (int d = 0; d < dim; ++d) {
+    mom_out[d] += dt * mass * g[d];
+    work += mom_stage[d] * g[d];
+  }
+  energy_out += dt * work;
+}
+
+// Seconds of an effect, timed by the monotonic clock (as the solvers' phases).
+inline double effect_clock() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace hb

@@ -1,0 +1,220 @@
+// Effects (issue 9) through the harness: the registry and its errors, the results listing, a
+// hydro-only run bit-identical to the committed regression baseline (made before effects existed),
+// uniform gravity (free fall exact, hydrostatic box at rest within the bound at 64x128, Rayleigh-Taylor
+// mixing layer growing), viscosity (shear wave decays as exp(-nu k^2 t) within 1% at 128 cells per
+// wavelength) and conduction (energy conserved to round-off).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "harness/paths.hpp"
+#include "harness/runner.hpp"
+#include "solvers/common/errors.hpp"
+#include "problems/scene_loader.hpp"
+
+namespace hb {
+namespace {
+
+RunResult run_scene(const std::string& scene, const std::string& solver, int n, std::vector<std::string> sets = {},
+                    std::vector<std::string> opts = {}, bool keep = false) {
+  RunRequest r;
+  r.scene = scene;
+  r.solver = solver;
+  r.n = n;
+  r.sets = std::move(sets);
+  r.opts = std::move(opts);
+  r.keep_snapshots_in_memory = keep;
+  RunResult res = run(r);
+  EXPECT_EQ(res.status, "completed") << scene << " " << solver << " " << n << ": " << res.results.value("error", "");
+  return res;
+}
+
+std::string config_error(const std::string& scene, const std::string& solver, std::vector<std::string> sets) {
+  RunRequest r;
+  r.scene = scene;
+  r.solver = solver;
+  r.sets = std::move(sets);
+  r.dry_run = true;
+  try {
+    run(r);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(EffectRegistry, UnknownUnlistedAndUnsupportedEffectsAreConfigErrors) {
+  EXPECT_NE(config_error("sod", "cartesian", {"effects=[\"hydro\",\"magnetism\"]"}).find("unknown effect 'magnetism'"),
+            std::string::npos);
+  EXPECT_NE(config_error("sod", "cartesian", {"effects=[\"gravity.uniform\"]"}).find("must contain \"hydro\""),
+            std::string::npos);
+  // Parameters of an effect the scene does not list.
+  EXPECT_NE(config_error("sod", "cartesian", {"effect_parameters={\"viscosity\":{\"nu\":1}}"}).find("does not list"),
+            std::string::npos);
+  EXPECT_NE(config_error("shear_wave", "cartesian", {"effect_parameters.viscosity.mu=1"}).find("viscosity.mu"),
+            std::string::npos);
+  // A solver without the effect refuses it instead of dropping it silently.
+  EXPECT_NE(config_error("shear_wave", "mfm", {}).find("not implemented by solver 'mfm'"), std::string::npos);
+}
+
+TEST(EffectRegistry, ResultsListTheEffectsRunWithTheirSeconds) {
+  const RunResult h = run_scene("sod_toro1", "cartesian", 64);
+  ASSERT_EQ(h.results["effects"].size(), 1u);
+  EXPECT_EQ(h.results["effects"][0]["name"], "hydro");
+  EXPECT_DOUBLE_EQ(h.results["effects"][0]["cpu_seconds"].get<double>(), h.results["cpu_seconds"].get<double>());
+  const RunResult s = run_scene("shear_wave", "cartesian", 64);
+  ASSERT_EQ(s.results["effects"].size(), 2u);
+  EXPECT_EQ(s.results["effects"][1]["name"], "viscosity");
+  EXPECT_GT(s.results["effects"][1]["cpu_seconds"].get<double>(), 0);
+  EXPECT_GT(s.results["effects"][0]["cpu_seconds"].get<double>(), 0);
+}
+
+// A hydro-only run with the effect code compiled in matches, bit for bit, the committed regression
+// baseline, which was written by builds before the effects existed (reports/baselines/quick.json,
+// commit 7f329f5). Every accuracy metric must be equal; the conservation round-off figures
+// (mass_rel_err, energy_rel_err, momentum_err) are left out because the harness sums them in long
+// double since commit b016ba3, after the baseline was written: they measure the sums, not the solver.
+TEST(EffectRegistry, HydroOnlyRunMatchesThePreEffectsBaselineBitForBit) {
+  std::ifstream in(source_dir() + "/reports/baselines/quick.json");
+  ASSERT_TRUE(in);
+  const nlohmann::json base = nlohmann::json::parse(in);
+  int compared = 0;
+  for (auto& e : base["entries"]) {
+    if (e["label"] != "cartesian") continue;
+    const std::string scene = e["scene"];
+    if (scene != "sod_toro1" && scene != "gresho" && scene != "sedov_2d") continue;
+    const RunResult r = run_scene(scene, "cartesian", e["n"].get<int>());
+    for (auto& [k, v] : e["metrics"].items()) {
+      if (!v.is_number() || !r.results["summary"].contains(k)) continue;
+      if (k == "mass_rel_err" || k == "energy_rel_err" || k == "momentum_err") continue;
+      EXPECT_EQ(r.results["summary"][k].get<double>(), v.get<double>()) << scene << " " << k;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 10);
+}
+
+// Listing gravity with g = 0 runs the effect's code path and must change nothing.
+TEST(Gravity, ZeroGravityIsBitIdenticalToHydroOnly) {
+  const std::vector<std::string> fx = {"effects=[\"hydro\",\"gravity.uniform\"]",
+                                       "effect_parameters={\"gravity.uniform\":{\"g\":[0,0]}}", "t_end=0.3"};
+  const RunResult a = run_scene("kelvin_helmholtz", "cartesian", 32, {"t_end=0.3"}, {}, true);
+  const RunResult b = run_scene("kelvin_helmholtz", "cartesian", 32, fx, {}, true);
+  const Snapshot &sa = a.snapshots.back(), &sb = b.snapshots.back();
+  ASSERT_EQ(sa.size(), sb.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    ASSERT_EQ(sa.rho[i], sb.rho[i]) << i;
+    ASSERT_EQ(sa.P[i], sb.P[i]) << i;
+    ASSERT_EQ(sa.v[i][0], sb.v[i][0]) << i;
+    ASSERT_EQ(sa.v[i][1], sb.v[i][1]) << i;
+  }
+}
+
+// Uniform gas in a periodic box falls freely: v = g t in every cell, density and pressure unchanged.
+TEST(Gravity, FreeFallIsExactOnTheMesh) {
+  for (const std::string integ : {"vl2", "muscl_hancock"}) {
+    const RunResult r = run_scene(
+        "kelvin_helmholtz", "cartesian", 16,
+        {"effects=[\"hydro\",\"gravity.uniform\"]", "effect_parameters={\"gravity.uniform\":{\"g\":[0.3,-0.5]}}",
+         "initial.rho2=1", "initial.U1=0", "initial.U2=0", "initial.vy_amplitude=0", "t_end=0.5"},
+        {"integrator=" + integ}, true);
+    const Snapshot& s = r.snapshots.back();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      ASSERT_NEAR(s.v[i][0], 0.3 * 0.5, 1e-13) << integ;
+      ASSERT_NEAR(s.v[i][1], -0.5 * 0.5, 1e-13) << integ;
+      ASSERT_NEAR(s.rho[i], 1, 1e-13) << integ;
+      ASSERT_NEAR(s.P[i], 2.5, 1e-11) << integ;
+    }
+  }
+}
+
+// PROBLEMS.md `hydrostatic_box`: max |v|/c_s at t = 5 <= 1e-3 for a mesh. The bound is stated at
+// 64x128; ctest runs 32x64 to the same t = 5 (a quarter of the cost; the coarser mesh is the harder
+// case). Measured by hand at 64x128, t = 5: 1.7e-5 (vl2).
+TEST(Gravity, HydrostaticBoxStaysAtRestOnTheMesh) {
+  for (const std::string integ : {"vl2", "muscl_hancock"}) {
+    const RunResult r = run_scene("hydrostatic_box", "cartesian", 32, {}, {"integrator=" + integ});
+    const double m = metric(r, "velocity_max_over_cs");
+    ::testing::Test::RecordProperty("hydrostatic_box_32_" + integ + "_vmax_over_cs", std::to_string(m));
+    EXPECT_LE(m, 1e-3) << integ;
+    EXPECT_LT(metric(r, "l1_density"), 1e-3) << integ;
+    EXPECT_LT(metric(r, "mass_rel_err"), 1e-14) << integ;  // closed walls: no mass through them
+  }
+}
+
+// Without the well-balanced wall ghosts (mirrored pressure), the same box would move: the bound can
+// catch a broken treatment. Emulated by a box whose walls are outflow (no hydrostatic ghost states).
+TEST(Gravity, BoxWithoutBalancedWallsFailsTheBound) {
+  const RunResult r = run_scene("hydrostatic_box", "cartesian", 32, {"boundary.1=outflow", "t_end=1"});
+  EXPECT_GT(metric(r, "velocity_max_over_cs"), 1e-3);
+}
+
+// Rayleigh-Taylor: the mixing layer grows from its initial ~0.15 (5%..95% of the tanh profile).
+TEST(Gravity, RayleighTaylorMixingLayerGrows) {
+  const RunResult r = run_scene("rayleigh_taylor", "cartesian", 32);
+  const double h0 = metric(r, "mixing_layer_height", 0.4), h1 = metric(r, "mixing_layer_height", 3.6);
+  ::testing::Test::RecordProperty("rt_32_h_0.4", std::to_string(h0));
+  ::testing::Test::RecordProperty("rt_32_h_3.6", std::to_string(h1));
+  EXPECT_GT(h0, 0.1);
+  EXPECT_GT(h1, 2 * h0);
+  EXPECT_LT(metric(r, "mass_rel_err", 3.6), 1e-14);
+}
+
+// A uniform tracer stays uniform to round-off in a non-uniform flow: the scalar flux is the mass flux
+// times c (both integrators).
+TEST(Scalar, UniformTracerStaysExact) {
+  for (const std::string integ : {"vl2", "muscl_hancock"}) {
+    const RunResult r = run_scene("kelvin_helmholtz", "cartesian", 32,
+                                  {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}",
+                                   "t_end=0.5"},
+                                  {"integrator=" + integ}, true);
+    const Snapshot& s = r.snapshots.back();
+    ASSERT_EQ(s.scalar.size(), s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) ASSERT_NEAR(s.scalar[i], 0.3, 1e-14) << integ << " " << i;
+  }
+}
+
+// The KHI tracer: total tracer mass sum rho c V conserved to round-off, c stays within [0, 1], and the
+// mixed volume (0.1 < c < 0.9) grows as the billows roll up.
+TEST(Scalar, KelvinHelmholtzTracerConservesAndMixes) {
+  const RunResult r = run_scene("kelvin_helmholtz", "cartesian", 32,
+                                {"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"},
+                                {}, true);
+  auto tracer = [](const Snapshot& s) {
+    long double m = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) m += (long double)s.mass[i] * s.scalar[i];
+    return (double)m;
+  };
+  const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
+  EXPECT_NEAR(tracer(b) / tracer(a), 1.0, 1e-13);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_GE(b.scalar[i], -1e-12);
+    ASSERT_LE(b.scalar[i], 1 + 1e-12);
+  }
+  EXPECT_GT(metric(r, "mixed_volume_fraction", 2.1), metric(r, "mixed_volume_fraction", 0.5));
+}
+
+// PROBLEMS.md `shear_wave`: decays as exp(-nu k^2 t) within 1% at 128 elements per wavelength.
+TEST(Viscosity, ShearWaveDecaysAtTheViscousRate) {
+  const RunResult r = run_scene("shear_wave", "cartesian", 128);
+  const double e = metric(r, "shear_wave_decay_rel_err");
+  ::testing::Test::RecordProperty("shear_wave_128_rel_err", std::to_string(e));
+  EXPECT_LE(std::abs(e), 0.01);
+  // Without viscosity the wave would not decay at all (the bound is not trivially met).
+  EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3);
+}
+
+// Viscosity and conduction are fluxes: mass, momentum and energy conserved to round-off.
+TEST(Viscosity, ViscosityAndConductionConserve) {
+  const RunResult r = run_scene("kelvin_helmholtz_lecoanet", "cartesian", 32,
+                                {"effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
+                                 "initial.delta_rho=1", "t_end=0.5"});
+  EXPECT_LT(metric(r, "mass_rel_err"), 1e-13);
+  EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
+  EXPECT_LT(metric(r, "momentum_err"), 1e-13);
+  ASSERT_EQ(r.results["effects"].size(), 4u);  // hydro, scalar, viscosity, conduction
+}
+
+}  // namespace
+}  // namespace hb

@@ -1,0 +1,102 @@
+// The physics bounds of issue 5 through the harness (hb::run), at the resolutions ctest can afford;
+// the full-resolution numbers are measured by hand and stated in the closing report. One thread (the
+// results do not depend on it; CPU time does on a loaded machine).
+//  - sod (320 equal-mass particles, t = 5), both formulations: L1(rho) <= 1e-2, contact and shock
+//    within 2 local mean spacings of the exact positions; without viscosity the shock runs ahead
+//    (the position bound rejects it).
+//  - sound_wave 1D (32..256): fitted order; on the 1D lattice SPH has no E0 error and shows 2.
+//  - gresho (64^2, t = 2.5): raw v_phi peak retention >= 0.40 (the thesis) with the cubic kernel and
+//    the thesis' 32 neighbours; normalised >= 0.6 with the quintic kernel. Both at cfl = 0.2 (the
+//    retention hardly depends on it: 32^2 cubic 0.640 at 0.2, 0.623 at 0.1 at t = 1).
+//  - sedov 3D at 16^3 (32^3 by hand): normalised jump >= 0.65, shock radius within 5%.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+
+#include "harness/runner.hpp"
+
+namespace hb {
+namespace {
+
+RunResult run_scene(const std::string& scene, int n, std::vector<std::string> opts = {},
+                    std::vector<std::string> sets = {}) {
+  RunRequest r;
+  r.scene = scene;
+  r.solver = "sph";
+  r.n = n;
+  r.opts = std::move(opts);
+  r.sets = std::move(sets);
+  omp_set_num_threads(1);
+  const RunResult res = run(r);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(res.status, "completed") << scene << " " << n << ": " << res.results["error"];
+  return res;
+}
+
+double record(const RunResult& res, const std::string& tag, const std::string& name, double t = -1) {
+  const double m = metric(res, name, t);
+  EXPECT_TRUE(std::isfinite(m)) << tag << ": no metric " << name;
+  ::testing::Test::RecordProperty(tag + "_" + name, std::to_string(m));
+  return m;
+}
+
+double fitted_order(const std::vector<int>& n, const std::vector<double>& err) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double k = double(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const double x = std::log(double(n[i])), y = std::log(err[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return -(k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+class SphSod : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SphSod, ThesisShockTube) {
+  const std::string f = "formulation=" + GetParam();
+  const RunResult r = run_scene("sod", 320, {f});
+  EXPECT_LE(record(r, "sod_" + GetParam(), "l1_density"), 1e-2);
+  EXPECT_LE(record(r, "sod_" + GetParam(), "contact_position_err_spacings"), 2);
+  EXPECT_LE(record(r, "sod_" + GetParam(), "shock_position_err_spacings"), 2);
+  const RunResult inviscid = run_scene("sod", 320, {f, "alpha_max=0"});
+  EXPECT_GT(record(inviscid, "sod_inviscid_" + GetParam(), "shock_position_err_spacings"), 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Formulations, SphSod, ::testing::Values("psph", "tsph"));
+
+TEST(SphPhysics, SoundWave1DOrder) {
+  const std::vector<int> n{32, 64, 128, 256};
+  std::vector<double> e;
+  for (int m : n) e.push_back(record(run_scene("sound_wave", m), "sound_wave_" + std::to_string(m), "l1_density"));
+  const double order = fitted_order(n, e);
+  ::testing::Test::RecordProperty("sound_wave_1d_order", std::to_string(order));
+  EXPECT_GE(order, 1.8);
+}
+
+TEST(SphPhysics, GreshoCubicThesisRetention) {
+  const RunResult r = run_scene("gresho", 64, {"kernel=cubic", "neighbours=32", "cfl=0.2"}, {"t_end=2.5", "outputs=[2.5]"});
+  EXPECT_GE(record(r, "gresho_cubic", "vphi_peak_retention_raw"), 0.40);
+  record(r, "gresho_cubic", "l1_vphi");
+}
+
+TEST(SphPhysics, GreshoQuinticRetention) {
+  const RunResult r = run_scene("gresho", 64, {"kernel=quintic", "cfl=0.2"}, {"t_end=2.5", "outputs=[2.5]"});
+  EXPECT_GE(record(r, "gresho_quintic", "vphi_peak_retention"), 0.6);
+  record(r, "gresho_quintic", "l1_vphi");
+}
+
+TEST(SphPhysics, Sedov3DLowResolution) {
+  for (const char* f : {"psph", "tsph"}) {
+    const RunResult r = run_scene("sedov", 16, {std::string("formulation=") + f});
+    EXPECT_GE(record(r, std::string("sedov16_") + f, "density_jump"), 0.65) << f;
+    EXPECT_LE(std::abs(record(r, std::string("sedov16_") + f, "shock_radius_rel_err")), 0.05) << f;
+  }
+}
+
+}  // namespace
+}  // namespace hb

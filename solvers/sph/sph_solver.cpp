@@ -355,21 +355,34 @@ void Sph<Dim>::build_lists(int nth, Workspace& w) const {
   for (NeighbourEntry e : w.gl) ++off[neighbour_index(e) + 1];
   for (std::size_t i = 0; i < n; ++i) off[i + 1] += off[i];
   fit(w.nb, off[n]);
-  w.fill.assign(off.begin(), off.end() - 1);
+  // own (sorted) gather list first, then the transposed entries, which arrive in increasing source
+  // index and so are sorted too unless one pair holds several images (tiny periodic boxes)
+  w.fill.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::copy(w.gl.begin() + goff[i], w.gl.begin() + goff[i + 1], w.nb.begin() + off[i]);
+    w.fill[i] = off[i] + (goff[i + 1] - goff[i]);
+  }
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = goff[i]; k < goff[i + 1]; ++k) {
       const NeighbourEntry e = w.gl[k];
-      w.nb[w.fill[i]++] = e;
       w.nb[w.fill[neighbour_index(e)]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(e)));
     }
-  // sort and deduplicate each list in place, then compact
+  // merge the two runs and drop the duplicates (pairs within both supports), then compact
   std::vector<std::uint32_t>& len = w.fill;
-#pragma omp parallel for schedule(static) num_threads(nth)
-  for (std::size_t i = 0; i < n; ++i) {
-    NeighbourEntry* b = w.nb.data() + off[i];
-    NeighbourEntry* e = w.nb.data() + off[i + 1];
-    std::sort(b, e);
-    len[i] = std::uint32_t(std::unique(b, e) - b);
+#pragma omp parallel num_threads(nth)
+  {
+    std::vector<NeighbourEntry> buf;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      NeighbourEntry* b = w.nb.data() + off[i];
+      NeighbourEntry* m = b + (goff[i + 1] - goff[i]);
+      NeighbourEntry* e = w.nb.data() + off[i + 1];
+      if (!std::is_sorted(m, e)) std::sort(m, e);
+      buf.resize(std::size_t(e - b));
+      std::merge(b, m, m, e, buf.begin());
+      len[i] = std::uint32_t(std::unique(buf.begin(), buf.end()) - buf.begin());
+      std::copy(buf.begin(), buf.begin() + len[i], b);
+    }
   }
   std::size_t o = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -14,9 +14,9 @@ const std::vector<EffectInfo>& effect_registry() {
   static const std::vector<EffectInfo> r = {
       {"hydro", "Euler hydrodynamics (always on)", {"*"}},
       {"gravity.uniform", "constant acceleration g with the energy source rho v.g; parameters {\"g\": [..]}",
-       {"cartesian", "exact"}},
-      {"scalar", "one passive scalar (concentration) advected with the mass flux; the IC gives c",
-       {"cartesian", "exact"}},
+       {"cartesian", "mfm", "mfv", "exact"}},
+      {"scalar", "one passive scalar (concentration) advected with the mass flux (meshes) or carried by particles (MFM); the IC gives c",
+       {"cartesian", "mfm", "exact"}},
       {"viscosity", "explicit Navier-Stokes shear viscosity; parameters {\"nu\": kinematic viscosity}",
        {"cartesian", "exact"}},
       {"conduction", "explicit thermal diffusion of the specific internal energy; parameters {\"chi\": diffusivity}",

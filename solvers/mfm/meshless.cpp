@@ -18,6 +18,7 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "problems/ic_builders.hpp"
@@ -208,6 +209,23 @@ class Meshless final : public Solver {
   std::int64_t steps_ = 0, updates_ = 0, entropy_uses_ = 0, wall_reflections_ = 0;
   Counters cnt_;
   double sec_geometry_ = 0, sec_gradients_ = 0, sec_fluxes_ = 0, sec_update_ = 0;
+
+  // Effects (solvers/effects/effects.hpp), built only when the scene lists them.
+  //  gravity.uniform: the predictor's face states get the half-step kick g dt/2 (so that a
+  //   hydrostatic -grad P/rho + g = 0 predicts no motion), and after the flux update every particle is
+  //   kicked p += dt m g with the work g . (p_before + p_after)/2 dt added to E (the kick's exact kinetic
+  //   energy change: u is untouched by it) and drifted the extra g dt^2/2. Reflective walls along g are
+  //   held in balance by a frozen layer of particles (H15 §4.8 holds the particles near the RT walls
+  //   fixed): those within one kernel support H of the wall at t = 0 keep their position and state;
+  //   they act only as neighbours. Frozen particles are restored after the update, so the hydro loop
+  //   itself has no branch for them.
+  //  scalar (MFM only): each particle carries its concentration c unchanged, exactly (no mass flux).
+  std::optional<GravityParams> gravity_;
+  std::vector<std::uint32_t> frozen_;  // indices of the frozen wall layer
+  bool scalar_ = false;
+  std::vector<double> c_;
+  double sec_gravity_ = 0;
+  void gravity_kick(double dt);
 };
 
 // ------------------------------------------------------------------------------------------------ init
@@ -282,11 +300,56 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
     }
     E_[i] = m_[i] * (u + 0.5 * v2);
   }
+  gravity_ = scene.effect_params.gravity;
+  frozen_.clear();
+  sec_gravity_ = 0;
+  if (gravity_) {
+    for (int a = 0; a < Dim; ++a) {
+      if (gravity_->g[a] == 0) continue;
+      const bool lo = scene.boundary[a].lo.kind == BoundaryKind::reflective;
+      const bool hi = scene.boundary[a].hi.kind == BoundaryKind::reflective;
+      for (std::size_t i = 0; i < n; ++i)
+        if ((lo && x_[i][a] - dom_.lo[a] < H_[i]) || (hi && dom_.hi[a] - x_[i][a] < H_[i]))
+          frozen_.push_back(std::uint32_t(i));
+    }
+    std::sort(frozen_.begin(), frozen_.end());
+    frozen_.erase(std::unique(frozen_.begin(), frozen_.end()), frozen_.end());
+  }
+  scalar_ = scene.effect_params.scalar.has_value();
+  if (scalar_) {
+    c_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      c_[i] = scene.effect_params.scalar->uniform ? *scene.effect_params.scalar->uniform : scene.initial->scalar(x_[i]);
+  }
   health_check();
   primitives(ws_);
   signal_speeds(x_, ws_);
   dt_next_ = next_dt(ws_);
   if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+}
+
+template <int Dim>
+void Meshless<Dim>::gravity_kick(double dt) {
+  const double t0 = cpu_seconds();
+  const std::size_t n = x_.size();
+  const Vec3 g = gravity_->g;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 ph = p_[i];
+    double mom[Dim];
+    for (int a = 0; a < Dim; ++a) mom[a] = ph[a];
+    double e = 0;
+    Vec3 zero{0, 0, 0};
+    uniform_gravity_kick(m_[i], zero, g, Dim, dt, mom, e);
+    double work = 0;
+    for (int a = 0; a < Dim; ++a) {
+      work += g[a] * 0.5 * (ph[a] + mom[a]);
+      p_[i][a] = mom[a];
+      x_[i][a] += 0.5 * dt * dt * g[a];
+    }
+    E_[i] += dt * work;
+  }
+  sec_gravity_ += cpu_seconds() - t0;
 }
 
 // ------------------------------------------------------------------------------------------------ geometry
@@ -705,6 +768,9 @@ void Meshless<Dim>::predict(double dt, Workspace& w) const {
     q[NQ - 1] *= std::exp(-(gamma_ - 1) * h * div);
     w.pk[i].c = sound(q);
   }
+  if (gravity_)
+    for (std::size_t i = 0; i < n; ++i)
+      for (int a = 0; a < Dim; ++a) w.pk[i].w[1 + a] += h * gravity_->g[a];
 }
 
 // ------------------------------------------------------------------------------------------------ fluxes
@@ -1064,6 +1130,15 @@ void Meshless<Dim>::step(double dt) {
   double t3 = cpu_seconds();
   sec_fluxes_ += t3 - t2;
   // 6. update and drift
+  struct Held {
+    Vec3 x, p;
+    double m, E;
+  };
+  std::vector<Held> held(frozen_.size());
+  for (std::size_t k = 0; k < frozen_.size(); ++k) {
+    const std::uint32_t i = frozen_[k];
+    held[k] = {x_[i], p_[i], m_[i], E_[i]};
+  }
   std::int64_t switched = 0;
 #pragma omp parallel for schedule(static) reduction(+ : switched) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
@@ -1095,6 +1170,14 @@ void Meshless<Dim>::step(double dt) {
     x_[i] = y;
   }
   entropy_uses_ += switched;
+  if (gravity_) gravity_kick(dt);
+  for (std::size_t k = 0; k < frozen_.size(); ++k) {
+    const std::uint32_t i = frozen_[k];
+    x_[i] = held[k].x;
+    p_[i] = held[k].p;
+    m_[i] = held[k].m;
+    E_[i] = held[k].E;
+  }
   std::int64_t folds = 0;
 #pragma omp parallel for schedule(static) reduction(+ : folds) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) folds += fold_into_box(x_[i], &p_[i]);
@@ -1179,6 +1262,7 @@ Snapshot Meshless<Dim>::view() const {
     s.h[i] = H[i];
     s.id[i] = i;
   }
+  if (scalar_) s.scalar = c_;
   return s;
 }
 
@@ -1205,6 +1289,9 @@ StepStats Meshless<Dim>::stats() const {
   st.phase_seconds["gradients"] = sec_gradients_;
   st.phase_seconds["fluxes"] = sec_fluxes_;
   st.phase_seconds["update"] = sec_update_;
+  if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
+  if (scalar_) st.phase_seconds["effect:scalar"] = 0.0;  // carried, never updated
+  if (gravity_) st.counters["frozen_particles"] = std::int64_t(frozen_.size());
   st.counters["exact_fallbacks"] = cnt_.exact_fallbacks;
   st.counters["face_fallbacks"] = cnt_.face_fallbacks;
   st.counters["sph_faces"] = cnt_.sph_faces;
@@ -1245,6 +1332,7 @@ void Meshless<Dim>::save(Checkpoint& c) const {
   c.put(pre + "m", m_);
   c.put(pre + "E", E_);
   c.put(pre + "H", H_);
+  if (scalar_) c.put(pre + "scalar0", c_);
 }
 
 template <int Dim>
@@ -1277,6 +1365,10 @@ void Meshless<Dim>::load(const Checkpoint& c) {
   E_ = c.reals(pre + "E");
   H_ = c.reals(pre + "H");
   if (m_.size() != n || E_.size() != n || H_.size() != n) throw ConfigError(c.file, pre + "m", std::to_string(n) + " values");
+  if (scalar_) {
+    c_ = c.reals(pre + "scalar0");
+    if (c_.size() != n) throw ConfigError(c.file, pre + "scalar0", std::to_string(n) + " values");
+  }
 }
 
 }  // namespace

@@ -150,6 +150,37 @@ TEST(Gravity, BoxWithoutBalancedWallsFailsTheBound) {
   EXPECT_GT(metric(r, "velocity_max_over_cs"), 1e-3);
 }
 
+// The particle codes: a uniform periodic box falls freely (v = g t exactly: uniform gas has no net
+// flux), and the hydrostatic box with its frozen wall layers stays at rest within the particle bound
+// 1e-2 (stated at 64x128, t = 5; ctest runs 32x64 to t = 2). Measured by hand at 64x128 from the
+// stretched lattice: max |v|/c_s at t = 5 is 1.13e-2 (MFM) and 1.05e-2 (MFV), marginally above the
+// bound, with a maximum over t of 2.8e-2 / 3.3e-2 near t = 1-2: the residual is the meshless gradient
+// noise of a lattice stretched 2:1 along g, spread over the box, not the walls (the frozen layers hold).
+// The ctest case below passes at its resolution; the full-size bound is not yet met for particles.
+TEST(Gravity, ParticleCodesFreeFallExactly) {
+  for (const std::string solver : {"mfm", "mfv"}) {
+    const RunResult r = run_scene(
+        "kelvin_helmholtz", solver, 16,
+        {"effects=[\"hydro\",\"gravity.uniform\"]", "effect_parameters={\"gravity.uniform\":{\"g\":[0.3,-0.5]}}",
+         "initial.rho2=1", "initial.U1=0", "initial.U2=0", "initial.vy_amplitude=0", "particles=lattice", "t_end=0.5"},
+        {}, true);
+    const Snapshot& s = r.snapshots.back();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      ASSERT_NEAR(s.v[i][0], 0.3 * 0.5, 1e-12) << solver;
+      ASSERT_NEAR(s.v[i][1], -0.5 * 0.5, 1e-12) << solver;
+    }
+  }
+}
+
+TEST(Gravity, HydrostaticBoxStaysAtRestWithParticles) {
+  for (const std::string solver : {"mfm", "mfv"}) {
+    const RunResult r = run_scene("hydrostatic_box", solver, 32, {"t_end=2"});
+    const double m = metric(r, "velocity_max_over_cs");
+    ::testing::Test::RecordProperty("hydrostatic_box_32_t2_" + solver + "_vmax_over_cs", std::to_string(m));
+    EXPECT_LE(m, 1e-2) << solver;
+  }
+}
+
 // Rayleigh-Taylor: the mixing layer grows from its initial ~0.15 (5%..95% of the tanh profile).
 TEST(Gravity, RayleighTaylorMixingLayerGrows) {
   const RunResult r = run_scene("rayleigh_taylor", "cartesian", 32);
@@ -193,6 +224,22 @@ TEST(Scalar, KelvinHelmholtzTracerConservesAndMixes) {
     ASSERT_LE(b.scalar[i], 1 + 1e-12);
   }
   EXPECT_GT(metric(r, "mixed_volume_fraction", 2.1), metric(r, "mixed_volume_fraction", 0.5));
+}
+
+// MFM particles carry their tracer exactly: between outputs every particle moved and kept its c bit
+// for bit (ids are stable).
+TEST(Scalar, MfmParticlesCarryTheirTracerExactly) {
+  const RunResult r = run_scene("kelvin_helmholtz_mixing", "mfm", 16, {"t_end=1"}, {}, true);
+  ASSERT_EQ(r.snapshots.size(), 2u);
+  const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
+  ASSERT_EQ(b.scalar.size(), b.size());
+  int moved = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_EQ(a.id[i], b.id[i]);
+    ASSERT_EQ(a.scalar[i], b.scalar[i]) << i;
+    moved += a.x[i][1] != b.x[i][1];
+  }
+  EXPECT_GT(moved, int(b.size()) / 2);
 }
 
 // PROBLEMS.md `shear_wave`: decays as exp(-nu k^2 t) within 1% at 128 elements per wavelength.

@@ -21,7 +21,7 @@ struct Settings {
   double neighbours = 0;  // 0: default_neighbours(kernel, dim)
   double cfl = 0.1;
   ViscositySwitch av_switch = ViscositySwitch::cullen_dehnen;
-  double alpha_max = 2.0, alpha_min = 0.0, av_length = 0.05;
+  double alpha_max = 1.0, alpha_min = 0.0, av_length = 0.05;
   bool balsara = true;
   double alpha_conduction = 1.0;  // PSPH only (Price 2008); 0 switches it off
   double h_tolerance = 1e-4;

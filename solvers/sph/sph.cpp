@@ -55,8 +55,10 @@ std::vector<OptionSpec> option_specs() {
                        "everywhere, GADGET-2's constant viscosity)");
   sw.choices = {"cullen_dehnen", "morris_monaghan", "none"};
   o.push_back(sw);
-  o.push_back(spec("alpha_max", T::real, 2.0,
-                   "largest viscosity alpha (SPHENIX's 2 for Cullen & Dehnen; use 1 for constant viscosity)", 0, 10));
+  o.push_back(spec("alpha_max", T::real, 1.0,
+                   "largest viscosity alpha (GADGET-2's constant 1; SPHENIX caps its switch at 2, which here "
+                   "smears the Sedov shock: 32^3 psph jump 0.85 and radius +4.1% at 2, 0.90 and +2.1% at 1)",
+                   0, 10));
   o.push_back(spec("alpha_min", T::real, 0.0, "floor of the switched alpha (SPHENIX 0; Morris & Monaghan 0.1)", 0, 10));
   o.push_back(spec("av_length", T::real, 0.05,
                    "decay rate l of alpha: tau = H / (2 l v_sig) (Cullen & Dehnen 2010 eq. 13, l = 0.05) or "

@@ -14,7 +14,7 @@ const std::vector<EffectInfo>& effect_registry() {
   static const std::vector<EffectInfo> r = {
       {"hydro", "Euler hydrodynamics (always on)", {"*"}},
       {"gravity.uniform", "constant acceleration g with the energy source rho v.g; parameters {\"g\": [..]}",
-       {"cartesian", "mfm", "mfv", "exact"}},
+       {"cartesian", "voronoi", "mfm", "mfv", "exact"}},
       {"scalar", "one passive scalar (concentration) advected with the mass flux (meshes) or carried by particles (MFM); the IC gives c",
        {"cartesian", "mfm", "exact"}},
       {"viscosity", "explicit Navier-Stokes shear viscosity; parameters {\"nu\": kinematic viscosity}",

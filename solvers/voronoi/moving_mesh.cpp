@@ -9,6 +9,7 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "problems/ic_builders.hpp"
@@ -154,6 +155,17 @@ class Voronoi final : public MovingMeshSolver {
   std::int64_t steps_ = 0, updates_ = 0, hlle_fallbacks_ = 0, recon_fallbacks_ = 0, predictor_fallbacks_ = 0,
                regularised_ = 0, first_order_retries_ = 0;
   double sec_tess_ = 0, sec_grad_ = 0, sec_flux_ = 0, sec_other_ = 0;
+
+  // gravity.uniform (solvers/effects/effects.hpp), built only when the scene lists it. The source
+  // (m g, g . p) enters each pass with that pass's weight and state (U^n, then the predicted state at
+  // t^{n+1}, whose velocity prediction includes g dt), so a free fall is exact. Reflective walls are
+  // well balanced through their mirror images: in the gradient estimate a mirrored cell's pressure is
+  // continued hydrostatically, P_image = P_j + rho_j g . (x_image - x_j), instead of copied, so a wall
+  // cell sees the weight of the gas beyond its face and its face pressure (extrapolated with that
+  // gradient, mirrored on the other side) balances its weight (as the Cartesian hydrostatic ghosts).
+  std::optional<GravityParams> gravity_;
+  double sec_gravity_ = 0;
+  void gravity_source(double weight, const std::vector<double>& m, const std::vector<Vec3>& v, bool use_p);
 };
 
 template <int Dim>
@@ -200,7 +212,28 @@ void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const El
     qe_[i] = u.energy * V;
   }
   dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
+  gravity_ = scene.effect_params.gravity;
+  sec_gravity_ = 0;
   primitives_and_check();
+}
+
+// dp += weight m g, de += weight g . p, p = qp (use_p: the pass's own conserved momentum) or m v.
+template <int Dim>
+void Voronoi<Dim>::gravity_source(double weight, const std::vector<double>& m, const std::vector<Vec3>& v,
+                                  bool use_p) {
+  const double t0 = cpu_seconds();
+  const Vec3 g = gravity_->g;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i) {
+    double mom[Dim];
+    for (int k = 0; k < Dim; ++k) mom[k] = dp_[i][k];
+    const Vec3 p = use_p ? qp_[i] : m[i] * v[i];
+    double e = 0;
+    uniform_gravity_kick(m[i], p, g, Dim, weight, mom, e);
+    for (int k = 0; k < Dim; ++k) dp_[i][k] = mom[k];
+    de_[i] += e;
+  }
+  sec_gravity_ += cpu_seconds() - t0;
 }
 
 template <int Dim>
@@ -284,6 +317,8 @@ void Voronoi<Dim>::gradients() {
   const double t0 = cpu_seconds();
   const Mesh& m = mesh_;
   const Limiter limiter = set_.limiter;
+  const bool hydrostatic_images = gravity_.has_value();  // loop-invariant: unswitched by the compiler
+  const Vec3 g = gravity_ ? gravity_->g : Vec3{0, 0, 0};
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n_; ++i) {
     double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
@@ -311,6 +346,8 @@ void Voronoi<Dim>::gradients() {
         qj[0] = rho_[j];
         for (int k = 0; k < Dim; ++k) qj[1 + k] = vj[k];
         qj[NV - 1] = P_[j];
+        if (hydrostatic_images && im.reflect != 0 && im.flip == im.reflect)
+          qj[NV - 1] += rho_[j] * dot(g, sj - m.centroid[j]);
       }
       const Vec3 d = sj - si;
       double d2 = 0;
@@ -506,10 +543,15 @@ void Voronoi<Dim>::prepare_step(double t_stop, int order) {
   }
   dt_ = dt;
   if (moving) {
+    const bool has_g = gravity_.has_value();  // loop-invariant
+    const Vec3 half_kick = has_g ? (0.5 * dt) * gravity_->g : Vec3{0, 0, 0};
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n_; ++i) {
       Vec3 w = w_[i];
-      if (set_.kick && order == 2) w = w - (0.5 * dt / rho_[i]) * gP_[i];
+      if (set_.kick && order == 2) {
+        w = w - (0.5 * dt / rho_[i]) * gP_[i];
+        if (has_g) w = w + half_kick;  // the gravity half kick too: a hydrostatic cell's mesh stays put
+      }
       // Reflective and other walls: a generator never crosses the wall (AREPO's validate_vertex_velocities).
       for (int k = 0; k < Dim; ++k)
         if (!scene_.boundary[k].periodic()) {
@@ -761,6 +803,7 @@ void Voronoi<Dim>::take_step(double t_stop, int order) {
   for (int i = 0; i < n_; ++i) origin_[i] = mesh_.centroid[i];
   face_fluxes(rho_, v_, P_, second);
   accumulate(second ? 0.5 : 1.0, true);
+  if (gravity_) gravity_source(second ? 0.5 : 1.0, qm_, v_, true);
   if (moving) {
     const double t0 = cpu_seconds();
     for (int i = 0; i < n_; ++i) {
@@ -776,8 +819,15 @@ void Voronoi<Dim>::take_step(double t_stop, int order) {
     for (int i = 0; i < n_; ++i)
       origin_[i] = moving ? mesh_.centroid[i] - min_image(mesh_.centroid[i] - s_old_[i]) : mesh_.centroid[i];
     predict();
+    if (gravity_)
+      for (int i = 0; i < n_; ++i) v1_[i] = v1_[i] + dt * gravity_->g;  // the prediction's kick
     face_fluxes(rho1_, v1_, P1_, true);
     accumulate(0.5, false);
+    if (gravity_) {
+      std::vector<double> m1(n_);
+      for (int i = 0; i < n_; ++i) m1[i] = qm_[i] + dt * dm_[i];
+      gravity_source(0.5, m1, v1_, false);
+    }
   }
   for (int i = 0; i < n_; ++i) {
     qm_[i] += dt * dm_[i];
@@ -821,6 +871,7 @@ StepStats Voronoi<Dim>::stats() const {
   st.phase_seconds["gradients"] = sec_grad_;
   st.phase_seconds["fluxes"] = sec_flux_;
   st.phase_seconds["other"] = sec_other_;
+  if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
   st.counters["hlle_fallbacks"] = hlle_fallbacks_;
   st.counters["reconstruction_fallbacks"] = recon_fallbacks_;
   st.counters["predictor_fallbacks"] = predictor_fallbacks_;

@@ -172,6 +172,22 @@ TEST(Gravity, ParticleCodesFreeFallExactly) {
   }
 }
 
+// The moving Voronoi mesh: free fall exact on the (moving, uniformly translating) mesh.
+TEST(Gravity, VoronoiFreeFallIsExact) {
+  const RunResult r = run_scene(
+      "kelvin_helmholtz", "voronoi", 16,
+      {"effects=[\"hydro\",\"gravity.uniform\"]", "effect_parameters={\"gravity.uniform\":{\"g\":[0.3,-0.5]}}",
+       "initial.rho2=1", "initial.U1=0", "initial.U2=0", "initial.vy_amplitude=0", "t_end=0.5"},
+      {}, true);
+  const Snapshot& s = r.snapshots.back();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    // Round-off of the moving mesh (face velocities and volumes recomputed every step): 1e-10.
+    ASSERT_NEAR(s.v[i][0], 0.3 * 0.5, 1e-9);
+    ASSERT_NEAR(s.v[i][1], -0.5 * 0.5, 1e-9);
+    ASSERT_NEAR(s.P[i], 2.5, 1e-8);
+  }
+}
+
 TEST(Gravity, HydrostaticBoxStaysAtRestWithParticles) {
   for (const std::string solver : {"mfm", "mfv"}) {
     const RunResult r = run_scene("hydrostatic_box", solver, 32, {"t_end=2"});

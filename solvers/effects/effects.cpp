@@ -16,7 +16,7 @@ const std::vector<EffectInfo>& effect_registry() {
       {"gravity.uniform", "constant acceleration g with the energy source rho v.g; parameters {\"g\": [..]}",
        {"cartesian", "voronoi", "mfm", "mfv", "exact"}},
       {"scalar", "one passive scalar (concentration) advected with the mass flux (meshes) or carried by particles (MFM); the IC gives c",
-       {"cartesian", "mfm", "exact"}},
+       {"cartesian", "voronoi", "mfm", "exact"}},
       {"viscosity", "explicit Navier-Stokes shear viscosity; parameters {\"nu\": kinematic viscosity}",
        {"cartesian", "exact"}},
       {"conduction", "explicit thermal diffusion of the specific internal energy; parameters {\"chi\": diffusivity}",

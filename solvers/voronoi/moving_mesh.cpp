@@ -165,6 +165,13 @@ class Voronoi final : public MovingMeshSolver {
   // gradient, mirrored on the other side) balances its weight (as the Cartesian hydrostatic ghosts).
   std::optional<GravityParams> gravity_;
   double sec_gravity_ = 0;
+  // scalar (effects.hpp): the tracer mass q_c = m c of each cell moves with the face mass fluxes of
+  // each pass, upwind: F_c = F_m c_upwind (first order in space: c of the cell the mass leaves), so a
+  // uniform c stays uniform to round-off and the tracer mass is conserved exactly like the mass.
+  bool scalar_ = false;
+  std::vector<double> qs_, ds_, keep_qs_;
+  double sec_scalar_ = 0;
+  void scalar_flux(double weight, bool first);
   void gravity_source(double weight, const std::vector<double>& m, const std::vector<Vec3>& v, bool use_p);
 };
 
@@ -213,8 +220,37 @@ void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const El
   }
   dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
   gravity_ = scene.effect_params.gravity;
-  sec_gravity_ = 0;
+  sec_gravity_ = sec_scalar_ = 0;
+  scalar_ = scene.effect_params.scalar.has_value();
+  if (scalar_) {
+    qs_.assign(n, 0.0);
+    ds_.assign(n, 0.0);
+    for (int i = 0; i < n; ++i)
+      qs_[i] = qm_[i] * (scene.effect_params.scalar->uniform ? *scene.effect_params.scalar->uniform
+                                                             : scene.initial->scalar(cells.x[i]));
+  }
   primitives_and_check();
+}
+
+template <int Dim>
+void Voronoi<Dim>::scalar_flux(double weight, bool first) {
+  const double t0 = cpu_seconds();
+  const Mesh& m = mesh_;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i) {
+    double d = 0;
+    for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
+      const int code = m.cell_faces[e];
+      const int fi = code >> 1;
+      const Face& f = m.faces[fi];
+      const double fm = fm_[fi];  // mass flux from f.a to f.b
+      const int up = fm >= 0 ? f.a : f.b;
+      const double fc = fm * (qs_[up] / qm_[up]);
+      d += (code & 1) ? fc : -fc;
+    }
+    ds_[i] = first ? weight * d : ds_[i] + weight * d;
+  }
+  sec_scalar_ += cpu_seconds() - t0;
 }
 
 // dp += weight m g, de += weight g . p, p = qp (use_p: the pass's own conserved momentum) or m v.
@@ -719,6 +755,8 @@ void Voronoi<Dim>::accumulate(double weight, bool first) {
 template <int Dim>
 void Voronoi<Dim>::predict() {
   const double dt = dt_;
+  const bool has_g = gravity_.has_value();  // loop-invariant
+  const Vec3 g = has_g ? gravity_->g : Vec3{0, 0, 0};
   std::int64_t fixes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : fixes)
   for (int i = 0; i < n_; ++i) {
@@ -730,6 +768,10 @@ void Voronoi<Dim>::predict() {
     const double p1 = P - dt * (dot(v, gP_[i]) + gamma_ * P * divv);
     Vec3 v1 = v;
     for (int k = 0; k < Dim; ++k) v1[k] = v[k] - dt * (dot(v, gv_[k][i]) + gP_[i][k] / rho);
+    // Gravity's kick belongs to the prediction before it is bounded: in balance -grad P/rho + g = 0
+    // predicts no motion, while bounding -grad P/rho alone would leave g dt unbalanced.
+    if (has_g)
+      for (int k = 0; k < Dim; ++k) v1[k] += dt * g[k];
     // Bounded by the range of the cell and its neighbours: a time extrapolation with a steep gradient
     // (a strong blast) must not carry a signal further than the neighbours in one step.
     // The range is widened by half its width on either side so that smooth flows, whose predicted
@@ -743,7 +785,16 @@ void Voronoi<Dim>::predict() {
     };
     const double r1c = bound(r1, rho, 0);
     const double p1c = bound(p1, P, NV - 1);
-    for (int k = 0; k < Dim; ++k) v1[k] = bound(v1[k], v[k], 1 + k);
+    if (has_g) {
+      // Gravity changes any velocity by up to |g_k| dt in a step: the range the prediction is held to
+      // widens by that, so that both a free fall (v + g dt) and a hydrostatic balance (v) stay unbounded.
+      for (int k = 0; k < Dim; ++k) {
+        const double w = 0.5 * (hi[1 + k] - lo[1 + k]) + std::abs(g[k]) * dt;
+        v1[k] = std::clamp(v1[k], v[k] + lo[1 + k] - w, v[k] + hi[1 + k] + w);
+      }
+    } else {
+      for (int k = 0; k < Dim; ++k) v1[k] = bound(v1[k], v[k], 1 + k);
+    }
     if (r1c > 0 && p1c > 0) {
       rho1_[i] = r1c;
       P1_[i] = p1c;
@@ -769,6 +820,7 @@ double Voronoi<Dim>::advance(double t_stop) {
   // streaming apart into near vacuum) is taken again with the first-order scheme, whose HLLC/HLLE
   // fluxes keep the states positive (Einfeldt et al. 1991); counted as first_order_retries.
   keep_qm_ = qm_;
+  if (scalar_) keep_qs_ = qs_;
   keep_qe_ = qe_;
   keep_qp_ = qp_;
   keep_r_ = r_;
@@ -778,6 +830,7 @@ double Voronoi<Dim>::advance(double t_stop) {
     take_step(t_stop, 2);
   } catch (const NumericalFailure&) {
     qm_ = keep_qm_;
+    if (scalar_) qs_ = keep_qs_;
     qe_ = keep_qe_;
     qp_ = keep_qp_;
     r_ = keep_r_;
@@ -804,6 +857,7 @@ void Voronoi<Dim>::take_step(double t_stop, int order) {
   face_fluxes(rho_, v_, P_, second);
   accumulate(second ? 0.5 : 1.0, true);
   if (gravity_) gravity_source(second ? 0.5 : 1.0, qm_, v_, true);
+  if (scalar_) scalar_flux(second ? 0.5 : 1.0, true);
   if (moving) {
     const double t0 = cpu_seconds();
     for (int i = 0; i < n_; ++i) {
@@ -818,11 +872,10 @@ void Voronoi<Dim>::take_step(double t_stop, int order) {
     // Pass 2 on the mesh of t^{n+1}, extrapolating from where the cell's centroid was at t^n.
     for (int i = 0; i < n_; ++i)
       origin_[i] = moving ? mesh_.centroid[i] - min_image(mesh_.centroid[i] - s_old_[i]) : mesh_.centroid[i];
-    predict();
-    if (gravity_)
-      for (int i = 0; i < n_; ++i) v1_[i] = v1_[i] + dt * gravity_->g;  // the prediction's kick
+    predict();  // includes gravity's kick g dt
     face_fluxes(rho1_, v1_, P1_, true);
     accumulate(0.5, false);
+    if (scalar_) scalar_flux(0.5, false);
     if (gravity_) {
       std::vector<double> m1(n_);
       for (int i = 0; i < n_; ++i) m1[i] = qm_[i] + dt * dm_[i];
@@ -834,6 +887,8 @@ void Voronoi<Dim>::take_step(double t_stop, int order) {
     qp_[i] = qp_[i] + dt * dp_[i];
     qe_[i] += dt * de_[i];
   }
+  if (scalar_)
+    for (int i = 0; i < n_; ++i) qs_[i] += dt * ds_[i];
   t_ = dt_last_ ? t_stop : t_ + dt;
   ++steps_;
   updates_ += n_;
@@ -859,6 +914,10 @@ Snapshot Voronoi<Dim>::view() const {
     s.h[i] = std::pow(mesh_.volume[i], 1.0 / Dim);
     s.id[i] = std::uint64_t(i);
   }
+  if (scalar_) {
+    s.scalar.resize(n_);
+    for (int i = 0; i < n_; ++i) s.scalar[i] = qs_[i] / qm_[i];
+  }
   return s;
 }
 
@@ -872,6 +931,7 @@ StepStats Voronoi<Dim>::stats() const {
   st.phase_seconds["fluxes"] = sec_flux_;
   st.phase_seconds["other"] = sec_other_;
   if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
+  if (scalar_) st.phase_seconds["effect:scalar"] = sec_scalar_;
   st.counters["hlle_fallbacks"] = hlle_fallbacks_;
   st.counters["reconstruction_fallbacks"] = recon_fallbacks_;
   st.counters["predictor_fallbacks"] = predictor_fallbacks_;
@@ -911,6 +971,7 @@ void Voronoi<Dim>::save(Checkpoint& c) const {
   c.put("voronoi.mass", qm_);
   c.put("voronoi.momentum", std::move(p));
   c.put("voronoi.energy", qe_);
+  if (scalar_) c.put("voronoi.scalar0", qs_);
 }
 
 template <int Dim>
@@ -943,6 +1004,10 @@ void Voronoi<Dim>::load(const Checkpoint& c) {
     }
   qm_ = m;
   qe_ = e;
+  if (scalar_) {
+    qs_ = c.reals("voronoi.scalar0");
+    if (qs_.size() != n) throw ConfigError(c.file, "voronoi.scalar0", std::to_string(n) + " values");
+  }
   rebuild_mesh();
   primitives_and_check();
 }

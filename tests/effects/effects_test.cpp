@@ -188,6 +188,16 @@ TEST(Gravity, VoronoiFreeFallIsExact) {
   }
 }
 
+// The moving mesh keeps the hydrostatic box at rest: the mesh bound 1e-3 (stated at 64x128, t = 5;
+// ctest runs 32x64 to t = 2).
+TEST(Gravity, HydrostaticBoxStaysAtRestOnTheMovingMesh) {
+  const RunResult r = run_scene("hydrostatic_box", "voronoi", 32, {"t_end=2"});
+  const double m = metric(r, "velocity_max_over_cs");
+  ::testing::Test::RecordProperty("hydrostatic_box_32_t2_voronoi_vmax_over_cs", std::to_string(m));
+  EXPECT_LE(m, 1e-3);
+  EXPECT_LT(metric(r, "mass_rel_err"), 1e-14);
+}
+
 TEST(Gravity, HydrostaticBoxStaysAtRestWithParticles) {
   for (const std::string solver : {"mfm", "mfv"}) {
     const RunResult r = run_scene("hydrostatic_box", solver, 32, {"t_end=2"});
@@ -211,11 +221,12 @@ TEST(Gravity, RayleighTaylorMixingLayerGrows) {
 // A uniform tracer stays uniform to round-off in a non-uniform flow: the scalar flux is the mass flux
 // times c (both integrators).
 TEST(Scalar, UniformTracerStaysExact) {
-  for (const std::string integ : {"vl2", "muscl_hancock"}) {
-    const RunResult r = run_scene("kelvin_helmholtz", "cartesian", 32,
+  for (const std::string integ : {"vl2", "muscl_hancock", "voronoi"}) {
+    const bool vor = integ == "voronoi";
+    const RunResult r = run_scene("kelvin_helmholtz", vor ? "voronoi" : "cartesian", vor ? 16 : 32,
                                   {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}",
                                    "t_end=0.5"},
-                                  {"integrator=" + integ}, true);
+                                  vor ? std::vector<std::string>{} : std::vector<std::string>{"integrator=" + integ}, true);
     const Snapshot& s = r.snapshots.back();
     ASSERT_EQ(s.scalar.size(), s.size());
     for (std::size_t i = 0; i < s.size(); ++i) ASSERT_NEAR(s.scalar[i], 0.3, 1e-14) << integ << " " << i;
@@ -225,7 +236,9 @@ TEST(Scalar, UniformTracerStaysExact) {
 // The KHI tracer: total tracer mass sum rho c V conserved to round-off, c stays within [0, 1], and the
 // mixed volume (0.1 < c < 0.9) grows as the billows roll up.
 TEST(Scalar, KelvinHelmholtzTracerConservesAndMixes) {
-  const RunResult r = run_scene("kelvin_helmholtz", "cartesian", 32,
+  for (const std::string solver : {"cartesian", "voronoi"}) {
+  SCOPED_TRACE(solver);
+  const RunResult r = run_scene("kelvin_helmholtz", solver, 32,
                                 {"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"},
                                 {}, true);
   auto tracer = [](const Snapshot& s) {
@@ -240,6 +253,7 @@ TEST(Scalar, KelvinHelmholtzTracerConservesAndMixes) {
     ASSERT_LE(b.scalar[i], 1 + 1e-12);
   }
   EXPECT_GT(metric(r, "mixed_volume_fraction", 2.1), metric(r, "mixed_volume_fraction", 0.5));
+  }
 }
 
 // MFM particles carry their tracer exactly: between outputs every particle moved and kept its c bit

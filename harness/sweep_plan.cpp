@@ -77,6 +77,7 @@ struct SceneFacts {
   bool has_exact = false;
   double elements = 0;  // at n
   double t_end = 1;
+  Scene scene;  // for the effects check: a solver without one of the scene's effects is skipped
 };
 
 SceneFacts scene_facts(const std::string& name, const std::string& tier, int n_override, const std::vector<std::string>& sets) {
@@ -91,6 +92,7 @@ SceneFacts scene_facts(const std::string& name, const std::string& tier, int n_o
   f.n = s.n;
   f.t_end = s.t_end;
   f.has_exact = s.initial && s.initial->exact(s) != nullptr;
+  f.scene = s;
   const auto shape = s.grid_shape();
   f.elements = 1;
   for (int a = 0; a < s.dim; ++a) f.elements *= shape[a];
@@ -219,6 +221,12 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
       if (!c.available) continue;
       if (c.config.solver == "exact" && !f.has_exact) {
         plan.skipped.push_back(w.scene + " / " + c.config.label + ": the scene has no exact solution");
+        continue;
+      }
+      try {
+        check_effects_supported(f.scene, c.config.solver);
+      } catch (const ConfigError& e) {
+        plan.skipped.push_back(w.scene + " / " + c.config.label + ": " + e.expected());
         continue;
       }
       const bool particles = std::count(suites.particle_solvers.begin(), suites.particle_solvers.end(), c.config.solver) > 0;

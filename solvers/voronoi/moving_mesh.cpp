@@ -172,6 +172,19 @@ class Voronoi final : public MovingMeshSolver {
   std::vector<double> qs_, ds_, keep_qs_;
   double sec_scalar_ = 0;
   void scalar_flux(double weight, bool first);
+  // viscosity / conduction: explicit Navier-Stokes fluxes through every face after the step (first-
+  // order operator splitting, as the Cartesian solver), from face velocity gradients = the mean of the
+  // two cells' least-squares gradients with the compact correction along the generator separation d,
+  //   G_f = G_mean + ((v_b - v_a)/|d| - G_mean d^) d^   (the usual face-gradient form on unstructured
+  // meshes, which removes the odd-even decoupling of the mean alone; e.g. Jasak 1996 §3.3.1),
+  //   tau = rho_f nu (G + G^T - 2/3 tr G I), momentum tau.n A into a, energy (tau.n).v_f A + heat,
+  //   heat = rho_f chi (u_b - u_a)/|d| A.
+  // Walls are free slip and adiabatic (no flux through wall faces). Each face's flux enters both
+  // cells with opposite signs: momentum and energy conserved to round-off.
+  EffectParams fx_;
+  bool diffusion_ = false;
+  double nu_ = 0, chi_ = 0, sec_diffusion_ = 0;
+  void diffuse(double dt);
   void gravity_source(double weight, const std::vector<double>& m, const std::vector<Vec3>& v, bool use_p);
 };
 
@@ -221,6 +234,11 @@ void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const El
   dt_floor_ = 1e-10 * std::max(scene.t_end, 1e-300);
   gravity_ = scene.effect_params.gravity;
   sec_gravity_ = sec_scalar_ = 0;
+  fx_ = scene.effect_params;
+  diffusion_ = fx_.viscosity || fx_.conduction;
+  nu_ = fx_.viscosity ? fx_.viscosity->nu : 0.0;
+  chi_ = fx_.conduction ? fx_.conduction->chi : 0.0;
+  sec_diffusion_ = 0;
   scalar_ = scene.effect_params.scalar.has_value();
   if (scalar_) {
     qs_.assign(n, 0.0);
@@ -229,6 +247,76 @@ void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const El
       qs_[i] = qm_[i] * (scene.effect_params.scalar->uniform ? *scene.effect_params.scalar->uniform
                                                              : scene.initial->scalar(cells.x[i]));
   }
+  primitives_and_check();
+}
+
+template <int Dim>
+void Voronoi<Dim>::diffuse(double dt) {
+  const double t0 = cpu_seconds();
+  gradients();  // of the state after the hydro step, on the current mesh
+  const Mesh& m = mesh_;
+  const double gm1 = gamma_ - 1;
+  std::vector<Vec3> dp(n_, Vec3{0, 0, 0});
+  std::vector<double> de(n_, 0.0);
+  // The flux of face f from a to b's image, a pure function of the face (identical for both cells).
+  auto face = [&](const Face& f, Vec3& mom, double& en) {
+    mom = Vec3{0, 0, 0};
+    en = 0;
+    const Image im = image_of(m, f, 0);
+    if (im.reflect != 0 || im.inflow) return;  // walls: free slip, adiabatic
+    const int a = f.a, b = f.b;
+    const Vec3 d = im.apply(m.centroid[b]) - m.centroid[a];
+    const double L = norm(d);
+    if (!(L > 0)) return;
+    const Vec3 dh = (1.0 / L) * d;
+    double G[3][3] = {};
+    for (int q = 0; q < Dim; ++q) {
+      double along = 0;
+      for (int p = 0; p < Dim; ++p) {
+        G[p][q] = 0.5 * (gv_[q][a][p] + gv_[q][b][p]);
+        along += G[p][q] * dh[p];
+      }
+      const double corr = (v_[b][q] - v_[a][q]) / L - along;
+      for (int p = 0; p < Dim; ++p) G[p][q] += corr * dh[p];
+    }
+    const double rho = 0.5 * (rho_[a] + rho_[b]);
+    double div = 0;
+    for (int p = 0; p < Dim; ++p) div += G[p][p];
+    for (int q = 0; q < Dim; ++q) {
+      double t = 0;
+      for (int p = 0; p < Dim; ++p)
+        t += rho * nu_ * (G[p][q] + G[q][p] - (p == q ? 2.0 / 3.0 * div : 0.0)) * f.normal[p];
+      mom[q] = f.area * t;
+      en += f.area * t * 0.5 * (v_[a][q] + v_[b][q]);
+    }
+    if (chi_ > 0) en += f.area * rho * chi_ * (P_[b] / (gm1 * rho_[b]) - P_[a] / (gm1 * rho_[a])) / L;
+  };
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i) {
+    Vec3 sp{0, 0, 0};
+    double se = 0;
+    for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
+      const int code = m.cell_faces[e];
+      const Face& f = m.faces[code >> 1];
+      Vec3 mom;
+      double en;
+      face(f, mom, en);
+      if (code & 1) {
+        sp = sp - mom;
+        se -= en;
+      } else {
+        sp = sp + mom;
+        se += en;
+      }
+    }
+    dp[i] = sp;
+    de[i] = se;
+  }
+  for (int i = 0; i < n_; ++i) {
+    qp_[i] = qp_[i] + dt * dp[i];
+    qe_[i] += dt * de[i];
+  }
+  sec_diffusion_ += cpu_seconds() - t0;
   primitives_and_check();
 }
 
@@ -572,6 +660,12 @@ void Voronoi<Dim>::prepare_step(double t_stop, int order) {
   }
   regularised_ += reg;
   double dt = dt1;
+  if (diffusion_) {
+    // Delta t <= C Delta x^2 / D (effects.hpp), Delta x the smallest cell diameter.
+    double dmin = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n_; ++i) dmin = std::min(dmin, 2 * cell_radius<Dim>(m.volume[i]));
+    dt = std::min(dt, diffusion_dt(fx_, dmin, Dim));
+  }
   dt_last_ = false;
   if (t_ + dt >= t_stop) {
     dt = t_stop - t_;
@@ -893,6 +987,7 @@ void Voronoi<Dim>::take_step(double t_stop, int order) {
   ++steps_;
   updates_ += n_;
   primitives_and_check();
+  if (diffusion_) diffuse(dt);
 }
 
 template <int Dim>
@@ -932,6 +1027,10 @@ StepStats Voronoi<Dim>::stats() const {
   st.phase_seconds["other"] = sec_other_;
   if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
   if (scalar_) st.phase_seconds["effect:scalar"] = sec_scalar_;
+  // Viscosity and conduction share one face loop: listed together, each is charged half of it.
+  const double share = (fx_.viscosity && fx_.conduction) ? 0.5 : 1.0;
+  if (fx_.viscosity) st.phase_seconds["effect:viscosity"] = share * sec_diffusion_;
+  if (fx_.conduction) st.phase_seconds["effect:conduction"] = share * sec_diffusion_;
   st.counters["hlle_fallbacks"] = hlle_fallbacks_;
   st.counters["reconstruction_fallbacks"] = recon_fallbacks_;
   st.counters["predictor_fallbacks"] = predictor_fallbacks_;

@@ -274,23 +274,29 @@ TEST(Scalar, MfmParticlesCarryTheirTracerExactly) {
 
 // PROBLEMS.md `shear_wave`: decays as exp(-nu k^2 t) within 1% at 128 elements per wavelength.
 TEST(Viscosity, ShearWaveDecaysAtTheViscousRate) {
-  const RunResult r = run_scene("shear_wave", "cartesian", 128);
-  const double e = metric(r, "shear_wave_decay_rel_err");
-  ::testing::Test::RecordProperty("shear_wave_128_rel_err", std::to_string(e));
-  EXPECT_LE(std::abs(e), 0.01);
-  // Without viscosity the wave would not decay at all (the bound is not trivially met).
-  EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3);
+  for (const std::string solver : {"cartesian", "voronoi"}) {
+    const RunResult r = run_scene("shear_wave", solver, 128);
+    const double e = metric(r, "shear_wave_decay_rel_err");
+    ::testing::Test::RecordProperty("shear_wave_128_rel_err_" + solver, std::to_string(e));
+    EXPECT_LE(std::abs(e), 0.01) << solver;
+    // Without viscosity the wave would not decay at all (the bound is not trivially met).
+    EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3) << solver;
+    EXPECT_LT(metric(r, "energy_rel_err"), 1e-13) << solver;
+  }
 }
 
 // Viscosity and conduction are fluxes: mass, momentum and energy conserved to round-off.
 TEST(Viscosity, ViscosityAndConductionConserve) {
-  const RunResult r = run_scene("kelvin_helmholtz_lecoanet", "cartesian", 32,
+  for (const std::string solver : {"cartesian", "voronoi"}) {
+  SCOPED_TRACE(solver);
+  const RunResult r = run_scene("kelvin_helmholtz_lecoanet", solver, solver == "voronoi" ? 16 : 32,
                                 {"effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
                                  "initial.delta_rho=1", "t_end=0.5"});
   EXPECT_LT(metric(r, "mass_rel_err"), 1e-13);
   EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
   EXPECT_LT(metric(r, "momentum_err"), 1e-13);
   ASSERT_EQ(r.results["effects"].size(), 4u);  // hydro, scalar, viscosity, conduction
+  }
 }
 
 }  // namespace

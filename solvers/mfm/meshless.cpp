@@ -219,12 +219,14 @@ class Meshless final : public Solver {
   //   fixed): those within one kernel support H of the wall at t = 0 keep their position and state;
   //   they act only as neighbours. Frozen particles are restored after the update, so the hydro loop
   //   itself has no branch for them.
-  //  scalar (MFM only): each particle carries its concentration c unchanged, exactly (no mass flux).
+  //  scalar: an MFM particle carries its concentration c unchanged, exactly (no mass flux); an MFV
+  //   particle's tracer mass m c moves with each pair's mass flux, upwind (F_c = F_m c of the particle
+  //   the mass leaves; the stored pair fluxes are reused, so MFV with a scalar always stores them).
   std::optional<GravityParams> gravity_;
   std::vector<std::uint32_t> frozen_;  // indices of the frozen wall layer
   bool scalar_ = false;
   std::vector<double> c_;
-  double sec_gravity_ = 0;
+  double sec_gravity_ = 0, sec_scalar_ = 0;
   void gravity_kick(double dt);
 };
 
@@ -302,7 +304,7 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
   }
   gravity_ = scene.effect_params.gravity;
   frozen_.clear();
-  sec_gravity_ = 0;
+  sec_gravity_ = sec_scalar_ = 0;
   if (gravity_) {
     for (int a = 0; a < Dim; ++a) {
       if (gravity_->g[a] == 0) continue;
@@ -316,6 +318,7 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
     frozen_.erase(std::unique(frozen_.begin(), frozen_.end()), frozen_.end());
   }
   scalar_ = scene.effect_params.scalar.has_value();
+  if (scalar_ && set_.motion == FaceMotion::mfv) stored_ = true;  // from the next geometry on
   if (scalar_) {
     c_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -1129,6 +1132,29 @@ void Meshless<Dim>::step(double dt) {
   fluxes(xh_, H_, ws_, cnt_);
   double t3 = cpu_seconds();
   sec_fluxes_ += t3 - t2;
+  // 5b. MFV tracer fluxes, from the stored pair fluxes and c^n (upwind).
+  std::vector<double> tracer;  // m c after the step (MFV with a scalar)
+  if (scalar_ && set_.motion == FaceMotion::mfv) {
+    const double ts = cpu_seconds();
+    tracer.resize(n);
+#pragma omp parallel for schedule(dynamic, 128) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      double d = 0;
+      for (std::uint32_t k = ws_.nb_off[i]; k < ws_.nb_off[i + 1]; ++k) {
+        const std::uint32_t j = neighbour_index(ws_.nb[k]);
+        const std::uint8_t code = neighbour_image(ws_.nb[k]);
+        const bool own = ParticleDomain::mirrored(code) || std::uint32_t(i) < j ||
+                         (std::uint32_t(i) == j && code < ParticleDomain::inverse(code));
+        const PairFlux<Dim>& f = own ? ws_.pair[k] : ws_.pair[ws_.partner[k]];
+        // f.mass flows from the pair's owner to the other particle.
+        const double c_other = own ? (xf_[code].inflow ? 0.0 : c_[j]) : c_[i];
+        const double c_owner = own ? c_[i] : c_[j];
+        d += (own ? -1.0 : 1.0) * f.mass * (f.mass >= 0 ? c_owner : c_other);
+      }
+      tracer[i] = m_[i] * c_[i] + dt * d;
+    }
+    sec_scalar_ += cpu_seconds() - ts;
+  }
   // 6. update and drift
   struct Held {
     Vec3 x, p;
@@ -1171,6 +1197,12 @@ void Meshless<Dim>::step(double dt) {
   }
   entropy_uses_ += switched;
   if (gravity_) gravity_kick(dt);
+  if (!tracer.empty()) {
+    std::vector<double> c_held(frozen_.size());
+    for (std::size_t k = 0; k < frozen_.size(); ++k) c_held[k] = c_[frozen_[k]];
+    for (std::size_t i = 0; i < n; ++i) c_[i] = tracer[i] / m_[i];
+    for (std::size_t k = 0; k < frozen_.size(); ++k) c_[frozen_[k]] = c_held[k];
+  }
   for (std::size_t k = 0; k < frozen_.size(); ++k) {
     const std::uint32_t i = frozen_[k];
     x_[i] = held[k].x;
@@ -1290,7 +1322,7 @@ StepStats Meshless<Dim>::stats() const {
   st.phase_seconds["fluxes"] = sec_fluxes_;
   st.phase_seconds["update"] = sec_update_;
   if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
-  if (scalar_) st.phase_seconds["effect:scalar"] = 0.0;  // carried, never updated
+  if (scalar_) st.phase_seconds["effect:scalar"] = sec_scalar_;  // MFM: 0, carried, never updated
   if (gravity_) st.counters["frozen_particles"] = std::int64_t(frozen_.size());
   st.counters["exact_fallbacks"] = cnt_.exact_fallbacks;
   st.counters["face_fallbacks"] = cnt_.face_fallbacks;

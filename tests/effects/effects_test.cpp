@@ -221,9 +221,9 @@ TEST(Gravity, RayleighTaylorMixingLayerGrows) {
 // A uniform tracer stays uniform to round-off in a non-uniform flow: the scalar flux is the mass flux
 // times c (both integrators).
 TEST(Scalar, UniformTracerStaysExact) {
-  for (const std::string integ : {"vl2", "muscl_hancock", "voronoi"}) {
-    const bool vor = integ == "voronoi";
-    const RunResult r = run_scene("kelvin_helmholtz", vor ? "voronoi" : "cartesian", vor ? 16 : 32,
+  for (const std::string integ : {"vl2", "muscl_hancock", "voronoi", "mfv"}) {
+    const bool vor = integ == "voronoi" || integ == "mfv";
+    const RunResult r = run_scene("kelvin_helmholtz", vor ? integ : "cartesian", vor ? 16 : 32,
                                   {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}",
                                    "t_end=0.5"},
                                   vor ? std::vector<std::string>{} : std::vector<std::string>{"integrator=" + integ}, true);
@@ -236,7 +236,7 @@ TEST(Scalar, UniformTracerStaysExact) {
 // The KHI tracer: total tracer mass sum rho c V conserved to round-off, c stays within [0, 1], and the
 // mixed volume (0.1 < c < 0.9) grows as the billows roll up.
 TEST(Scalar, KelvinHelmholtzTracerConservesAndMixes) {
-  for (const std::string solver : {"cartesian", "voronoi"}) {
+  for (const std::string solver : {"cartesian", "voronoi", "mfv"}) {
   SCOPED_TRACE(solver);
   const RunResult r = run_scene("kelvin_helmholtz", solver, 32,
                                 {"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"},

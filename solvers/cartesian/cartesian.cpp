@@ -1,6 +1,7 @@
 // Options and registration of the Cartesian solver; the dimension is chosen when init() sees the scene.
 #include "solvers/cartesian/cartesian.hpp"
 
+#include "solvers/dimension_dispatch.hpp"
 #include "solvers/cartesian/godunov.hpp"
 
 namespace hb {
@@ -65,33 +66,6 @@ Settings Settings::from(const SolverOptions& o) {
   return s;
 }
 
-namespace {
-
-// Picks the dimension at init(): the harness makes the solver before it knows the scene.
-class DimensionDispatch final : public Solver {
- public:
-  std::string_view name() const override { return "cartesian"; }
-  void init(const Scene& scene, const SolverOptions& opts) override {
-    impl_ = make_solver(scene.dim);
-    impl_->init(scene, opts);
-  }
-  double advance(double t_stop) override { return get().advance(t_stop); }
-  double time() const override { return get().time(); }
-  Snapshot view() const override { return get().view(); }
-  StepStats stats() const override { return get().stats(); }
-  void save(Checkpoint& c) const override { get().save(c); }
-  void load(const Checkpoint& c) override { get().load(c); }
-
- private:
-  CartesianSolver& get() const {
-    if (!impl_) throw std::logic_error("cartesian: init() must come first");
-    return *impl_;
-  }
-  std::unique_ptr<CartesianSolver> impl_;
-};
-
-}  // namespace
-
 }  // namespace cartesian
 
 SolverInfo cartesian_info() {
@@ -100,7 +74,10 @@ SolverInfo cartesian_info() {
   info.description =
       "fixed Cartesian Godunov finite volume (Athena++-like): PLM on primitives, VL2 or MUSCL-Hancock, HLLC";
   info.options = cartesian::option_specs();
-  info.make = [] { return std::make_unique<cartesian::DimensionDispatch>(); };
+  info.make = [] {
+    return std::make_unique<DimensionDispatch>(
+        "cartesian", [](const Scene& s, const SolverOptions&) -> std::unique_ptr<Solver> { return cartesian::make_solver(s.dim); });
+  };
   return info;
 }
 

@@ -1,6 +1,7 @@
 // Options and registration of `mfm` and `mfv`; the dimension is chosen when init() sees the scene.
 #include "solvers/mfm/mfm.hpp"
 
+#include "solvers/dimension_dispatch.hpp"
 #include "solvers/mfm/meshless.hpp"
 #include "solvers/mfm/settings.hpp"
 
@@ -108,35 +109,6 @@ Settings Settings::from(const SolverOptions& o, FaceMotion motion) {
   return s;
 }
 
-namespace {
-
-// Picks the dimension at init(): the harness makes the solver before it knows the scene.
-class DimensionDispatch final : public Solver {
- public:
-  explicit DimensionDispatch(FaceMotion m) : motion_(m) {}
-  std::string_view name() const override { return motion_ == FaceMotion::mfm ? "mfm" : "mfv"; }
-  void init(const Scene& scene, const SolverOptions& opts) override {
-    impl_ = make_meshless(scene.dim, Settings::from(opts, motion_));
-    impl_->init(scene, opts);
-  }
-  double advance(double t_stop) override { return get().advance(t_stop); }
-  double time() const override { return get().time(); }
-  Snapshot view() const override { return get().view(); }
-  StepStats stats() const override { return get().stats(); }
-  void save(Checkpoint& c) const override { get().save(c); }
-  void load(const Checkpoint& c) override { get().load(c); }
-
- private:
-  Solver& get() const {
-    if (!impl_) throw std::logic_error(std::string(name()) + ": init() must come first");
-    return *impl_;
-  }
-  FaceMotion motion_;
-  std::unique_ptr<Solver> impl_;
-};
-
-}  // namespace
-
 }  // namespace mfm
 
 SolverInfo mfm_info() {
@@ -146,7 +118,11 @@ SolverInfo mfm_info() {
       "meshless finite mass (Hopkins 2015): kernel volume partition, least-squares gradients, pairwise-limited "
       "MUSCL-Hancock, HLLC at Lagrangian faces (no mass flux)";
   info.options = mfm::option_specs(mfm::FaceMotion::mfm);
-  info.make = [] { return std::make_unique<mfm::DimensionDispatch>(mfm::FaceMotion::mfm); };
+  info.make = [] {
+    return std::make_unique<DimensionDispatch>("mfm", [](const Scene& s, const SolverOptions& o) {
+      return mfm::make_meshless(s.dim, mfm::Settings::from(o, mfm::FaceMotion::mfm));
+    });
+  };
   return info;
 }
 
@@ -157,7 +133,11 @@ SolverInfo mfv_info() {
       "meshless finite volume (Hopkins 2015): as mfm, but faces move with the interpolated particle velocity and "
       "HLLC mass fluxes change the particle masses";
   info.options = mfm::option_specs(mfm::FaceMotion::mfv);
-  info.make = [] { return std::make_unique<mfm::DimensionDispatch>(mfm::FaceMotion::mfv); };
+  info.make = [] {
+    return std::make_unique<DimensionDispatch>("mfv", [](const Scene& s, const SolverOptions& o) {
+      return mfm::make_meshless(s.dim, mfm::Settings::from(o, mfm::FaceMotion::mfv));
+    });
+  };
   return info;
 }
 

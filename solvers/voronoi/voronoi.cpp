@@ -2,6 +2,7 @@
 // sees the scene.
 #include "solvers/voronoi/voronoi.hpp"
 
+#include "solvers/dimension_dispatch.hpp"
 #include "solvers/voronoi/moving_mesh.hpp"
 
 namespace hb {
@@ -83,32 +84,6 @@ Settings Settings::from(const SolverOptions& o) {
   return s;
 }
 
-namespace {
-
-class DimensionDispatch final : public Solver {
- public:
-  std::string_view name() const override { return "voronoi"; }
-  void init(const Scene& scene, const SolverOptions& opts) override {
-    impl_ = make_solver(scene.dim);
-    impl_->init(scene, opts);
-  }
-  double advance(double t_stop) override { return get().advance(t_stop); }
-  double time() const override { return get().time(); }
-  Snapshot view() const override { return get().view(); }
-  StepStats stats() const override { return get().stats(); }
-  void save(Checkpoint& c) const override { get().save(c); }
-  void load(const Checkpoint& c) override { get().load(c); }
-
- private:
-  MovingMeshSolver& get() const {
-    if (!impl_) throw std::logic_error("voronoi: init() must come first");
-    return *impl_;
-  }
-  std::unique_ptr<MovingMeshSolver> impl_;
-};
-
-}  // namespace
-
 }  // namespace voronoi
 
 SolverInfo voronoi_info() {
@@ -117,7 +92,10 @@ SolverInfo voronoi_info() {
   info.description =
       "moving Voronoi mesh (AREPO-like, CGAL): least-squares gradients, Pakmor 2016 RK2, HLLC in the face frame";
   info.options = voronoi::option_specs();
-  info.make = [] { return std::make_unique<voronoi::DimensionDispatch>(); };
+  info.make = [] {
+    return std::make_unique<DimensionDispatch>(
+        "voronoi", [](const Scene& s, const SolverOptions&) -> std::unique_ptr<Solver> { return voronoi::make_solver(s.dim); });
+  };
   return info;
 }
 

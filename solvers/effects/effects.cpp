@@ -18,9 +18,9 @@ const std::vector<EffectInfo>& effect_registry() {
       {"scalar", "one passive scalar (concentration) advected with the mass flux (meshes, MFV) or carried by particles (MFM); the IC gives c",
        {"cartesian", "voronoi", "mfm", "mfv", "exact"}},
       {"viscosity", "explicit Navier-Stokes shear viscosity; parameters {\"nu\": kinematic viscosity}",
-       {"cartesian", "voronoi", "exact"}},
+       {"cartesian", "voronoi", "mfm", "mfv", "exact"}},
       {"conduction", "explicit thermal diffusion of the specific internal energy; parameters {\"chi\": diffusivity}",
-       {"cartesian", "voronoi", "exact"}},
+       {"cartesian", "voronoi", "mfm", "mfv", "exact"}},
   };
   return r;
 }

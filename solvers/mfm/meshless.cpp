@@ -228,6 +228,18 @@ class Meshless final : public Solver {
   std::vector<double> c_;
   double sec_gravity_ = 0, sec_scalar_ = 0;
   void gravity_kick(double dt);
+  //  viscosity / conduction: explicit Navier-Stokes fluxes through each pair's effective face A_ij,
+  //   added to the step's flux sums (so the update loop applies them): the face velocity gradient is
+  //   the mean of the two particles' gradients with the compact correction along their separation
+  //   d, G_f = G_mean + ((v_j - v_i)/|d| - G_mean d^) d^, as GIZMO's diffusion operators (Hopkins 2017,
+  //   MNRAS 466, 3387, §2.2, eqs. 8-10); tau = rho_f nu (G + G^T - 2/3 tr G I), momentum tau.A, energy
+  //   (tau.A).v_f + rho_f chi (u_j - u_i)/|d| |A|. From the half-step (time-centred) states; walls are
+  //   free slip and adiabatic (no flux with mirror images). Each pair's flux is one pure function of
+  //   the pair taken in a fixed order, entering both particles with opposite signs (conservative).
+  EffectParams fx_;
+  bool diffusion_ = false;
+  double nu_ = 0, chi_ = 0, sec_diffusion_ = 0;
+  void diffusion_fluxes(Workspace& w);
 };
 
 // ------------------------------------------------------------------------------------------------ init
@@ -317,6 +329,11 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
     std::sort(frozen_.begin(), frozen_.end());
     frozen_.erase(std::unique(frozen_.begin(), frozen_.end()), frozen_.end());
   }
+  fx_ = scene.effect_params;
+  diffusion_ = fx_.viscosity || fx_.conduction;
+  nu_ = fx_.viscosity ? fx_.viscosity->nu : 0.0;
+  chi_ = fx_.conduction ? fx_.conduction->chi : 0.0;
+  sec_diffusion_ = 0;
   scalar_ = scene.effect_params.scalar.has_value();
   if (scalar_ && set_.motion == FaceMotion::mfv) stored_ = true;  // from the next geometry on
   if (scalar_) {
@@ -329,6 +346,98 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
   signal_speeds(x_, ws_);
   dt_next_ = next_dt(ws_);
   if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+}
+
+template <int Dim>
+void Meshless<Dim>::diffusion_fluxes(Workspace& w) {
+  const double t0 = cpu_seconds();
+  const std::size_t n = x_.size();
+  const double gm1 = gamma_ - 1;
+  // The flux from a to b (b's image `code`, never mirrored here), a pure function of the ordered pair.
+  auto flux = [&](std::uint32_t a, std::uint32_t b, std::uint8_t code, std::array<double, Dim>& mom, double& en) {
+    const Pack& pa = w.pk[a];
+    const Pack& pb = w.pk[b];
+    const Vec3 d3 = dom_.displacement(pa.x, pb.x, code);
+    std::array<double, Dim> d;
+    double r2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      d[k] = d3[k];
+      r2 += d[k] * d[k];
+    }
+    const double r = std::sqrt(r2);
+    // effective face (as pair_flux: H15 eq. 18, with the SPH-like fallback)
+    const double qa = r * pa.inv_h, qb = r * pb.inv_h;
+    const double ca = qa < 1 ? pa.area_k * kernel_.f(qa) : 0.0;
+    const double cb = qb < 1 ? pb.area_k * kernel_.f(qb) : 0.0;
+    std::array<double, Dim> A;
+    double adotd = 0;
+    for (int k = 0; k < Dim; ++k) {
+      double sa = 0, sb = 0;
+      for (int l = 0; l < Dim; ++l) {
+        sa += pa.B[k * Dim + l] * d[l];
+        sb += pb.B[k * Dim + l] * d[l];
+      }
+      A[k] = ca * sa + cb * sb;
+      adotd += A[k] * d[k];
+    }
+    if (pa.ill || pb.ill || !(adotd > 0)) {
+      const double dwa = qa < 1 ? pa.sph_k * kernel_.df(qa) : 0.0;
+      const double dwb = qb < 1 ? pb.sph_k * kernel_.df(qb) : 0.0;
+      const double sc = -(dwa + dwb) / r;
+      for (int k = 0; k < Dim; ++k) A[k] = sc * d[k];
+    }
+    double G[Dim][Dim];  // G[p][q] = d v_q / d x_p at the face
+    for (int q = 0; q < Dim; ++q) {
+      double along = 0;
+      for (int p = 0; p < Dim; ++p) {
+        G[p][q] = 0.5 * (pa.g[(1 + q) * Dim + p] + pb.g[(1 + q) * Dim + p]);
+        along += G[p][q] * d[p] / r;
+      }
+      const double corr = (pb.w[1 + q] - pa.w[1 + q]) / r - along;
+      for (int p = 0; p < Dim; ++p) G[p][q] += corr * d[p] / r;
+    }
+    const double rho = 0.5 * (pa.w[0] + pb.w[0]);
+    double div = 0;
+    for (int p = 0; p < Dim; ++p) div += G[p][p];
+    en = 0;
+    double A2 = 0;
+    for (int q = 0; q < Dim; ++q) {
+      double t = 0;
+      for (int p = 0; p < Dim; ++p) t += rho * nu_ * (G[p][q] + G[q][p] - (p == q ? 2.0 / 3.0 * div : 0.0)) * A[p];
+      mom[q] = t;  // into a (out of b)
+      en += t * 0.5 * (pa.w[1 + q] + pb.w[1 + q]);
+      A2 += A[q] * A[q];
+    }
+    if (chi_ > 0) {
+      const double ua = pa.w[NQ - 1] / (gm1 * pa.w[0]), ub = pb.w[NQ - 1] / (gm1 * pb.w[0]);
+      en += rho * chi_ * (ub - ua) / r * std::sqrt(A2);
+    }
+  };
+#pragma omp parallel for schedule(dynamic, 128) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::array<double, Dim> sp{};
+    double se = 0;
+    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.nb[k]);
+      const std::uint8_t code = neighbour_image(w.nb[k]);
+      if (ParticleDomain::mirrored(code)) continue;  // walls: free slip, adiabatic
+      const bool own = std::uint32_t(i) < j || (std::uint32_t(i) == j && code < ParticleDomain::inverse(code));
+      std::array<double, Dim> mom;
+      double en;
+      if (own) {
+        flux(std::uint32_t(i), j, code, mom, en);
+        for (int a = 0; a < Dim; ++a) sp[a] += mom[a];
+        se += en;
+      } else {
+        flux(j, std::uint32_t(i), ParticleDomain::inverse(code), mom, en);
+        for (int a = 0; a < Dim; ++a) sp[a] -= mom[a];
+        se -= en;
+      }
+    }
+    for (int a = 0; a < Dim; ++a) w.dp[i][a] += sp[a];
+    w.dE[i] += se;
+  }
+  sec_diffusion_ += cpu_seconds() - t0;
 }
 
 template <int Dim>
@@ -1081,6 +1190,12 @@ double Meshless<Dim>::next_dt(const Workspace& w) const {
     const double vs = std::max(w.vsig[i], 2 * c);
     if (vs > 0) dt = std::min(dt, set_.cfl * H_[i] / vs);
   }
+  if (diffusion_) {
+    // Delta t <= C Delta x^2 / D (effects.hpp), Delta x the smallest particle spacing V^{1/d}.
+    double dmin = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) dmin = std::min(dmin, std::pow(m_[i] / std::max(w.pk.empty() ? 1.0 : w.pk[i].w[0], 1e-300), 1.0 / Dim));
+    dt = std::min(dt, diffusion_dt(fx_, dmin, Dim));
+  }
   return dt;
 }
 
@@ -1130,6 +1245,7 @@ void Meshless<Dim>::step(double dt) {
   sec_gradients_ += t2 - t1;
   // 5. fluxes
   fluxes(xh_, H_, ws_, cnt_);
+  if (diffusion_) diffusion_fluxes(ws_);
   double t3 = cpu_seconds();
   sec_fluxes_ += t3 - t2;
   // 5b. MFV tracer fluxes, from the stored pair fluxes and c^n (upwind).
@@ -1323,6 +1439,10 @@ StepStats Meshless<Dim>::stats() const {
   st.phase_seconds["update"] = sec_update_;
   if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
   if (scalar_) st.phase_seconds["effect:scalar"] = sec_scalar_;  // MFM: 0, carried, never updated
+  // Viscosity and conduction share one pair loop: listed together, each is charged half of it.
+  const double share = (fx_.viscosity && fx_.conduction) ? 0.5 : 1.0;
+  if (fx_.viscosity) st.phase_seconds["effect:viscosity"] = share * sec_diffusion_;
+  if (fx_.conduction) st.phase_seconds["effect:conduction"] = share * sec_diffusion_;
   if (gravity_) st.counters["frozen_particles"] = std::int64_t(frozen_.size());
   st.counters["exact_fallbacks"] = cnt_.exact_fallbacks;
   st.counters["face_fallbacks"] = cnt_.face_fallbacks;

@@ -55,7 +55,7 @@ TEST(EffectRegistry, UnknownUnlistedAndUnsupportedEffectsAreConfigErrors) {
   EXPECT_NE(config_error("shear_wave", "cartesian", {"effect_parameters.viscosity.mu=1"}).find("viscosity.mu"),
             std::string::npos);
   // A solver without the effect refuses it instead of dropping it silently.
-  EXPECT_NE(config_error("shear_wave", "mfm", {}).find("not implemented by solver 'mfm'"), std::string::npos);
+  EXPECT_NE(config_error("shear_wave", "sph", {}).find("not implemented by solver 'sph'"), std::string::npos);
 }
 
 TEST(EffectRegistry, ResultsListTheEffectsRunWithTheirSeconds) {
@@ -274,7 +274,7 @@ TEST(Scalar, MfmParticlesCarryTheirTracerExactly) {
 
 // PROBLEMS.md `shear_wave`: decays as exp(-nu k^2 t) within 1% at 128 elements per wavelength.
 TEST(Viscosity, ShearWaveDecaysAtTheViscousRate) {
-  for (const std::string solver : {"cartesian", "voronoi"}) {
+  for (const std::string solver : {"cartesian", "voronoi", "mfm", "mfv"}) {
     const RunResult r = run_scene("shear_wave", solver, 128);
     const double e = metric(r, "shear_wave_decay_rel_err");
     ::testing::Test::RecordProperty("shear_wave_128_rel_err_" + solver, std::to_string(e));
@@ -287,9 +287,9 @@ TEST(Viscosity, ShearWaveDecaysAtTheViscousRate) {
 
 // Viscosity and conduction are fluxes: mass, momentum and energy conserved to round-off.
 TEST(Viscosity, ViscosityAndConductionConserve) {
-  for (const std::string solver : {"cartesian", "voronoi"}) {
+  for (const std::string solver : {"cartesian", "voronoi", "mfm", "mfv"}) {
   SCOPED_TRACE(solver);
-  const RunResult r = run_scene("kelvin_helmholtz_lecoanet", solver, solver == "voronoi" ? 16 : 32,
+  const RunResult r = run_scene("kelvin_helmholtz_lecoanet", solver, solver == "cartesian" ? 32 : 16,
                                 {"effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
                                  "initial.delta_rho=1", "t_end=0.5"});
   EXPECT_LT(metric(r, "mass_rel_err"), 1e-13);

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "harness/paths.hpp"
 #include "harness/runner.hpp"
@@ -296,6 +298,45 @@ TEST(Viscosity, ViscosityAndConductionConserve) {
   EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
   EXPECT_LT(metric(r, "momentum_err"), 1e-13);
   ASSERT_EQ(r.results["effects"].size(), 4u);  // hydro, scalar, viscosity, conduction
+  }
+}
+
+// A run with effects interrupted and restarted from its checkpoint ends bit-identical to one straight
+// through: the effect state (tracer) is checkpointed, the effect set comes back from the scene.
+TEST(EffectRegistry, RestartWithEffectsIsBitIdentical) {
+  namespace fs = std::filesystem;
+  for (const std::string solver : {"cartesian", "voronoi", "mfv"}) {
+    SCOPED_TRACE(solver);
+    const std::vector<std::string> sets = {"effects=[\"hydro\",\"gravity.uniform\",\"scalar\"]", "t_end=0.8"};
+    const RunResult a = run_scene("rayleigh_taylor", solver, 16, sets, {}, true);
+    const fs::path dir = fs::temp_directory_path() / ("hb_fx_restart_" + std::to_string(::getpid()) + solver);
+    fs::remove_all(dir);
+    RunRequest r;
+    r.scene = "rayleigh_taylor";
+    r.solver = solver;
+    r.n = 16;
+    r.sets = sets;
+    r.out_dir = dir.string();
+    r.snapshots = false;
+    r.checkpoint_every = 0.1;
+    r.max_steps = 40;
+    ASSERT_EQ(run(r).status, "interrupted");
+    RunRequest q;
+    q.restart = (dir / "checkpoint.h5").string();
+    q.out_dir = dir.string();
+    q.snapshots = false;
+    q.keep_snapshots_in_memory = true;
+    const RunResult b = run(q);
+    ASSERT_EQ(b.status, "completed");
+    const Snapshot &sa = a.snapshots.back(), &sb = b.snapshots.back();
+    ASSERT_EQ(sa.size(), sb.size());
+    ASSERT_EQ(sb.scalar.size(), sb.size());
+    for (std::size_t i = 0; i < sa.size(); ++i) {
+      ASSERT_EQ(sa.rho[i], sb.rho[i]) << i;
+      ASSERT_EQ(sa.v[i][1], sb.v[i][1]) << i;
+      ASSERT_EQ(sa.scalar[i], sb.scalar[i]) << i;
+    }
+    fs::remove_all(dir);
   }
 }
 

@@ -403,17 +403,39 @@ void Godunov<Dim>::scalar_sweep(int d, const Arrays& wc_a, const Arrays& ws_a, c
       }
       return out;
     };
+    if (d == 0) {
 #pragma omp for schedule(dynamic, 4)
-    for (int row = 0; row < rows; ++row) {
-      const std::ptrdiff_t c0 = cell_index(0, row % blk_.n[1], row / blk_.n[1]);
-      if (d == 0) {
+      for (int row = 0; row < rows; ++row) {
+        const std::ptrdiff_t c0 = cell_index(0, row % blk_.n[1], row / blk_.n[1]);
         const double* fl = face_fluxes(c0, 0, false, wall_[0][0], wall_[0][1]);
         for (int i = 0; i < nx; ++i) sout[c0 + i] = sin[c0 + i] - a * (fl[i + 1] - fl[i]);
-      } else {
-        const int q = d == 1 ? row % blk_.n[1] : row / blk_.n[1];
-        const double* lo = face_fluxes(c0, 0, wall_[d][0] && q == 0, false, false);
-        const double* hi = face_fluxes(c0 + s, 1, wall_[d][1] && q == blk_.n[d] - 1, false, false);
-        for (int i = 0; i < nx; ++i) sout[c0 + i] = sin[c0 + i] - a * (hi[i] - lo[i]);
+      }
+    } else {
+      // Marching along d as the hydro sweep does: each face row computed once, its flux the high
+      // face of one cell row and the low face of the next (chunks along d when the outer rows are few).
+      const int other = Dim == 3 ? 3 - d : -1;
+      const int nouter = other >= 0 ? blk_.n[other] : 1;
+      const int chunks = (nouter >= 2 * threads_) ? 1 : std::max(1, std::min(threads_, blk_.n[d] / 4));
+      const int items = nouter * chunks;
+#pragma omp for schedule(dynamic, 1)
+      for (int it = 0; it < items; ++it) {
+        const int o = it / chunks, ch = it % chunks;
+        const int q0 = int(std::int64_t(blk_.n[d]) * ch / chunks), q1 = int(std::int64_t(blk_.n[d]) * (ch + 1) / chunks);
+        auto base = [&](int q) {
+          int ijk[3] = {0, 0, 0};
+          ijk[d] = q;
+          if (other >= 0) ijk[other] = o;
+          return cell_index(0, ijk[1], ijk[2]);
+        };
+        int h = 0;
+        const double* lo = face_fluxes(base(q0), h, wall_[d][0] && q0 == 0, false, false);
+        for (int q = q0; q < q1; ++q) {
+          const std::ptrdiff_t c0 = base(q);
+          h = 1 - h;
+          const double* hi = face_fluxes(c0 + s, h, wall_[d][1] && q == blk_.n[d] - 1, false, false);
+          for (int i = 0; i < nx; ++i) sout[c0 + i] = sin[c0 + i] - a * (hi[i] - lo[i]);
+          lo = hi;
+        }
       }
     }
   }

@@ -472,12 +472,19 @@ void shear_wave_amplitude(const MetricContext& c, json& out) {
   }
   const double amp = 2 * num / den;
   const double nu = c.scene.effect_params.viscosity ? c.scene.effect_params.viscosity->nu : 0.0;
-  // The exact amplitude of the cell averages (sampled alike): cell averaging of sin(kx) over a cell of
-  // width dx scales it by sinc(k dx/2) for cells; particles are point values (factor 1).
-  double ref0 = 0;
-  for (std::size_t i = 0; i < c.initial.size(); ++i) ref0 += c.initial.volume[i] * c.initial.v[i][1] * std::sin(k * (c.initial.x[i][0] - x0));
-  ref0 = 2 * ref0 / den;
-  const double exact = ref0 * std::exp(-nu * k * k * c.t);
+  // The exact amplitude measured alike (PROBLEMS.md convention): the same projection of the exact
+  // solution at the same element positions, so that the exact pseudo-solver scores 0. (Cell averages
+  // of sin(kx) are sinc(k dx/2) = 1 - 1e-4 smaller at 128 cells: part of a mesh's error here.) Without
+  // an exact solution: the initial projection times exp(-nu k^2 t).
+  double exact = 0;
+  if (c.exact) {
+    for (std::size_t i = 0; i < s.size(); ++i) exact += s.volume[i] * c.exact->at(s.x[i], c.t).v[1] * std::sin(k * (s.x[i][0] - x0));
+    exact = 2 * exact / den;
+  } else {
+    for (std::size_t i = 0; i < c.initial.size(); ++i)
+      exact += c.initial.volume[i] * c.initial.v[i][1] * std::sin(k * (c.initial.x[i][0] - x0));
+    exact = 2 * exact / den * std::exp(-nu * k * k * c.t);
+  }
   out["shear_wave_amplitude"] = amp;
   out["shear_wave_amplitude_exact"] = exact;
   out["shear_wave_decay_rel_err"] = amp / exact - 1;

@@ -274,7 +274,8 @@ TEST(Scalar, MfmParticlesCarryTheirTracerExactly) {
   EXPECT_GT(moved, int(b.size()) / 2);
 }
 
-// PROBLEMS.md `shear_wave`: decays as exp(-nu k^2 t) within 1% at 128 elements per wavelength.
+// PROBLEMS.md `shear_wave`: decays as exp(-nu k^2 t) within 1% at 128 elements per wavelength
+// (against the exact solution projected alike at the element positions; `exact` scores 0).
 TEST(Viscosity, ShearWaveDecaysAtTheViscousRate) {
   for (const std::string solver : {"cartesian", "voronoi", "mfm", "mfv"}) {
     const RunResult r = run_scene("shear_wave", solver, 128);

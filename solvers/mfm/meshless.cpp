@@ -213,8 +213,8 @@ class Meshless final : public Solver {
   // Effects (solvers/effects/effects.hpp), built only when the scene lists them.
   //  gravity.uniform: the predictor's face states get the half-step kick g dt/2 (so that a
   //   hydrostatic -grad P/rho + g = 0 predicts no motion), and after the flux update every particle is
-  //   kicked p += dt m g with the work g . (p_before + p_after)/2 dt added to E (the kick's exact kinetic
-  //   energy change: u is untouched by it) and drifted the extra g dt^2/2. Reflective walls along g are
+  //   kicked p += dt m g with the work g . (p^n + p^{n+1})/2 dt added to E (exact for a free fall; zero
+  //   in balance, where the kick of the pressure and of gravity cancel) and drifted the extra g dt^2/2. Reflective walls along g are
   //   held in balance by a frozen layer of particles (H15 §4.8 holds the particles near the RT walls
   //   fixed): those within one kernel support H of the wall at t = 0 keep their position and state;
   //   they act only as neighbours. Frozen particles are restored after the update, so the hydro loop
@@ -227,7 +227,7 @@ class Meshless final : public Solver {
   bool scalar_ = false;
   std::vector<double> c_;
   double sec_gravity_ = 0, sec_scalar_ = 0;
-  void gravity_kick(double dt);
+  void gravity_kick(double dt, const std::vector<Vec3>& p_start);
   //  viscosity / conduction: explicit Navier-Stokes fluxes through each pair's effective face A_ij,
   //   added to the step's flux sums (so the update loop applies them): the face velocity gradient is
   //   the mean of the two particles' gradients with the compact correction along their separation
@@ -441,21 +441,22 @@ void Meshless<Dim>::diffusion_fluxes(Workspace& w) {
 }
 
 template <int Dim>
-void Meshless<Dim>::gravity_kick(double dt) {
+void Meshless<Dim>::gravity_kick(double dt, const std::vector<Vec3>& p_start) {
   const double t0 = cpu_seconds();
   const std::size_t n = x_.size();
   const Vec3 g = gravity_->g;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 ph = p_[i];
     double mom[Dim];
-    for (int a = 0; a < Dim; ++a) mom[a] = ph[a];
+    for (int a = 0; a < Dim; ++a) mom[a] = p_[i][a];
     double e = 0;
     Vec3 zero{0, 0, 0};
     uniform_gravity_kick(m_[i], zero, g, Dim, dt, mom, e);
+    // Work with the step's mean momentum (p^n + p^{n+1})/2: exact for a free fall, and zero for a
+    // particle held in balance (the pressure's push and gravity's kick cancel within the step).
     double work = 0;
     for (int a = 0; a < Dim; ++a) {
-      work += g[a] * 0.5 * (ph[a] + mom[a]);
+      work += g[a] * 0.5 * (p_start[i][a] + mom[a]);
       p_[i][a] = mom[a];
       x_[i][a] += 0.5 * dt * dt * g[a];
     }
@@ -1272,6 +1273,8 @@ void Meshless<Dim>::step(double dt) {
     sec_scalar_ += cpu_seconds() - ts;
   }
   // 6. update and drift
+  std::vector<Vec3> p_start;
+  if (gravity_) p_start = p_;
   struct Held {
     Vec3 x, p;
     double m, E;
@@ -1312,7 +1315,7 @@ void Meshless<Dim>::step(double dt) {
     x_[i] = y;
   }
   entropy_uses_ += switched;
-  if (gravity_) gravity_kick(dt);
+  if (gravity_) gravity_kick(dt, p_start);
   if (!tracer.empty()) {
     std::vector<double> c_held(frozen_.size());
     for (std::size_t k = 0; k < frozen_.size(); ++k) c_held[k] = c_[frozen_[k]];

@@ -155,10 +155,10 @@ TEST(Gravity, BoxWithoutBalancedWallsFailsTheBound) {
 // The particle codes: a uniform periodic box falls freely (v = g t exactly: uniform gas has no net
 // flux), and the hydrostatic box with its frozen wall layers stays at rest within the particle bound
 // 1e-2 (stated at 64x128, t = 5; ctest runs 32x64 to t = 2). Measured by hand at 64x128 from the
-// stretched lattice: max |v|/c_s at t = 5 is 1.13e-2 (MFM) and 1.05e-2 (MFV), marginally above the
-// bound, with a maximum over t of 2.8e-2 / 3.3e-2 near t = 1-2: the residual is the meshless gradient
-// noise of a lattice stretched 2:1 along g, spread over the box, not the walls (the frozen layers hold).
-// The ctest case below passes at its resolution; the full-size bound is not yet met for particles.
+// stretched lattice: max |v|/c_s at t = 5 is 1.02e-2 (MFM) and 8.7e-3 (MFV), at the bound, with a
+// maximum over t of 2.8e-2 / 2.5e-2 near t = 2: the residual is the meshless gradient noise of a
+// lattice stretched 2:1 along g, spread over the box, not the walls (the frozen layers hold).
+// The ctest case below passes at its resolution; the full-size bound is not reliably met for particles.
 TEST(Gravity, ParticleCodesFreeFallExactly) {
   for (const std::string solver : {"mfm", "mfv"}) {
     const RunResult r = run_scene(

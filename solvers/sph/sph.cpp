@@ -1,6 +1,7 @@
 // Options and registration of `sph`; the dimension is chosen when init() sees the scene.
 #include "solvers/sph/sph.hpp"
 
+#include "solvers/dimension_dispatch.hpp"
 #include "solvers/sph/settings.hpp"
 #include "solvers/sph/sph_solver.hpp"
 
@@ -93,33 +94,6 @@ Settings Settings::from(const SolverOptions& o) {
   return s;
 }
 
-namespace {
-
-// Picks the dimension at init(): the harness makes the solver before it knows the scene.
-class DimensionDispatch final : public Solver {
- public:
-  std::string_view name() const override { return "sph"; }
-  void init(const Scene& scene, const SolverOptions& opts) override {
-    impl_ = make_sph(scene.dim, Settings::from(opts));
-    impl_->init(scene, opts);
-  }
-  double advance(double t_stop) override { return get().advance(t_stop); }
-  double time() const override { return get().time(); }
-  Snapshot view() const override { return get().view(); }
-  StepStats stats() const override { return get().stats(); }
-  void save(Checkpoint& c) const override { get().save(c); }
-  void load(const Checkpoint& c) override { get().load(c); }
-
- private:
-  Solver& get() const {
-    if (!impl_) throw std::logic_error("sph: init() must come first");
-    return *impl_;
-  }
-  std::unique_ptr<Solver> impl_;
-};
-
-}  // namespace
-
 }  // namespace sph
 
 SolverInfo sph_info() {
@@ -129,7 +103,11 @@ SolverInfo sph_info() {
       "smoothed particle hydrodynamics: pressure-energy PSPH (Hopkins 2013) or density-entropy TSPH (GADGET-2), "
       "grad-h terms, Cullen-Dehnen viscosity with the Balsara limiter, Price conductivity, KDK leapfrog";
   info.options = sph::option_specs();
-  info.make = [] { return std::make_unique<sph::DimensionDispatch>(); };
+  info.make = [] {
+    return std::make_unique<DimensionDispatch>("sph", [](const Scene& s, const SolverOptions& o) {
+      return sph::make_sph(s.dim, sph::Settings::from(o));
+    });
+  };
   return info;
 }
 

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""The README's "Latest results" table from a sweep directory (default reports/latest).
+
+   scripts/readme_table.py [SWEEP_DIR]  > table.md
+
+One row per (scene, metric, N), one column per solver configuration; a run that was not made
+(budget, missing effect) or failed shows as "—" or "failed". Values are read from each run's
+results.json `summary`, so the table says exactly what the report says.
+"""
+import json
+import os
+import sys
+
+ROWS = [  # scene, metric, N, row label
+    ("sod_toro1", "l1_density", 128, "sod_toro1 · L1(ρ)"),
+    ("sod", "l1_density", 320, "sod (thesis, t = 5) · L1(ρ)"),
+    ("gresho", "vphi_peak_retention", 64, "gresho (t = 2.5) · v_φ retention, normalised"),
+    ("gresho", "vphi_peak_retention_raw", 64, "gresho (t = 2.5) · v_φ retention, raw"),
+    ("gresho_g53", "l1_vphi_r05", 128, "gresho_g53 (t = 1) · L1(v_φ, r < 0.5)"),
+    ("sedov", "density_jump", 32, "sedov 3D · density jump, normalised"),
+    ("sedov", "shock_radius_rel_err", 32, "sedov 3D · shock radius error"),
+    ("kelvin_helmholtz", "mode_amplitude", 128, "kelvin_helmholtz · mode amplitude at t = 2.1"),
+    ("noh_2d", "postshock_density", 150, "noh_2d · post-shock ρ (exact 16)"),
+    ("cold_flow", "pressure_deviation_max", 32, "cold_flow · max|P/P0 − 1|"),
+]
+COLUMNS = ["cartesian", "cartesian[order=1]", "voronoi", "mfm", "mfv", "sph", "sph[formulation=tsph]", "exact"]
+
+
+def cell(sweep, scene, label, n, metric):
+    path = os.path.join(sweep, scene, label, f"n{n}", "results.json")
+    if not os.path.exists(path):
+        return "—"
+    r = json.load(open(path))
+    if r.get("status") != "completed":
+        return r.get("status", "failed")
+    v = r.get("summary", {}).get(metric)
+    if v is None:
+        return "—"
+    return f"{v:.3g}" if abs(v) >= 1e-3 or v == 0 else f"{v:.2e}"
+
+
+def main():
+    sweep = sys.argv[1] if len(sys.argv) > 1 else "reports/latest"
+    print("| scene · metric | N | " + " | ".join(COLUMNS) + " |")
+    print("|---|---:|" + "---:|" * len(COLUMNS))
+    for scene, metric, n, name in ROWS:
+        label = name.replace("|", "\\|")  # a bar inside a cell would end it
+        print(f"| {label} | {n} | " + " | ".join(cell(sweep, scene, c, n, metric) for c in COLUMNS) + " |")
+
+
+if __name__ == "__main__":
+    main()

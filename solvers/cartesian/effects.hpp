@@ -2,13 +2,13 @@
 //
 //  - gravity.uniform: the source rho g, rho v.g is added in every stage of the integrator from that
 //    stage's primitive state (unsplit, second order in time as Athena++ adds its source terms), and the
-//    reflective walls along g get well-balanced ghost states: density and tangential velocity
-//    mirrored, normal velocity negated, and the pressure continued by the discrete hydrostatic balance
-//      P_{j+1} - P_j = g dy (rho_j + rho_{j+1}) / 2
-//    outward from the last interior cell. With mirrored pressure instead, the wall face sees no
-//    weight of the half cell next to it and a stratified box at rest starts to move at once
-//    (Käppeli & Mishra 2016, A&A 587, A94, §4, discuss boundaries of well-balanced schemes; Zingale et
-//    al. 2002, ApJS 143, 539, use the same hydrostatic ghost extrapolation for FLASH).
+//    reflective walls along g get well-balanced ghost states: tangential velocity mirrored, normal
+//    velocity negated, density and pressure continued by the local hydrostatic state of the wall
+//    cells (hydrostatic_ghosts below: exact for isothermal and for uniform-density layers). With
+//    mirrored pressure instead, the wall face sees no weight of the half cell next to it and a
+//    stratified box at rest starts to move at once (Käppeli & Mishra 2016, A&A 587, A94, §4, discuss
+//    boundaries of well-balanced schemes; Zingale et al. 2002, ApJS 143, 539, integrate hydrostatic
+//    equilibrium into the ghost cells for FLASH).
 //  - viscosity and conduction: explicit Navier-Stokes fluxes through every face, applied after the
 //    hydro step (first-order operator splitting; the diffusion step limit of effects.hpp keeps the
 //    explicit update stable). At a face normal to d the stress uses the compact difference across the
@@ -17,7 +17,9 @@
 //      F_E = -tau_dj v_j - rho chi d_d u  (viscous work and heat flux; Landau & Lifshitz §16, §49).
 //    In flux form the update conserves momentum and energy to round-off.
 #pragma once
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -28,8 +30,20 @@
 
 namespace hb::cartesian {
 
-// Well-balanced ghosts along the gravity axis `a` of the primitive arrays w (after fill_ghosts):
-// on reflective sides the ghost pressure continues the discrete hydrostatic balance.
+// Well-balanced ghosts along the gravity axis `a` of the primitive arrays w (after fill_ghosts): on
+// reflective sides the ghosts continue the local hydrostatic state of the wall cells, in the spirit of
+// the local equilibrium reconstruction of Käppeli & Mishra (2014, JCP 259, 199, §3): the density
+// keeps the local scale of the two cells next to the wall, rho_{k+1} = rho_k e^mu with
+// mu = ln(rho_wall/rho_next) per cell outward, and the pressure follows from dP/dy = g rho integrated
+// exactly over that exponential,
+//   P_{k+1} - P_k = g dy rho_k (e^mu - 1)/mu        (-> g dy rho_k for mu -> 0).
+// Both layer forms of the stratified scenes are reproduced exactly, cell averages included (the average
+// of an exponential over a cell is the same multiple of its centre value in every cell): isothermal
+// layers (hydrostatic_box, mu = g dy/T, P = T rho) and uniform-density ones (rayleigh_taylor, mu = 0, P
+// linear). Mirrored density with the trapezoidal P of the uniform case would leave the wall cell of an
+// isothermal layer a kink in rho and a pressure slope off by O(dy/H) of its weight.
+// |mu| is capped at ln 2 (a factor 2 per cell) so that a wall cell in a strongly mixed flow (late
+// Rayleigh-Taylor) cannot extrapolate extreme ghosts; hydrostatic states have |mu| = dy/H << 1.
 template <int Dim>
 void hydrostatic_ghosts(double* const* w, const GhostBlock<Dim>& b, int a, const AxisBoundary& bc, double g,
                         double dx) {
@@ -37,6 +51,7 @@ void hydrostatic_ghosts(double* const* w, const GhostBlock<Dim>& b, int a, const
   const int n = b.n[a], ng = b.ng;
   const std::ptrdiff_t s = b.stride[a];
   const int t1 = (a + 1) % 3, t2 = (a + 2) % 3;
+  const double mu_cap = std::log(2.0);
   for (int side = 0; side < 2; ++side) {
     const BoundarySide& bs = side == 0 ? bc.lo : bc.hi;
     if (bs.kind != BoundaryKind::reflective) continue;
@@ -46,11 +61,18 @@ void hydrostatic_ghosts(double* const* w, const GhostBlock<Dim>& b, int a, const
         ijk[t1] = a1;
         ijk[t2] = a2;
         const std::ptrdiff_t c0 = b.index(ijk[0], ijk[1], ijk[2]);
+        // The wall cell and its interior neighbour.
+        const std::ptrdiff_t wall = side == 0 ? c0 : c0 + (n - 1) * s;
+        const std::ptrdiff_t next = side == 0 ? wall + s : wall - s;
+        const double mu = n > 1 ? std::clamp(std::log(w[0][wall] / w[0][next]), -mu_cap, mu_cap) : 0.0;
+        const double growth = std::exp(mu);
+        const double phi = std::abs(mu) > 1e-8 ? std::expm1(mu) / mu : 1 + 0.5 * mu;  // (e^mu - 1)/mu
         for (int k = 0; k < ng; ++k) {
           // Ghost k counts outwards; `in` is its neighbour towards the interior.
           const std::ptrdiff_t gh = side == 0 ? c0 - (k + 1) * s : c0 + (n + k) * s;
           const std::ptrdiff_t in = side == 0 ? gh + s : gh - s;
-          const double step = 0.5 * g * dx * (w[0][gh] + w[0][in]);
+          const double step = g * dx * w[0][in] * phi;  // g times the mass column between the two centres
+          w[0][gh] = w[0][in] * growth;
           w[NV - 1][gh] = side == 0 ? w[NV - 1][in] - step : w[NV - 1][in] + step;
         }
       }

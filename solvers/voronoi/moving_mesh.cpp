@@ -126,6 +126,7 @@ class Voronoi final : public MovingMeshSolver {
   void primitives_and_check();
   [[noreturn]] void fail(int i, const std::string& q, double val) const;
   void gradients();
+  void wall_density_scales();
   void prepare_step(double t_stop, int order);  // gradients, mesh velocities, dt_
   void take_step(double t_stop, int order);
   void face_fluxes(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
@@ -173,11 +174,19 @@ class Voronoi final : public MovingMeshSolver {
   // gravity.uniform (solvers/effects/effects.hpp), built only when the scene lists it. The source
   // (m g, g . p) enters each pass with that pass's weight and state (U^n, then the predicted state at
   // t^{n+1}, whose velocity prediction includes g dt), so a free fall is exact. Reflective walls are
-  // well balanced through their mirror images: in the gradient estimate a mirrored cell's pressure is
-  // continued hydrostatically, P_image = P_j + rho_j g . (x_image - x_j), instead of copied, so a wall
-  // cell sees the weight of the gas beyond its face and its face pressure (extrapolated with that
-  // gradient, mirrored on the other side) balances its weight (as the Cartesian hydrostatic ghosts).
+  // well balanced through their mirror images: in the gradient estimate a mirrored cell's density and
+  // pressure are continued by its local hydrostatic state instead of copied, so a wall cell sees the
+  // weight of the gas beyond its face and its face pressure (extrapolated with that gradient, mirrored
+  // on the other side) balances its weight (as the Cartesian hydrostatic ghosts, cartesian/effects.hpp,
+  // after the local equilibrium reconstruction of Käppeli & Mishra 2014, JCP 259, 199): with
+  // lambda_j = grad ln rho of cell j from its real neighbours only (least squares, wall_dlnrho_) and
+  // d = x_image - x_j, xi = lambda_j . d,
+  //   rho_image = rho_j e^xi,  P_image = P_j + rho_j (g . d) (e^xi - 1)/xi,
+  // dP = g rho integrated exactly along d over the exponential density. Exact for isothermal layers
+  // (hydrostatic_box: ln rho linear, which least squares reproduces) and for uniform-density ones
+  // (rayleigh_taylor: lambda = 0, P linear, the former P_j + rho_j g . d with rho mirrored).
   std::optional<GravityParams> gravity_;
+  std::vector<Vec3> wall_dlnrho_;
   double sec_gravity_ = 0;
   // scalar (effects.hpp): the tracer mass q_c = m c of each cell moves with the face mass fluxes of
   // each pass, upwind: F_c = F_m c_upwind (first order in space: c of the cell the mass leaves), so a
@@ -420,6 +429,77 @@ void Voronoi<Dim>::primitives_and_check() {
 //   sum_j (A_ij / |d_ij|^2) (q_j - q_i - grad q . d_ij)^2,  d_ij = s_j - s_i (centroids),
 // then the limiter of Springel 2010 eq. 30: grad q *= min(1, min_faces psi_ij), where psi_ij keeps the
 // value extrapolated to the face centroid within [min_j q_j, max_j q_j] (the cell and its neighbours).
+// wall_dlnrho_[i] (gravity runs only): grad ln rho of each cell with a reflective image, by least
+// squares over its real neighbours (the same weights A_ij/|d_ij|^2 as gradients()), for the
+// hydrostatic continuation of its images. |grad ln rho . d| is capped at ln 2 over a separation d (a
+// factor 2), so a wall cell of a strongly mixed flow cannot extrapolate extreme images; a hydrostatic
+// state has |d|/H << 1. Cells without image faces, or whose real neighbours do not span the space,
+// keep 0 (mirrored density, linear pressure).
+template <int Dim>
+void Voronoi<Dim>::wall_density_scales() {
+  const Mesh& m = mesh_;
+  wall_dlnrho_.assign(std::size_t(n_), Vec3{0, 0, 0});
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i) {
+    bool wall = false;
+    double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, b[3] = {0, 0, 0}, dmax2 = 0;
+    const Vec3 si = m.centroid[i];
+    const double li = std::log(rho_[i]);
+    for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
+      const int code = m.cell_faces[e];
+      const Face& f = m.faces[code >> 1];
+      const int side = code & 1;
+      const Image im = image_of(m, f, side);
+      if (im.inflow) continue;
+      if (im.reflect != 0) {
+        wall = wall || im.flip == im.reflect;
+        continue;
+      }
+      const int j = side ? f.a : f.b;
+      const Vec3 d = im.apply(m.centroid[j]) - si;
+      double d2 = 0;
+      for (int k = 0; k < Dim; ++k) d2 += d[k] * d[k];
+      dmax2 = std::max(dmax2, d2);
+      const double wgt = f.area / d2, dq = std::log(rho_[j]) - li;
+      for (int k = 0; k < Dim; ++k) {
+        b[k] += wgt * d[k] * dq;
+        for (int l = 0; l < Dim; ++l) M[k][l] += wgt * d[k] * d[l];
+      }
+    }
+    if (!wall) continue;
+    Vec3 lam{0, 0, 0};
+    if constexpr (Dim == 1) {
+      if (M[0][0] > 0) lam[0] = b[0] / M[0][0];
+    } else if constexpr (Dim == 2) {
+      const double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+      if (det > 1e-12 * (M[0][0] * M[1][1])) {
+        lam[0] = (M[1][1] * b[0] - M[0][1] * b[1]) / det;
+        lam[1] = (M[0][0] * b[1] - M[1][0] * b[0]) / det;
+      }
+    } else {
+      const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+      const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
+      const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+      const double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+      if (det > 1e-12 * (M[0][0] * M[1][1] * M[2][2])) {
+        const double id = 1 / det;
+        const double inv[3][3] = {{c00 * id, (M[0][2] * M[2][1] - M[0][1] * M[2][2]) * id,
+                                   (M[0][1] * M[1][2] - M[0][2] * M[1][1]) * id},
+                                  {c01 * id, (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * id,
+                                   (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * id},
+                                  {c02 * id, (M[0][1] * M[2][0] - M[0][0] * M[2][1]) * id,
+                                   (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * id}};
+        for (int k = 0; k < 3; ++k) lam[k] = inv[k][0] * b[0] + inv[k][1] * b[1] + inv[k][2] * b[2];
+      }
+    }
+    // The cap: an image lies within about 2 |d_max| of the cell.
+    const double cap = std::log(2.0) / (2 * std::sqrt(dmax2) + 1e-300);
+    const double l = std::sqrt(dot(lam, lam));
+    if (l > cap) lam = (cap / l) * lam;
+    wall_dlnrho_[std::size_t(i)] = lam;
+  }
+}
+
 template <int Dim>
 void Voronoi<Dim>::gradients() {
   const double t0 = cpu_seconds();
@@ -427,6 +507,7 @@ void Voronoi<Dim>::gradients() {
   const Limiter limiter = set_.limiter;
   const bool hydrostatic_images = gravity_.has_value();  // loop-invariant: unswitched by the compiler
   const Vec3 g = gravity_ ? gravity_->g : Vec3{0, 0, 0};
+  if (hydrostatic_images) wall_density_scales();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n_; ++i) {
     double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
@@ -454,8 +535,13 @@ void Voronoi<Dim>::gradients() {
         qj[0] = rho_[j];
         for (int k = 0; k < Dim; ++k) qj[1 + k] = vj[k];
         qj[NV - 1] = P_[j];
-        if (hydrostatic_images && im.reflect != 0 && im.flip == im.reflect)
-          qj[NV - 1] += rho_[j] * dot(g, sj - m.centroid[j]);
+        if (hydrostatic_images && im.reflect != 0 && im.flip == im.reflect) {
+          const Vec3 dj = sj - m.centroid[j];
+          const double xi = dot(wall_dlnrho_[j], dj);
+          const double phi = std::abs(xi) > 1e-8 ? std::expm1(xi) / xi : 1 + 0.5 * xi;  // (e^xi - 1)/xi
+          qj[0] = rho_[j] * std::exp(xi);
+          qj[NV - 1] += rho_[j] * dot(g, dj) * phi;
+        }
       }
       const Vec3 d = sj - si;
       double d2 = 0;

@@ -13,7 +13,9 @@
 #include "harness/paths.hpp"
 #include "harness/runner.hpp"
 #include "solvers/common/errors.hpp"
+#include "problems/ic_builders.hpp"
 #include "problems/scene_loader.hpp"
+#include "solvers/cartesian/effects.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/sph/interactions.hpp"
 #include "tests/support/solvers.hpp"
@@ -139,14 +141,130 @@ TEST(Gravity, FreeFallIsExactOnTheMesh) {
   }
 }
 
-// PROBLEMS.md `hydrostatic_box`: max |v|/c_s at t = 5 <= 1e-3 for a mesh. The bound is stated at
-// 64x128; ctest runs 32x64 to the same t = 5 (a quarter of the cost; the coarser mesh is the harder
-// case). Measured by hand at 64x128, t = 5: 1.7e-5 (vl2).
+// The hydrostatic_box IC (problems/ic_effects.cpp, isothermal layers) is convectively stable and in
+// exact hydrostatic balance: on a fine sampling of the box the entropy K = P/rho^gamma rises strictly
+// upward and the Brunt-Vaisala frequency N^2 = (|g|/gamma) d ln K/dy is positive (>= its isothermal
+// value (1 - 1/gamma) g^2/T2 = 0.05 everywhere, larger at the interface); dP/dy = g rho to the
+// round-off of a fourth-order difference; rho jumps 2 : 1 across the interface at P(0.5) = 10/7. The
+// rayleigh_taylor form of the layers (uniform density, hydrostatic pressure), made heavy below, fails
+// the same check: its entropy falls upward within each layer (the case the isothermal layers replace).
+Scene box_scene(std::vector<std::string> sets = {}) {
+  return load_scene({"hydrostatic_box", problems_dir(), "quick", 64, std::move(sets)});
+}
+TEST(Gravity, HydrostaticBoxIsConvectivelyStableAndInBalance) {
+  const Scene sc = box_scene();
+  const InitialCondition& ic = *sc.initial;
+  const double gam = sc.gamma, g = -0.5, h = 2e-4;
+  auto at = [&](double y) { return ic.at(Vec3{0.1, y, 0}); };
+  auto lnK = [&](double y) { const Primitive w = at(y); return std::log(w.P) - gam * std::log(w.rho); };
+  double n2_min = 1e300, balance = 0;
+  for (int k = 0; k <= 2000; ++k) {
+    const double y = k / 2000.0;
+    // d/dy by the fourth-order central difference (truncation ~ h^4 g/(30 Delta^4) ~ 1e-10 g at the
+    // interface, round-off ~ 1e-12)
+    auto d = [&](auto f) { return (8 * (f(y + h) - f(y - h)) - (f(y + 2 * h) - f(y - 2 * h))) / (12 * h); };
+    const double n2 = -g / gam * d(lnK);
+    n2_min = std::min(n2_min, n2);
+    const double dP = d([&](double z) { return at(z).P; });
+    balance = std::max(balance, std::abs(dP - g * at(y).rho) / std::abs(g * at(y).rho));
+  }
+  ::testing::Test::RecordProperty("hydrostatic_box_ic_N2_min", std::to_string(n2_min));
+  ::testing::Test::RecordProperty("hydrostatic_box_ic_balance_rel", std::to_string(balance));
+  EXPECT_GT(n2_min, 0.0499);  // (1 - 1/1.4) 0.25 / (10/7) = 0.05 in the upper layer
+  EXPECT_LT(balance, 1e-9);
+  EXPECT_NEAR(at(0.5).P, 10.0 / 7.0, 1e-15);
+  // isothermal layers, T = P0/2 below and P0 above (rho 2 : 1 at equal P; the step is e^-20 off at the walls)
+  EXPECT_NEAR(at(0).P / at(0).rho, 5.0 / 7.0, 1e-8);
+  EXPECT_NEAR(at(1).P / at(1).rho, 10.0 / 7.0, 1e-8);
+  // The old, Schwarzschild-unstable layers: N^2 = -g^2 rho/(gamma P) < 0 away from the interface.
+  const Scene old = box_scene({"initial.layers=uniform_density"});
+  const Primitive a = old.initial->at(Vec3{0.1, 0.2, 0}), b = old.initial->at(Vec3{0.1, 0.3, 0});
+  EXPECT_LT(std::log(b.P / std::pow(b.rho, gam)), std::log(a.P / std::pow(a.rho, gam)));
+}
+
+// The Cartesian well-balanced ghosts reproduce the IC: ghost cells filled by hydrostatic_ghosts from
+// the interior cell averages equal the IC's own cell averages at the ghost positions, for the
+// isothermal layers of hydrostatic_box and for the uniform-density layers of rayleigh_taylor (the
+// density scale and the exact pressure step of cartesian/effects.hpp). The former ghosts (mirrored
+// density, trapezoidal pressure) missed the isothermal ghost density by g dy/T per cell: 0.55% below,
+// 0.27% above at 64x128.
+TEST(Gravity, CartesianHydrostaticGhostsReproduceTheStratifiedIcs) {
+  for (const std::string form : {"isothermal", "uniform_density"}) {
+    SCOPED_TRACE(form);
+    const Scene sc = box_scene({"initial.layers=" + form});
+    GhostBlock<2> b;
+    b.n = {1, 128, 1};
+    b.ng = 3;
+    b.stride = {1, 1 + 2 * b.ng, 0};
+    const std::size_t size = std::size_t(b.stride[1]) * (b.n[1] + 2 * b.ng);
+    std::vector<std::vector<double>> w(4, std::vector<double>(size, 0.0));
+    const double dy = 1.0 / 128;
+    auto average = [&](int j) {
+      return to_primitive(cell_average(sc, Vec3{0, j * dy, 0}, Vec3{0.5 / 64, (j + 1) * dy, 0}), sc.gamma);
+    };
+    for (int j = 0; j < 128; ++j) {
+      const Primitive p = average(j);
+      w[0][b.index(0, j, 0)] = p.rho;
+      w[3][b.index(0, j, 0)] = p.P;
+    }
+    double* ptr[4] = {w[0].data(), w[1].data(), w[2].data(), w[3].data()};
+    AxisBoundary bc;
+    bc.lo.kind = bc.hi.kind = BoundaryKind::reflective;
+    cartesian::hydrostatic_ghosts<2>(ptr, b, 1, bc, -0.5, dy);
+    for (int j : {-3, -2, -1, 128, 129, 130}) {
+      const Primitive p = average(j);
+      EXPECT_NEAR(w[0][b.index(0, j, 0)] / p.rho, 1.0, 1e-8) << j;
+      EXPECT_NEAR(w[3][b.index(0, j, 0)] / p.P, 1.0, 1e-11) << j;
+    }
+  }
+}
+
+// The stability check can fail: the same box with the uniform-density layers (entropy falling upward)
+// and a small seed, v_y = 1e-4 [1 + cos(8 pi (x + 1/4))] [1 + cos(5 pi (y - 1/2))], convects on the mesh
+// while the same seed in the isothermal layers only rings as gravity waves (N^2 > 0). Measured by the
+// horizontal velocity, rms over the mass: the seed has none, and the sound waves it launches (its
+// horizontally uniform part sloshes vertically) carry little, so v_x measures the overturning flow.
+// Measured at 32x64: uniform density 1.3e-5 at t = 5 -> 4.6e-5 at t = 10 (growing); isothermal
+// 1.3e-5 -> 4e-6 (ringing between 4e-6 and 1e-5).
+double rms_vx(const Snapshot& s) {
+  double mv = 0, m = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    mv += s.mass[i] * s.v[i][0] * s.v[i][0];
+    m += s.mass[i];
+  }
+  return std::sqrt(mv / m);
+}
+TEST(Gravity, UnstableLayersConvectStableOnesDoNot) {
+  // rms v_x at t = 5 (the seed's sound waves have crossed the box a few times) and at t = 10
+  auto run = [&](const std::string& form) {
+    const RunResult r = run_scene("hydrostatic_box", "cartesian", 32,
+                                  {"initial.layers=" + form, "initial.seed_amplitude=1e-4", "t_end=10",
+                                   "outputs=[5,6,7,8,9,10]", "metrics=[\"velocity_max_over_cs\"]"},
+                                  {}, true);
+    std::array<double, 2> v{0, 0};
+    for (const Snapshot& s : r.snapshots) {
+      ::testing::Test::RecordProperty("seeded_rms_vx_" + form + "_t" + std::to_string(int(std::lround(s.time))),
+                                      std::to_string(rms_vx(s)));
+      if (s.time == 5) v[0] = rms_vx(s);
+      if (s.time == 10) v[1] = rms_vx(s);
+    }
+    return v;
+  };
+  const auto unstable = run("uniform_density"), stable = run("isothermal");
+  EXPECT_GT(unstable[1], 2.5 * unstable[0]);  // e^{0.4 x 5} = 7.4 for the fastest mode
+  EXPECT_LT(stable[1], unstable[1] / 4);
+  EXPECT_LT(stable[1], 2 * stable[0]);
+}
+
+// PROBLEMS.md `hydrostatic_box`: max |v|/c_s at t = 5 <= 1e-3 for a mesh, at the stated 64x128 (2.5 CPU
+// s per integrator). Measured at t = 5 with the isothermal layers and the local hydrostatic ghosts:
+// vl2 2.4e-5 (3.9e-5 at most over t = 1..5); the residual is the O(dy^2) truncation error of the
+// interior balance (P exponential, reconstructed linearly), not the walls (their ghosts are exact).
 TEST(Gravity, HydrostaticBoxStaysAtRestOnTheMesh) {
   for (const std::string integ : {"vl2", "muscl_hancock"}) {
-    const RunResult r = run_scene("hydrostatic_box", "cartesian", 32, {}, {"integrator=" + integ});
+    const RunResult r = run_scene("hydrostatic_box", "cartesian", 64, {}, {"integrator=" + integ});
     const double m = metric(r, "velocity_max_over_cs");
-    ::testing::Test::RecordProperty("hydrostatic_box_32_" + integ + "_vmax_over_cs", std::to_string(m));
+    ::testing::Test::RecordProperty("hydrostatic_box_64_" + integ + "_vmax_over_cs", std::to_string(m));
     EXPECT_LE(m, 1e-3) << integ;
     EXPECT_LT(metric(r, "l1_density"), 1e-3) << integ;
     EXPECT_LT(metric(r, "mass_rel_err"), 1e-14) << integ;  // closed walls: no mass through them
@@ -162,11 +280,7 @@ TEST(Gravity, BoxWithoutBalancedWallsFailsTheBound) {
 
 // The particle codes: a uniform periodic box falls freely (v = g t exactly: uniform gas has no net
 // flux), and the hydrostatic box with its frozen wall layers stays at rest within the particle bound
-// 1e-2 (stated at 64x128, t = 5; ctest runs 32x64 to t = 2). Measured by hand at 64x128 from the
-// stretched lattice: max |v|/c_s at t = 5 is 1.02e-2 (MFM) and 8.7e-3 (MFV), at the bound, with a
-// maximum over t of 2.8e-2 / 2.5e-2 near t = 2: the residual is the meshless gradient noise of a
-// lattice stretched 2:1 along g, spread over the box, not the walls (the frozen layers hold).
-// The ctest case below passes at its resolution; the full-size bound is not reliably met for particles.
+// 1e-2 (stated at 64x128, t = 5).
 TEST(Gravity, ParticleCodesFreeFallExactly) {
   for (const std::string solver : {"mfm", "mfv"}) {
     const RunResult r = run_scene(
@@ -198,21 +312,38 @@ TEST(Gravity, VoronoiFreeFallIsExact) {
   }
 }
 
-// The moving mesh keeps the hydrostatic box at rest: the mesh bound 1e-3 (stated at 64x128, t = 5;
-// ctest runs 32x64 to t = 2).
+// The moving mesh keeps the hydrostatic box at rest: the mesh bound 1e-3, stated at 64x128 and t = 5,
+// where it measures 5.2e-6 (69 CPU s, too slow for ctest). ctest runs 32x64 to the same t = 5 with
+// the same bound: the residual is the discretisation error of the balance (O(dx^2) in the interior,
+// none at the walls, whose images continue the local hydrostatic state exactly), larger on the
+// coarser mesh, so the coarse check is the stricter one.
 TEST(Gravity, HydrostaticBoxStaysAtRestOnTheMovingMesh) {
-  const RunResult r = run_scene("hydrostatic_box", "voronoi", 32, {"t_end=2"});
+  const RunResult r = run_scene("hydrostatic_box", "voronoi", 32);
   const double m = metric(r, "velocity_max_over_cs");
-  ::testing::Test::RecordProperty("hydrostatic_box_32_t2_voronoi_vmax_over_cs", std::to_string(m));
+  ::testing::Test::RecordProperty("hydrostatic_box_32_voronoi_vmax_over_cs", std::to_string(m));
   EXPECT_LE(m, 1e-3);
   EXPECT_LT(metric(r, "mass_rel_err"), 1e-14);
 }
 
+// MFM and MFV hold the hydrostatic box within the particle bound with the Wendland C4 kernel (60
+// neighbours). Measured at 64x128, t = 5, from the stretched lattice: MFM 2.2e-3 (4.2e-3 at most, t =
+// 1), MFV 1.8e-3 (3.1e-3); with the default cubic spline 1.2e-2 / 1.1e-2 (2.5e-2 / 2.9e-2 at t =
+// 2): two lattice effects, neither the walls nor the stratification (now stable, N^2 > 0): (1) the
+// lattice stretched along g (equal masses, row spacing ~ 1/rho, rho varying e-fold over 1.4 below)
+// is not a particle equilibrium: its anisotropic, varying spacing gives the kernel sums an E0-type
+// error that drives vertical standing waves, max |v|/c_s ~ 3e-3 by t = 0.5 (all kernels); (2) with
+// the cubic spline (20 neighbours) that lattice is unstable to horizontal rearrangement: the fastest
+// particle's v_x/c_s grows from round-off (3e-9 at t = 0.5) to 1.6e-2 at t = 1; with Wendland C4 it
+// stays at 1e-15. A square
+// lattice with masses m = rho V instead of the stretch (an experiment, not a builder option yet)
+// removes (1): 2.5e-5 at 32x64, t = 5, with Wendland C4; the cubic spline then still rearranges
+// (8e-3 at t = 5). ctest runs 32x64 to the same t = 5 (measured 3.1e-3 MFM, 2.4e-3 MFV): the stretch
+// noise is larger at the coarser resolution, so the coarse check is the stricter one.
 TEST(Gravity, HydrostaticBoxStaysAtRestWithParticles) {
   for (const std::string solver : {"mfm", "mfv"}) {
-    const RunResult r = run_scene("hydrostatic_box", solver, 32, {"t_end=2"});
+    const RunResult r = run_scene("hydrostatic_box", solver, 32, {}, {"kernel=wendland_c4"});
     const double m = metric(r, "velocity_max_over_cs");
-    ::testing::Test::RecordProperty("hydrostatic_box_32_t2_" + solver + "_vmax_over_cs", std::to_string(m));
+    ::testing::Test::RecordProperty("hydrostatic_box_32_" + solver + "_wendland_c4_vmax_over_cs", std::to_string(m));
     EXPECT_LE(m, 1e-2) << solver;
   }
 }
@@ -424,14 +555,15 @@ TEST(Gravity, SphFreeFallIsExact) {
 }
 
 // PROBLEMS.md `hydrostatic_box` with SPH: the stratified box stays at rest within the particle bound
-// 1e-2 (stated at 64x128, t = 5; measured by hand in docs/sph.md; ctest runs 32x64 to t = 2, the time
-// of the largest excursion for MFM/MFV). With the Wendland C4 kernel and GADGET-2's constant viscosity
-// (alpha = 1): the default cubic spline lets the lattice stretched 2:1 along g rearrange (its E0 noise
-// grows to max |v|/c_s ~ 0.09 by t = 2 all over the box, with or without the wall layers), and the
-// Cullen-Dehnen switch, which sees no shock, leaves that noise undamped (Wendland C4 with the switch:
-// 1.9e-2 at t = 2). Measured here: psph 4.6e-3, tsph 9.1e-3 (at t = 1). At 64x128 this configuration
-// stays <= 2.7e-3 to t = 3.5, then a burst of unknown cause takes it to 1.8-2.5e-2 at t = 5 (decaying to
-// 5.8e-3 by t = 8; docs/sph.md "Open"): the bound at the stated resolution is not met. The frozen wall
+// 1e-2 (stated at 64x128, t = 5; ctest runs 32x64 to t = 2). With the Wendland C4 kernel and GADGET-2's
+// constant viscosity (alpha = 1): the default cubic spline lets the lattice stretched along g
+// rearrange (the fastest particle's v_x/c_s grows from round-off, 7e-11 at t = 1, to 7.6e-2 at t = 2
+// at 32x64, all over the box), and the Cullen-Dehnen switch, which sees no shock, leaves the stretched lattice's vertical E0
+// noise undamped (Wendland C4 with the switch: 3.2e-2 at t = 2). The isothermal (stable) layers
+// change neither: at 64x128, t = 5, the defaults give psph 5.7e-2, tsph 6.6e-2 (5.5e-2 for psph with
+// the former unstable layers). Measured here (max over t = 1, 2): psph 6.6e-3, tsph 8.9e-3. At 64x128
+// this configuration stays <= 3.3e-3 to t = 2, then a burst takes it to 2.1e-2 (psph) / 2.4e-2 (tsph)
+// at t = 5 (docs/sph.md "Open"): the bound at the stated resolution is not met. The frozen wall
 // layers are checked to be frozen: their particles end where they began.
 TEST(Gravity, HydrostaticBoxStaysAtRestWithSph) {
   for (const std::string& f : kFormulations) {

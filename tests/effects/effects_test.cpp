@@ -563,8 +563,12 @@ TEST(Gravity, SphFreeFallIsExact) {
 // change neither: at 64x128, t = 5, the defaults give psph 5.7e-2, tsph 6.6e-2 (5.5e-2 for psph with
 // the former unstable layers). Measured here (max over t = 1, 2): psph 6.6e-3, tsph 8.9e-3. At 64x128
 // this configuration stays <= 3.3e-3 to t = 2, then a burst takes it to 2.1e-2 (psph) / 2.4e-2 (tsph)
-// at t = 5 (docs/sph.md "Open"): the bound at the stated resolution is not met. The frozen wall
-// layers are checked to be frozen: their particles end where they began.
+// at t = 5 (docs/sph.md "Open"): the bound at the stated resolution is not met. The burst starts at
+// t ~ 3 in the top layer (y 0.75-0.95, vertical first) whatever the frozen layer (wall_layer 0, 1, 2, 3
+// alike), where the stretched lattice is most anisotropic (equal masses: y spacing 2 times the x
+// spacing at the top, 0.58 times at the bottom); a square lattice with masses m = rho V (an experiment,
+// not a builder option yet) has none: <= 2.0e-3 to t = 5 at 64x128 (psph), its residual at the
+// interface. The frozen wall layers are checked to be frozen: their particles end where they began.
 TEST(Gravity, HydrostaticBoxStaysAtRestWithSph) {
   for (const std::string& f : kFormulations) {
     SCOPED_TRACE(f);

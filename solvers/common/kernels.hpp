@@ -21,7 +21,9 @@
 // (self included) is N = V_d H^d n, V_d = 2, pi, 4 pi / 3 the volume of the unit ball (Springel &
 // Hernquist 2002; GIZMO and the thesis count neighbours this way).
 #pragma once
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -70,19 +72,26 @@ inline double dehnen_aly_epsilon(KernelKind k, int dim, double neighbours) {
   return 0.0;
 }
 
+// c ? a : b by a bit mask. g++ compiles a ?: on doubles into a branch, and where c is random from one
+// call to the next (q < 1/2 over a particle's neighbours) the branch is mispredicted half the time.
+inline double bit_select(bool c, double a, double b) {
+  const std::uint64_t m = std::uint64_t(0) - std::uint64_t(c);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
+}
+
 namespace kernel_shape {
 
+// Both pieces are evaluated and one is selected (bit_select): the same values as the piecewise form,
+// without a branch on where the neighbour lies.
 inline double cubic(double q) {
-  if (q >= 1) return 0;
-  if (q < 0.5) return 1 + q * q * (6 * q - 6);
   const double t = 1 - q;
-  return 2 * t * t * t;
+  const double f = bit_select(q < 0.5, 1 + q * q * (6 * q - 6), 2 * t * t * t);
+  return bit_select(q >= 1, 0.0, f);
 }
 inline double cubic_d(double q) {
-  if (q >= 1) return 0;
-  if (q < 0.5) return q * (18 * q - 12);
   const double t = 1 - q;
-  return -6 * t * t;
+  const double f = bit_select(q < 0.5, q * (18 * q - 12), -6 * t * t);
+  return bit_select(q >= 1, 0.0, f);
 }
 
 inline double p5(double t) { return t * t * t * t * t; }

@@ -285,14 +285,26 @@ class CellGrid {
   template <class F>
   void gather(const Vec3& q, double R, F&& f) const {
     switch (dom_.dim) {
-      case 1: gather_dim<1>(q, R, f); break;
-      case 2: gather_dim<2>(q, R, f); break;
-      default: gather_dim<3>(q, R, f); break;
+      case 1: gather_dim<1, false>(q, R, f); break;
+      case 2: gather_dim<2, false>(q, R, f); break;
+      default: gather_dim<3, false>(q, R, f); break;
+    }
+  }
+  // f(j, code, x_j, near) for every image of every particle in the cells gather() scans, in the same
+  // order; near is gather()'s test. For callers that keep or drop a candidate without a branch (the
+  // test fails for about half of the scanned particles, at random, so a branch on it is mispredicted
+  // often); x_j is the particle's position, read from the grid's own contiguous copy.
+  template <class F>
+  void gather_each(const Vec3& q, double R, F&& f) const {
+    switch (dom_.dim) {
+      case 1: gather_dim<1, true>(q, R, f); break;
+      case 2: gather_dim<2, true>(q, R, f); break;
+      default: gather_dim<3, true>(q, R, f); break;
     }
   }
 
  private:
-  template <int D, class F>
+  template <int D, bool Each, class F>
   void gather_dim(const Vec3& q, double R, F& f) const;
 
   ParticleDomain dom_;
@@ -304,7 +316,7 @@ class CellGrid {
   std::vector<Vec3> xs_;              // positions by slot
 };
 
-template <int D, class F>
+template <int D, bool Each, class F>
 void CellGrid::gather_dim(const Vec3& q, double R, F& f) const {
   if (order_.empty()) return;
   const double R2 = R * R * (1 + 1e-9);
@@ -362,7 +374,8 @@ void CellGrid::gather_dim(const Vec3& q, double R, F& f) const {
                 const double t = xs_[s][a] - p[a];
                 r2 += t * t;
               }
-              if (r2 < R2) f(order_[s], code);
+              if constexpr (Each) f(order_[s], code, xs_[s], r2 < R2);
+              else if (r2 < R2) f(order_[s], code);
             }
           }
       }

@@ -14,9 +14,10 @@ void excess(const Shape& shape, double c, const double* r, std::size_t count, do
             double& dg) {
   const double ih = 1.0 / H;
   double s = 0, ds = 0;
+  // No branch on q >= 1 (a candidate beyond the support): every shape is 0 there, so adding it leaves
+  // the sums exactly as they were, and the branch is mispredicted for candidates near H.
   for (std::size_t j = 0; j < count; ++j) {
     const double q = r[j] * ih;
-    if (q >= 1) continue;
     s += shape.f(q);
     ds -= shape.df(q) * q;
   }
@@ -70,24 +71,28 @@ SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r, s
                                              bool final_sum) {
   SmoothingLengthResult res;
   double g, dg;
-  neighbour_excess(k, r, count, R_max, n_target, g, dg);
-  if (g < 0) {  // too few candidates even at the full radius
-    res.H = R_max;
-    res.beyond_radius = true;
-    kernel_sum(k, r, count, R_max, res.kernel_sum, res.dkernel_sum);
-    return res;
-  }
-  double a = 0, b = R_max;  // bracket: g(a) < 0 <= g(b)
+  // Bracket g(a) < 0 <= g(b). That g(R_max) >= 0 is not tested up front: the iteration below does not
+  // depend on g(R_max), and N(H) rises with H, so one evaluation with g >= 0 at H < R_max proves it.
+  // Only when none is seen (too few candidates, or a guess that never overshoots) is R_max evaluated.
+  // The result is the one of testing first, without that extra pass over the candidates (one of
+  // about three per particle and step in MFM).
+  double a = 0, b = R_max;
+  bool bracketed = false;
   double H = H_guess > 0 && H_guess < R_max ? H_guess : 0.5 * R_max;
   for (int it = 1; it <= max_iterations; ++it) {
     res.iterations = it;
     neighbour_excess(k, r, count, H, n_target, g, dg);
     if (g == 0) {  // exactly at the root (a lattice spacing that divides H)
       res.converged = true;
+      bracketed = true;
       break;
     }
-    if (g < 0) a = H;
-    else b = H;
+    if (g < 0) {
+      a = H;
+    } else {
+      b = H;
+      bracketed = true;
+    }
     double Hn = dg > 0 ? H - g / dg : -1.0;
     if (!(Hn > a && Hn < b)) Hn = 0.5 * (a + b);  // Newton left the bracket (or flat g): bisect
     const bool done = std::abs(Hn - H) <= tol * Hn;
@@ -95,6 +100,16 @@ SmoothingLengthResult solve_smoothing_length(const Kernel& k, const double* r, s
     if (done) {
       res.converged = true;
       break;
+    }
+  }
+  if (!bracketed) {
+    neighbour_excess(k, r, count, R_max, n_target, g, dg);
+    if (g < 0) {  // too few candidates even at the full radius
+      res = SmoothingLengthResult{};
+      res.H = R_max;
+      res.beyond_radius = true;
+      kernel_sum(k, r, count, R_max, res.kernel_sum, res.dkernel_sum);
+      return res;
     }
   }
   res.H = H;

@@ -17,9 +17,11 @@
 //    numbers: in the frame of the contact the mass flux vanishes (H15 §2.4: the face moves with the
 //    contact wave), the momentum flux is p* n and the energy flux p* S* (plus the face motion).
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include "reference/riemann_exact.hpp"
+#include "solvers/common/kernels.hpp"  // bit_select
 #include "solvers/common/riemann.hpp"
 
 namespace hb::mfm {
@@ -48,23 +50,23 @@ inline void pairwise_limit(double qi, double qj, double& fi, double& fj, double 
   }
   const double dq = std::abs(qi - qj);
   const double d1 = psi1 * dq, d2 = psi2 * dq;
-  const double qmin = qi < qj ? qi : qj, qmax = qi < qj ? qj : qi;
+  const double qmin = std::min(qi, qj), qmax = std::max(qi, qj);
   // allowed extrema: min - d1, max + d1, unless that crosses zero (then the logarithmic version)
   double lo = qmin - d1, hi = qmax + d1;
   if (positive && lo < 0) lo = qmin / (1 + d1 / qmin);
   const double mid = qi + frac * (qj - qi);  // linear interpolant at the face
-  if (qi < qj) {
-    // i's face value lies in [lo, mid + d2], j's in [mid - d2, hi]
-    fi = fi < lo ? lo : fi;
-    fi = fi > mid + d2 ? mid + d2 : fi;
-    fj = fj > hi ? hi : fj;
-    fj = fj < mid - d2 ? mid - d2 : fj;
-  } else {
-    fi = fi > hi ? hi : fi;
-    fi = fi < mid - d2 ? mid - d2 : fi;
-    fj = fj < lo ? lo : fj;
-    fj = fj > mid + d2 ? mid + d2 : fj;
-  }
+  // if qi < qj: i's face value lies in [lo, mid + d2], j's in [mid - d2, hi]; otherwise the mirror
+  // case. Both cases are clamped and one is selected rather than branched on: the sign of qj - qi is
+  // random from pair to pair, so the branch would be mispredicted about half the time.
+  double ai = fi < lo ? lo : fi, aj = fj > hi ? hi : fj;  // qi < qj
+  ai = ai > mid + d2 ? mid + d2 : ai;
+  aj = aj < mid - d2 ? mid - d2 : aj;
+  double bi = fi > hi ? hi : fi, bj = fj < lo ? lo : fj;  // qi > qj
+  bi = bi < mid - d2 ? mid - d2 : bi;
+  bj = bj > mid + d2 ? mid + d2 : bj;
+  const bool rising = qi < qj;
+  fi = bit_select(rising, ai, bi);
+  fj = bit_select(rising, aj, bj);
 }
 
 // Scale factor (<= 1) for a gradient of magnitude |grad| at a particle whose neighbours rise by at
@@ -86,8 +88,9 @@ struct StarState {
 // HLLC star state (Toro 2009 eq. 10.37 for S*, Batten et al. 1997 eq. 36 for p*), written with the
 // mass fluxes through the outer waves ml = rho_L (u_L - S_L) > 0, mr = rho_R (S_R - u_R) > 0:
 //   S* = (P_L - P_R + ml u_L + mr u_R) / (ml + mr),  p* = (mr P_L + ml P_R + ml mr (u_L - u_R)) / (ml + mr).
-inline StarState star_state(const riemann::FaceStateT<0>& L, const riemann::FaceStateT<0>& R, double gamma) {
-  const riemann::WaveSpeeds s = riemann::pvrs_speeds(L, R, gamma);
+// s: the wave speeds of L and R (riemann::pvrs_speeds), which MFV's HLLC flux then reuses.
+inline StarState star_state(const riemann::FaceStateT<0>& L, const riemann::FaceStateT<0>& R,
+                            const riemann::WaveSpeeds& s) {
   const double ml = L.rho * (L.vn - s.left), mr = R.rho * (s.right - R.vn);
   const double inv = 1.0 / (ml + mr);
   StarState st;
@@ -95,6 +98,10 @@ inline StarState star_state(const riemann::FaceStateT<0>& L, const riemann::Face
   st.p = ((mr * L.P + ml * R.P) + (ml * mr) * (L.vn - R.vn)) * inv;
   st.ok = ml > 0 && mr > 0 && st.p > 0 && st.u > s.left && st.u < s.right && std::isfinite(st.p);
   return st;
+}
+
+inline StarState star_state(const riemann::FaceStateT<0>& L, const riemann::FaceStateT<0>& R, double gamma) {
+  return star_state(L, R, riemann::pvrs_speeds(L, R, gamma));
 }
 
 inline StarState exact_star_state(const riemann::FaceStateT<0>& L, const riemann::FaceStateT<0>& R, double gamma) {

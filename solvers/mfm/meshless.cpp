@@ -101,6 +101,24 @@ bool invert(const Mat<Dim>& e, Mat<Dim>& inv, double& cond) {
   return std::isfinite(cond);
 }
 
+// Writes the n distinct entries of `in` to `out` in increasing order. A gather list (a few tens of entries
+// at most) is placed by rank, rank(e) = #{entries < e}: n^2 comparisons without a branch,
+// where std::sort's insertion sort mispredicts at almost every step (the largest source of
+// mispredicted branches of the MFM step in cachegrind). Long lists take std::sort.
+inline void sort_unique(const NeighbourEntry* in, std::size_t n, NeighbourEntry* out) {
+  if (n > 96) {
+    std::copy(in, in + n, out);
+    std::sort(out, out + n);
+    return;
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    const NeighbourEntry e = in[a];
+    std::size_t rank = 0;
+    for (std::size_t b = 0; b < n; ++b) rank += std::size_t(in[b] < e);
+    out[rank] = e;
+  }
+}
+
 // One pair's flux (through the face from the first particle to the second) and signal speed.
 template <int Dim>
 struct PairFlux {
@@ -508,13 +526,16 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
       double r2;
       NeighbourEntry e;
     };
-    std::vector<Cand> cand;
-    std::vector<double> rs;  // distances
+    std::vector<Cand> cand;  // the first nc are this query's candidates (the vector only grows)
+    std::size_t nc = 0;
+    std::vector<double> rs;  // their distances
+    std::vector<NeighbourEntry> kept;  // the gather list before sorting
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
     std::vector<NeighbourEntry>& out = parts[t];
     // room for this step's entries with headroom (their number hardly changes between steps)
     if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
+    if (out.capacity() == 0) out.reserve(std::size_t(double(ie - ib) * n_target_));  // first geometry
     out.clear();
     for (std::size_t i = ib; i < ie; ++i) {
       const Vec3 xi = pos[i];
@@ -526,19 +547,21 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
       for (int attempt = 0;; ++attempt) {
         SmoothingLengthResult res;
         for (;;) {
-          cand.clear();
-          rs.clear();
+          // candidates within R, in the grid's scan order: every scanned particle is written and
+          // kept (nc advanced) only if within R, without a branch
+          nc = 0;
           const double R2 = R * R;
-          w.grid.gather(xi, R, [&](std::uint32_t j, std::uint8_t code) {
-            const Vec3 d = dom_.displacement(xi, pos[j], code);
+          w.grid.gather_each(xi, R, [&](std::uint32_t j, std::uint8_t code, const Vec3& xj, bool near) {
+            if (nc == cand.size()) cand.resize(2 * nc + 64);
+            const Vec3 d = dom_.displacement(xi, xj, code);
             const double r2 = dot(d, d);
-            if (r2 < R2) {
-              cand.push_back({d, r2, pack_neighbour(j, code)});
-              rs.push_back(std::sqrt(r2));
-            }
+            cand[nc] = {d, r2, pack_neighbour(j, code)};
+            nc += std::size_t(near & (r2 < R2));
           });
-          res = solve_smoothing_length(kernel, rs.data(), rs.size(), target, std::min(Hn, R), R, set_.h_tolerance,
-                                       100, false);
+          rs.resize(nc);
+          for (std::size_t k = 0; k < nc; ++k) rs[k] = std::sqrt(cand[k].r2);
+          res = solve_smoothing_length(kernel, rs.data(), nc, target, std::min(Hn, R), R, set_.h_tolerance, 100,
+                                       false);
           if (res.beyond_radius && R < H_cap_) {
             R = std::min(H_cap_, 1.6 * R);
             continue;
@@ -550,11 +573,10 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
         Ei = Mat<Dim>{};
         double s = 0;
         const double inv_h = 1 / Hn;
-        for (std::size_t k = 0; k < cand.size(); ++k) {
+        for (std::size_t k = 0; k < nc; ++k) {
           const Cand& c = cand[k];
-          const double q = rs[k] * inv_h;
-          if (q >= 1) continue;
-          const double f = kernel.f(q);
+          // candidates beyond H (q >= 1) add f = 0 exactly: no branch to mispredict
+          const double f = kernel.f(rs[k] * inv_h);
           s += f;
           for (int a = 0; a < Dim; ++a)
             for (int b = 0; b < Dim; ++b) Ei[a * Dim + b] += f * c.d[a] * c.d[b];
@@ -600,11 +622,20 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
       pk.B = Bi;
       pk.ill = is_ill;
       // gather list (self excluded), sorted
-      const std::size_t start = out.size();
+      // (kept without a branch, as the candidates)
       const double H2 = Hn * Hn;
-      for (const Cand& c : cand)
-        if (c.r2 < H2 && !(neighbour_index(c.e) == i && neighbour_image(c.e) == 0)) out.push_back(c.e);
-      std::sort(out.begin() + std::ptrdiff_t(start), out.end());
+      const NeighbourEntry self = pack_neighbour(std::uint32_t(i), 0);
+      if (kept.size() < nc) kept.resize(nc);
+      std::size_t nk = 0;
+      for (std::size_t k = 0; k < nc; ++k) {
+        kept[nk] = cand[k].e;
+        nk += std::size_t((cand[k].r2 < H2) & (cand[k].e != self));
+      }
+      const std::size_t start = out.size();
+      // grow by 1/8 when full, not by resize()'s doubling (the buffers count in bytes_per_particle)
+      if (start + nk > out.capacity()) out.reserve(out.capacity() + out.capacity() / 8 + nk);
+      out.resize(start + nk);
+      sort_unique(kept.data(), nk, out.data() + start);
       gcount[i + 1] = std::uint32_t(out.size() - start);
     }
   }
@@ -1022,9 +1053,11 @@ PairFlux<Dim> Meshless<Dim>::pair_flux(const Pack& pa, const Pack& pb, std::uint
     L.vn = vnl;
     R.vn = vnr;
   };
+  riemann::WaveSpeeds speeds{};  // of the last L, R given to HLLC (MFV's flux reuses them)
   auto solve_star = [&]() {
     if (set_.riemann == riemann::Kind::exact) return exact_star_state(L, R, gamma_);
-    StarState st = star_state(L, R, gamma_);
+    speeds = riemann::pvrs_speeds(L, R, gamma_);
+    StarState st = star_state(L, R, speeds);
     if (!st.ok) {
       st = exact_star_state(L, R, gamma_);
       ++cnt.exact_fallbacks;
@@ -1061,7 +1094,7 @@ PairFlux<Dim> Meshless<Dim>::pair_flux(const Pack& pa, const Pack& pb, std::uint
     f = riemann::exact_flux(L, R, gamma_);
   } else {
     bool ok;
-    f = riemann::hllc_flux(L, R, gamma_, riemann::pvrs_speeds(L, R, gamma_), ok);
+    f = riemann::hllc_flux(L, R, gamma_, speeds, ok);
     if (!ok) {
       f = riemann::exact_flux(L, R, gamma_);
       ++cnt.exact_fallbacks;

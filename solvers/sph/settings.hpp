@@ -26,6 +26,7 @@ struct Settings {
   double alpha_conduction = 1.0;  // PSPH only (Price 2008); 0 switches it off
   double h_tolerance = 1e-4;
   double wall_layer = 2.0;  // effect gravity.uniform: frozen wall layer thickness in support radii H
+  int settle = 300;         // relaxation sweeps of a multi-D glass in uniform pressure (sph_solver.cpp settle)
 
   static Settings from(const SolverOptions& o);
 };

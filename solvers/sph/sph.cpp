@@ -76,6 +76,14 @@ std::vector<OptionSpec> option_specs() {
                    "holds reflective walls along g in hydrostatic balance (H15 §4.8); 2 keeps wall mirror images "
                    "out of every sum a free particle sees",
                    0, 10));
+  OptionSpec st = spec("settle", T::integer, 300,
+                       "sweeps of damped motion at rest that settle a multi-D glass under this solver's own forces "
+                       "before t = 0 (u or A re-sampled from the IC at each position; then v and u from the IC), "
+                       "done only for smooth ICs in uniform pressure without gravity (KHI, cold_flow); 0 = off. "
+                       "The shared glass is no SPH equilibrium: at rest it develops velocity noise of 2-3% of c_s "
+                       "(docs/sph.md)",
+                       0, 100000);
+  o.push_back(st);
   return o;
 }
 
@@ -96,6 +104,7 @@ Settings Settings::from(const SolverOptions& o) {
   s.alpha_conduction = o.real("alpha_conduction");
   s.h_tolerance = o.real("h_tolerance");
   s.wall_layer = o.real("wall_layer");
+  s.settle = o.integer("settle");
   if (s.alpha_min > s.alpha_max) throw ConfigError("command line", "opt.alpha_min", "alpha_min <= alpha_max");
   return s;
 }

@@ -89,6 +89,7 @@ class Sph final : public Solver {
   void update_alpha(double dt, Workspace& w);
   void forces(const std::vector<Vec3>& pos, Workspace& w);
   void image_part(Part& p, std::uint8_t code) const;
+  int settle(const Scene& scene, const ElementSet& e);
   void step(double dt);
   double next_dt() const;
   void health_check() const;
@@ -115,7 +116,7 @@ class Sph final : public Solver {
   std::vector<double> sp_;
 
   double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
-  std::int64_t steps_ = 0, updates_ = 0, floors_ = 0, wall_reflections_ = 0;
+  std::int64_t steps_ = 0, updates_ = 0, floors_ = 0, wall_reflections_ = 0, settle_sweeps_ = 0;
   double sec_density_ = 0, sec_forces_ = 0, sec_update_ = 0;
 
   // Effects (solvers/effects/effects.hpp), built only when the scene lists them; a hydro-only run
@@ -198,6 +199,7 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
     s_[i] = e.w[i].P / ((gamma_ - 1) * e.w[i].rho);  // u
     H_[i] = std::min(H_cap_, std::pow(n_target_ * e.volume[i] / unit_ball_volume(Dim), 1.0 / Dim));
   }
+  settle_sweeps_ = scene.effect_params.gravity ? 0 : settle(scene, e);
   if (!psph()) {
     // entropy A = (gamma-1) u / rho^(gamma-1) from the SPH density (GADGET-2 converts so at start)
     density(x_, v_, s_, H_, ws_);  // tsph: y = rho does not depend on s
@@ -241,6 +243,75 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
   if (gravity_ || diffusion_) effect_rates(x_, ws_);
   dt_next_ = next_dt();
   if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+}
+
+// ------------------------------------------------------------------------------------------------ settling
+
+// Settles a multi-D glass under this solver's own pressure forces before t = 0 (option `settle`, the
+// number of sweeps). The shared particle glass (problems/particles.cpp) is relaxed with its own
+// cubic-spline repulsion, not with these SPH forces, so it is no SPH equilibrium: a uniform fluid at
+// rest on it (the KHI box with U = 0 and no seed, 64^2, cubic) develops velocity noise of 0.04 = 2% of
+// c_s by t = 0.05, and 0.06 (3%) where it is stretched to the KHI's density profile: 4-6 times the
+// KHI seed of 0.01 (docs/sph.md). SPH codes start from glasses settled with their own kernel (GADGET-2's
+// and SWIFT's glass files); this does the same in place. Applied only where the target state is a
+// static SPH equilibrium: a smooth IC (no jump for particles to drift across) in uniform pressure and
+// without gravity, where the exact pressure force vanishes and every SPH force is E0 error.
+// Each sweep is one step of damped dynamics at rest: density and pressure force with the velocities
+// of the IC held at zero, no viscosity or conductivity; w_i <- 0.9 (w_i + a_i dt_i), x_i += w_i dt_i
+// with dt_i = 0.3 H_i / c_i (the fastest kernel-scale mode, omega ~ 3 c / H, stays within the leapfrog
+// limit omega dt < 2), the move capped at 0.05 H_i. The friction (10% of w per sweep) damps every mode
+// at least at that rate; plain steepest descent (w = a dt / 2 each sweep) reduced the rms residual
+// |a| H / c^2 only 4x in 400 sweeps and went unstable at dt = 0.5 H / c, the damped sweeps 40x in
+// 300 (1.9e-2 -> 4.8e-4, uniform KHI box, 64^2). u (psph) or A (tsph) is re-sampled from the IC at
+// each new position, so the set relaxes toward uniform smoothed pressure with the IC's entropy profile,
+// i.e. toward the IC's density. Afterwards v and u come from the IC at the settled positions; masses
+// stay equal. Returns the sweeps done (0: not applicable).
+template <int Dim>
+int Sph<Dim>::settle(const Scene& scene, const ElementSet& e) {
+  const std::size_t n = x_.size();
+  if (set_.settle <= 0 || Dim < 2 || scene.particle_lattice != "glass" || !scene.initial || !scene.initial->smooth())
+    return 0;
+  const double P0 = e.w[0].P;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(std::abs(e.w[i].P / P0 - 1) <= 1e-12)) return 0;
+  const InitialCondition& ic = *scene.initial;
+  const double gm1 = gamma_ - 1;
+  auto resample = [&](std::size_t i) {
+    const double rho = ic.at(x_[i]).rho;
+    s_[i] = psph() ? P0 / (gm1 * rho) : P0 / std::pow(rho, gamma_);
+  };
+  for (std::size_t i = 0; i < n; ++i) resample(i);
+  const std::vector<Vec3> rest(n, Vec3{0, 0, 0});
+  const double cond = set_.alpha_conduction;
+  set_.alpha_conduction = 0;
+  vsig_.assign(n, 0.0);
+  std::vector<Vec3> vs(n, Vec3{0, 0, 0});  // the settling velocities w_i
+  for (int it = 0; it < set_.settle; ++it) {
+    density(x_, rest, s_, H_, ws_);
+    for (std::size_t i = 0; i < n; ++i) ws_.pk[i].alpha = 0;
+    forces(x_, ws_);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double H = ws_.pk[i].H, dt = 0.3 * H / ws_.pk[i].c;
+      Vec3 dx{0, 0, 0};
+      for (int a = 0; a < Dim; ++a) {
+        vs[i][a] = 0.9 * (vs[i][a] + acc_[i][a] * dt);
+        dx[a] = vs[i][a] * dt;
+      }
+      const double len = norm(dx), cap = 0.05 * H;
+      if (len > cap) dx = (cap / len) * dx;
+      x_[i] = x_[i] + dx;
+      dom_.fold(x_[i], nullptr);
+      resample(i);
+    }
+  }
+  set_.alpha_conduction = cond;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Primitive w = ic.at(x_[i]);
+    for (int a = 0; a < Dim; ++a) v_[i][a] = w.v[a];
+    s_[i] = w.P / (gm1 * w.rho);  // u
+  }
+  return set_.settle;
 }
 
 // ------------------------------------------------------------------------------------------------ density
@@ -808,6 +879,7 @@ StepStats Sph<Dim>::stats() const {
   st.counters["thermal_floor_uses"] = floors_;
   st.counters["wall_reflections"] = wall_reflections_;
   st.counters["neighbour_entries"] = std::int64_t(ws_.nb.size());
+  if (settle_sweeps_ > 0) st.counters["settle_sweeps"] = settle_sweeps_;
   if (gravity_) {
     st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
     st.counters["frozen_particles"] = std::int64_t(frozen_.size());

@@ -9,12 +9,19 @@
 //    the thesis' 32 neighbours; normalised >= 0.6 with the quintic kernel. Both at cfl = 0.2 (the
 //    retention hardly depends on it: 32^2 cubic 0.640 at 0.2, 0.623 at 0.1 at t = 1).
 //  - sedov 3D at 16^3 (32^3 by hand): normalised jump >= 0.65, shock radius within 5%.
+//  - the KHI box at rest on the settled glass (option settle) stays at rest; the KHI mode grows as
+//    the converged reference to t = 0.75 at 64^2 with the Wendland C4 kernel (docs/sph.md "KHI").
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <cmath>
 
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "harness/paths.hpp"
 #include "harness/runner.hpp"
 #include "tests/support/fit.hpp"
 
@@ -96,6 +103,54 @@ TEST(SphPhysics, Sedov3DLowResolution) {
     EXPECT_GE(record(r, std::string("sedov16_") + f, "density_jump"), 0.65) << f;
     EXPECT_LE(std::abs(record(r, std::string("sedov16_") + f, "shock_radius_rel_err")), 0.05) << f;
   }
+}
+
+// The McNally KHI box with U = 0 and no seed is a fluid at rest in uniform pressure: on the settled
+// glass it must stay at rest. Bound: max |v| / c_s <= 0.025 at t = 0.05, i.e. the fastest of the 1024
+// particles within 5 seed amplitudes (0.01 / c_s = 0.005 in the light gas), so that the rms noise (a
+// few times below the maximum) stays under the seed the KHI test grows from. Measured 0.0144 (psph),
+// 0.0182 (tsph); the unsettled glass (settle=0) gives 0.134, which must fail the bound.
+TEST(SphPhysics, SettledGlassStaysAtRest) {
+  const std::vector<std::string> rest{"initial.U1=0", "initial.U2=0", "initial.vy_amplitude=0", "t_end=0.05",
+                                      "outputs=[0.05]", "metrics=[\"velocity_max_over_cs\"]"};
+  for (const char* f : {"psph", "tsph"}) {
+    const RunResult r = run_scene("kelvin_helmholtz", 32, {std::string("formulation=") + f}, rest);
+    EXPECT_LE(record(r, std::string("khi_rest_") + f, "velocity_max_over_cs"), 0.025) << f;
+  }
+  const RunResult raw = run_scene("kelvin_helmholtz", 32, {"settle=0"}, rest);
+  EXPECT_GT(record(raw, "khi_rest_unsettled", "velocity_max_over_cs"), 0.025);
+}
+
+// M(t) of the converged reference curve (reference/data/kelvin_helmholtz_mode_amplitude.csv).
+double khi_reference(double t) {
+  std::ifstream in(reference_data_dir() + "/kelvin_helmholtz_mode_amplitude.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || !std::isdigit(static_cast<unsigned char>(line[0]))) continue;
+    std::istringstream ls(line);
+    double tt = 0, m = 0;
+    char comma = 0;
+    if (ls >> tt >> comma >> m && std::abs(tt - t) < 1e-9) return m;
+  }
+  return std::nan("");
+}
+
+// Kelvin-Helmholtz growth (McNally et al. 2012 eqs. 6-9) at 64^2 to t = 0.75, where the mode has grown
+// 2.7 times from its minimum (0.0082 at t = 0.2 -> 0.0229) and a mesh at 64^2 is within 17% (cartesian
+// -17%). Bound: within 25% of the converged reference (issue 5's tolerance at t = 1.5). The Wendland C4
+// kernel (60 neighbours) measures -13%; the default cubic spline with 20 neighbours -64%: its E0 error
+// in the shear layer pumps velocity noise of 5% of the shear velocity within t = 0.05 (docs/sph.md),
+// and that is what the bound rejects; so does a constant viscosity alpha = 2 (-35%).
+TEST(SphPhysics, KelvinHelmholtzEarlyGrowthWendland) {
+  const double ref = khi_reference(0.75);
+  ASSERT_TRUE(std::isfinite(ref));
+  const std::vector<std::string> sets{"t_end=0.75", "outputs=[0.75]"};
+  const RunResult w = run_scene("kelvin_helmholtz", 64, {"kernel=wendland_c4"}, sets);
+  EXPECT_LE(std::abs(record(w, "khi64_wendland_c4", "mode_amplitude", 0.75) / ref - 1), 0.25);
+  const RunResult c = run_scene("kelvin_helmholtz", 64, {}, sets);
+  EXPECT_LT(record(c, "khi64_cubic", "mode_amplitude", 0.75) / ref - 1, -0.25);
+  const RunResult av = run_scene("kelvin_helmholtz", 64, {"kernel=wendland_c4", "av_switch=none", "alpha_max=2"}, sets);
+  EXPECT_LT(record(av, "khi64_wendland_c4_alpha2", "mode_amplitude", 0.75) / ref - 1, -0.25);
 }
 
 }  // namespace

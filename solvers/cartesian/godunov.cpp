@@ -20,6 +20,7 @@
 #include <iterator>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <optional>
 #include <string>
@@ -40,6 +41,15 @@ namespace {
 // thread the figures are CPU seconds; on several they are the phases' wall time.
 double cpu_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The effects' phases (scalar, gravity, viscosity: once or twice a step) are timed with the process
+// CPU clock instead: the harness subtracts them from the run's CPU seconds to give hydro's share,
+// and on a loaded machine a phase's wall time can exceed the whole run's CPU time.
+double effect_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 // Which flux a sweep uses: the Riemann kind plus the HLLE fallback switch, fixed at compile time.
@@ -462,7 +472,7 @@ template <int Dim>
 void Godunov<Dim>::scalar_sweeps(const Arrays& wc, const Arrays& ws, const std::vector<double>& cc,
                                  const std::vector<double>& cs, Limiter lim, const std::vector<double>& sin,
                                  std::vector<double>& sout, double dt) {
-  const double t0 = cpu_seconds();
+  const double t0 = effect_cpu_seconds();
   for (int d = 0; d < Dim; ++d) {
     const std::vector<double>& in = d == 0 ? sin : sout;
     const double a = dt / dx_[d];
@@ -473,24 +483,24 @@ void Godunov<Dim>::scalar_sweeps(const Arrays& wc, const Arrays& ws, const std::
       case Limiter::mc: scalar_sweep_flux<Limiter::mc>(d, wc, ws, cc, cs, in, sout, a); break;
     }
   }
-  sec_scalar_ += cpu_seconds() - t0;
+  sec_scalar_ += effect_cpu_seconds() - t0;
 }
 
 template <int Dim>
 void Godunov<Dim>::add_gravity(const Arrays& w, Arrays& u, double dt) {
-  const double t0 = cpu_seconds();
+  const double t0 = effect_cpu_seconds();
   gravity_source<Dim>(cptrs(w).data(), ptrs(u).data(), blk_, gravity_->g, dt);
-  sec_gravity_ += cpu_seconds() - t0;
+  sec_gravity_ += effect_cpu_seconds() - t0;
 }
 
 // Viscous and conductive fluxes of the state after the hydro step (operator split, effects.hpp).
 template <int Dim>
 void Godunov<Dim>::diffuse(double dt) {
-  const double t0 = cpu_seconds();
+  const double t0 = effect_cpu_seconds();
   primitives(u_, &w_, false);
   fill_ghosts(w_);
   diffusion_update<Dim>(cptrs(w_).data(), ptrs(u_).data(), blk_, bc_, dx_, gamma_, nu_, chi_, grad_, dt);
-  sec_viscosity_ += cpu_seconds() - t0;
+  sec_viscosity_ += effect_cpu_seconds() - t0;
 }
 
 template <int Dim>

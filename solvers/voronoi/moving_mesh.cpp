@@ -609,7 +609,7 @@ void Voronoi<Dim>::gradients() {
       bhi_[i] = hi;
     }
     if (limiter != Limiter::none && limiter != Limiter::face && ok) {
-      double psi[NV], eps2[NV];
+      double psi[NV], eps2[NV] = {};  // eps2 is read only by the smooth limiter, which sets it
       for (int q = 0; q < NV; ++q) psi[q] = 1;
       if (limiter == Limiter::smooth) {
         // Venkatakrishnan's threshold eps^2 = (K h)^3 q_s^2, with the scale q_s of each variable (rho, c

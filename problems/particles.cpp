@@ -30,6 +30,8 @@
 //  - "glass" (default): exactly the wanted number of seeded random points, one per cell of a grid
 //    (stratified: no large-scale Poisson noise; surplus cells evenly spread stay empty), relaxed
 //    (below; 30 sweeps in 2D, 20 in 3D) into a uniform glass in the box (or the level's region).
+//  - "equal_volume" (any dimension; "lattice" in 1D): the cell-centred lattice of the mesh with
+//    unequal masses rho(x_i) V, not moved by the density (the only option that is not equal-mass);
 //  - "lattice" | "square" | "cubic": cell-centred square/cubic lattice (exactly N points in case (a));
 //    "hex" (2D hexagonal) / "fcc" (3D face-centred cubic): close packed, counts per axis rounded to fit
 //    the periodic box, so N is only approximately kept. Carved lattices are fitted to the whole box, so
@@ -682,19 +684,31 @@ ElementSet build_particles(const Scene& scene) {
   std::vector<Vec3> x;
   double M = 0;
 
-  if (scene.dim == 1 && scene.particle_lattice != "glass") {
-    // "lattice" in 1D: N equally spaced particles of mass rho(x_i) L / N (unequal masses): resolves a
-    // low-density side that equal masses leave nearly empty (Leblanc's 1e-3 gas: at N = 450 equal
-    // masses put 0.9 particles there).
-    const double dx = g.L[0] / double(N);
+  if ((scene.dim == 1 && scene.particle_lattice != "glass") || scene.particle_lattice == "equal_volume") {
+    // Equal volumes instead of equal masses: the cell-centred lattice of the mesh (shape), particle i
+    // of mass rho(x_i) V, V = box volume / N. In 1D ("lattice"): resolves a low-density side that
+    // equal masses leave nearly empty (Leblanc's 1e-3 gas: at N = 450 equal masses put 0.9 particles
+    // there). In 2D/3D ("equal_volume"): a square/cubic lattice stays isotropic where the density
+    // varies, where a lattice stretched to equal masses has rows closer than columns on the dense side
+    // and farther on the light one (hydrostatic_box: 0.58 to 2 times the column spacing), and that
+    // anisotropy alone drives standing waves of 3e-3 c_s.
+    std::array<double, 3> d{1, 1, 1};
+    double V = 1;
+    for (int a = 0; a < scene.dim; ++a) {
+      d[a] = g.L[a] / double(shape[a]);
+      V *= d[a];
+    }
+    const std::size_t nx = std::size_t(shape[0]), ny = scene.dim > 1 ? std::size_t(shape[1]) : 1;
     ElementSet e;
     for (std::size_t i = 0; i < N; ++i) {
-      const Vec3 p{g.lo[0] + (double(i) + 0.5) * dx, 0, 0};
+      const std::size_t idx[3] = {i % nx, (i / nx) % ny, i / (nx * ny)};
+      Vec3 p{0, 0, 0};
+      for (int a = 0; a < scene.dim; ++a) p[a] = g.lo[a] + (double(idx[a]) + 0.5) * d[a];
       const Primitive w = ic.at(p);
       e.x.push_back(p);
       e.w.push_back(w);
-      e.mass.push_back(w.rho * dx);
-      e.volume.push_back(dx);
+      e.mass.push_back(w.rho * V);
+      e.volume.push_back(V);
     }
     ic.finalize(e, scene);
     return e;

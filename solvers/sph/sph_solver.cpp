@@ -199,7 +199,10 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
     s_[i] = e.w[i].P / ((gamma_ - 1) * e.w[i].rho);  // u
     H_[i] = std::min(H_cap_, std::pow(n_target_ * e.volume[i] / unit_ball_volume(Dim), 1.0 / Dim));
   }
-  settle_sweeps_ = scene.effect_params.gravity ? 0 : settle(scene, e);
+  // Settling needs uniform pressure: not under a non-zero gravity (a listed g = 0 changes nothing, so
+  // that a zero-gravity run stays bit-identical to hydro only).
+  const bool weighed = scene.effect_params.gravity && norm(scene.effect_params.gravity->g) > 0;
+  settle_sweeps_ = weighed ? 0 : settle(scene, e);
   if (!psph()) {
     // entropy A = (gamma-1) u / rho^(gamma-1) from the SPH density (GADGET-2 converts so at start)
     density(x_, v_, s_, H_, ws_);  // tsph: y = rho does not depend on s

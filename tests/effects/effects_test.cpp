@@ -326,19 +326,13 @@ TEST(Gravity, HydrostaticBoxStaysAtRestOnTheMovingMesh) {
 }
 
 // MFM and MFV hold the hydrostatic box within the particle bound with the Wendland C4 kernel (60
-// neighbours). Measured at 64x128, t = 5, from the stretched lattice: MFM 2.2e-3 (4.2e-3 at most, t =
-// 1), MFV 1.8e-3 (3.1e-3); with the default cubic spline 1.2e-2 / 1.1e-2 (2.5e-2 / 2.9e-2 at t =
-// 2): two lattice effects, neither the walls nor the stratification (now stable, N^2 > 0): (1) the
-// lattice stretched along g (equal masses, row spacing ~ 1/rho, rho varying e-fold over 1.4 below)
-// is not a particle equilibrium: its anisotropic, varying spacing gives the kernel sums an E0-type
-// error that drives vertical standing waves, max |v|/c_s ~ 3e-3 by t = 0.5 (all kernels); (2) with
-// the cubic spline (20 neighbours) that lattice is unstable to horizontal rearrangement: the fastest
-// particle's v_x/c_s grows from round-off (3e-9 at t = 0.5) to 1.6e-2 at t = 1; with Wendland C4 it
-// stays at 1e-15. A square
-// lattice with masses m = rho V instead of the stretch (an experiment, not a builder option yet)
-// removes (1): 2.5e-5 at 32x64, t = 5, with Wendland C4; the cubic spline then still rearranges
-// (8e-3 at t = 5). ctest runs 32x64 to the same t = 5 (measured 3.1e-3 MFM, 2.4e-3 MFV): the stretch
-// noise is larger at the coarser resolution, so the coarse check is the stricter one.
+// neighbours). The scene starts particle codes on the mesh's square lattice with masses rho V
+// (particles: equal_volume). Measured at 64x128, t = 5: MFM 1.0e-5, MFV 1.0e-5 (from the lattice
+// stretched to equal masses: 2.2e-3 / 1.8e-3, its anisotropic, varying spacing gives the kernel sums an
+// E0-type error that drives vertical standing waves). With the default cubic spline (20 neighbours)
+// the lattice is unstable to horizontal rearrangement, growing from round-off: 1.6e-2 / 1.2e-2 at t =
+// 5 (stretched: 1.2e-2 / 1.1e-2), over the bound; with Wendland C4 it stays at round-off. ctest runs
+// 32x64 to the same t = 5 (measured 2.5e-5 MFM, 3.7e-5 MFV; max over t 3.7e-5 / 5.9e-5).
 TEST(Gravity, HydrostaticBoxStaysAtRestWithParticles) {
   for (const std::string solver : {"mfm", "mfv"}) {
     const RunResult r = run_scene("hydrostatic_box", solver, 32, {}, {"kernel=wendland_c4"});
@@ -555,27 +549,21 @@ TEST(Gravity, SphFreeFallIsExact) {
 }
 
 // PROBLEMS.md `hydrostatic_box` with SPH: the stratified box stays at rest within the particle bound
-// 1e-2 (stated at 64x128, t = 5; ctest runs 32x64 to t = 2). With the Wendland C4 kernel and GADGET-2's
-// constant viscosity (alpha = 1): the default cubic spline lets the lattice stretched along g
-// rearrange (the fastest particle's v_x/c_s grows from round-off, 7e-11 at t = 1, to 7.6e-2 at t = 2
-// at 32x64, all over the box), and the Cullen-Dehnen switch, which sees no shock, leaves the stretched lattice's vertical E0
-// noise undamped (Wendland C4 with the switch: 3.2e-2 at t = 2). The isothermal (stable) layers
-// change neither: at 64x128, t = 5, the defaults give psph 5.7e-2, tsph 6.6e-2 (5.5e-2 for psph with
-// the former unstable layers). Measured here (max over t = 1, 2): psph 6.6e-3, tsph 8.9e-3. At 64x128
-// this configuration stays <= 3.3e-3 to t = 2, then a burst takes it to 2.1e-2 (psph) / 2.4e-2 (tsph)
-// at t = 5 (docs/sph.md "Open"): the bound at the stated resolution is not met. The burst starts at
-// t ~ 3 in the top layer (y 0.75-0.95, vertical first) whatever the frozen layer (wall_layer 0, 1, 2, 3
-// alike), where the stretched lattice is most anisotropic (equal masses: y spacing 2 times the x
-// spacing at the top, 0.58 times at the bottom); a square lattice with masses m = rho V (an experiment,
-// not a builder option yet) has none: <= 2.0e-3 to t = 5 at 64x128 (psph), its residual at the
-// interface. The frozen wall layers are checked to be frozen: their particles end where they began.
+// 1e-2 (stated at 64x128, t = 5; ctest runs 32x64 to t = 5), with the Wendland C4 kernel and GADGET-2's
+// constant viscosity (alpha = 1), from the scene's square lattice with masses rho V. Measured at
+// 64x128, t = 5: psph 1.6e-3 (max over t 2.0e-3), tsph 6.4e-4; at 32x64 (max over t = 1..5) psph
+// 4.9e-3, tsph 4.8e-3. The default options fail: the cubic spline lets the lattice rearrange (psph
+// 4.2e-2, tsph 4.0e-2 at 64x128, t = 5), and the Cullen-Dehnen switch, which sees no shock, leaves
+// lattice noise undamped. From the lattice stretched to equal masses (y spacing 2 times the x spacing
+// at the top, 0.58 times at the bottom) this configuration burst to 2.1e-2 / 2.4e-2 after t ~ 3 in
+// the top layer. The frozen wall layers are checked to be frozen: their particles end where they began.
 TEST(Gravity, HydrostaticBoxStaysAtRestWithSph) {
   for (const std::string& f : kFormulations) {
     SCOPED_TRACE(f);
-    const RunResult r = run_scene("hydrostatic_box", "sph", 32, {"t_end=2", "outputs=[1,2]"},
-                                  {f, "kernel=wendland_c4", "av_switch=none"}, true);
-    const double m = std::max(metric(r, "velocity_max_over_cs", 1), metric(r, "velocity_max_over_cs", 2));
-    ::testing::Test::RecordProperty("hydrostatic_box_32_t2_sph_" + f + "_vmax_over_cs", std::to_string(m));
+    const RunResult r = run_scene("hydrostatic_box", "sph", 32, {}, {f, "kernel=wendland_c4", "av_switch=none"}, true);
+    double m = 0;
+    for (double t : {1, 2, 3, 4, 5}) m = std::max(m, metric(r, "velocity_max_over_cs", t));
+    ::testing::Test::RecordProperty("hydrostatic_box_32_sph_" + f + "_vmax_over_cs", std::to_string(m));
     EXPECT_LE(m, 1e-2);
     EXPECT_LT(metric(r, "mass_rel_err"), 1e-14);
     const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();

@@ -101,6 +101,18 @@ TEST(VoronoiPhysics, SedovBoundsAndFirstOrderFails) {
   EXPECT_TRUE(m(o, "density_jump") < 0.75 || std::abs(m(o, "shock_radius_rel_err")) > 0.05);
 }
 
+// `shaping_sound_speed=coldest` (docs/voronoi.md): the drift of a hot cell no longer outruns its colder
+// neighbours, so the drained cells at the blast centre stop setting the global step. At 16^3 the
+// default takes 124 steps, coldest 39 (0.911 / +1.59%); the same bounds hold and the steps must fall
+// to below half, which an option that is parsed but not applied would fail.
+TEST(VoronoiPhysics, ColdestShapingSpeedKeepsSedovBoundsInFewerSteps) {
+  const RunResult d = run_voronoi("sedov", 16);
+  const RunResult c = run_voronoi("sedov", 16, {"shaping_sound_speed=coldest"});
+  EXPECT_GE(m(c, "density_jump"), 0.75);
+  EXPECT_LE(std::abs(m(c, "shock_radius_rel_err")), 0.05);
+  EXPECT_LT(2 * c.results.at("steps").get<double>(), d.results.at("steps").get<double>());
+}
+
 // Totals of a snapshot: mass, momentum and total energy (PROBLEMS.md's conservation measures).
 void expect_conserved_over_steps(const std::string& scene_name, int n, int steps, std::vector<std::string> sets = {}) {
   SceneRequest sr{scene_name, problems_dir(), "quick", n, sets};

@@ -170,7 +170,8 @@ class Voronoi final : public MovingMeshSolver {
   std::vector<double> fm_, fe_;  // per face of the block being summed (face_fluxes), times area
   std::vector<double> keep_qm_, keep_qe_;  // the state at t^n, for a first-order retry
   std::vector<Vec3> keep_qp_, keep_r_;
-  Mesh keep_mesh_;  // 1D, 2D: the mesh of t^n, for a retried step
+  Mesh keep_mesh_;  // 1D, 2D: the mesh of t^n, for a retried step (valid while mesh_kept_)
+  bool mesh_kept_ = false;  // this step's rebuild swapped the t^n mesh into keep_mesh_
   std::vector<Vec3> fp_;
   double t_ = 0, dt_ = 0, dt_floor_ = 0;
   bool dt_last_ = false;
@@ -1160,10 +1161,11 @@ double Voronoi<Dim>::advance(double t_stop) {
   keep_qe_ = qe_;
   keep_qp_ = qp_;
   keep_r_ = r_;
-  // In 1D and 2D the mesh of t^n is kept for a retried step (a copy costs less than the rebuild; ~300
-  // bytes a cell in 2D); in 3D it is rebuilt from the kept generators, which holds the memory per cell
-  // down (a 3D mesh is ~600 bytes a cell).
-  if constexpr (Dim <= 2) keep_mesh_ = mesh_;
+  // In 1D and 2D the mesh of t^n is kept for a retried step (cheaper than the rebuild; ~300 bytes a
+  // cell in 2D): take_step swaps it into keep_mesh_ where it rebuilds the mesh, so a step that is not
+  // retried copies nothing (the copy made every step was 9% of a 2D run). In 3D it is rebuilt from the
+  // kept generators, which holds the memory per cell down (a 3D mesh is ~600 bytes a cell).
+  if constexpr (Dim <= 2) mesh_kept_ = false;
   const double t_keep = t_;
   const std::int64_t steps_keep = steps_, updates_keep = updates_;
   auto restore = [&] {
@@ -1175,8 +1177,11 @@ double Voronoi<Dim>::advance(double t_stop) {
     t_ = t_keep;
     steps_ = steps_keep;
     updates_ = updates_keep;
-    if constexpr (Dim <= 2) mesh_ = keep_mesh_;
-    else rebuild_mesh();
+    if constexpr (Dim <= 2) {
+      if (mesh_kept_) mesh_ = keep_mesh_;  // else the step failed before it rebuilt mesh_
+    } else {
+      rebuild_mesh();
+    }
     primitives_and_check();
   };
   constexpr int kMaxCellRetries = 3;
@@ -1357,6 +1362,13 @@ void Voronoi<Dim>::take_step(double t_stop, int order) {
       wrap(r_[i]);
     }
     sec_other_ += cpu_seconds() - t0;
+    if constexpr (Dim <= 2) {
+      // The t^n mesh goes to keep_mesh_ for a retry (advance); the build overwrites every field.
+      if (!mesh_kept_) {
+        std::swap(keep_mesh_, mesh_);
+        mesh_kept_ = true;
+      }
+    }
     rebuild_mesh();
   }
   if (second) {

@@ -194,7 +194,7 @@ void khi_image_figures(ReportContext& c, DocSection& s) {
     }
     body += "unset multiplot";
     figs.push_back(c.draw(base, caption + " at t = " + times + " (the thesis shows 2.1, 4.2, 8.4 where the tier runs that far)",
-                          body, 450 * int(fr.size()) + 100, 480));
+                          body, std::max(800, 450 * int(fr.size()) + 100), 480));  // one panel: room for the title
   }
   if (figs.empty()) s.paragraph("KHI images (Figs. 5.5-5.6): no run of `kelvin_helmholtz` in this sweep.");
   s.figures(figs);

@@ -3,20 +3,26 @@
 //   write_file_atomic(path, text)      text files (results JSON, CSV, gnuplot scripts...)
 //   AtomicOutput out(path); write to out.temp_path(); out.commit();   files written by a library (HDF5)
 // The temporary lives in the same directory as the target (so rename(2) is atomic: same file
-// system), is named ".<name>.tmp.<pid>.<counter>", is fsync'ed before the rename, and is removed if
-// the writer throws before commit(). Errors throw std::runtime_error naming the path and errno text.
+// system), is named ".<name>.tmp.<pid>.<counter>.<random>", is created exclusively and never
+// through a symbolic link (O_CREAT|O_EXCL|O_NOFOLLOW; HDF5 writers open it with H5F_ACC_EXCL,
+// which is O_EXCL too), so a link planted under a guessed name cannot redirect the write to a file
+// outside the run directory; it is fsync'ed before the rename, and removed if the writer throws
+// before commit(). Errors throw IoError (exit 4) naming the path and errno text.
 #pragma once
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <random>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+
+#include "solvers/common/errors.hpp"
 
 namespace hb {
 
@@ -31,6 +37,11 @@ inline std::string atomic_temp_name(const std::string& path) {
   name.append(std::to_string((long)::getpid()));
   name.push_back('.');
   name.append(std::to_string(counter.fetch_add(1)));
+  // Unpredictable, so nobody can plant a file under the name first (O_EXCL would then refuse it).
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  char hex[20];
+  std::snprintf(hex, sizeof hex, ".%012llx", (unsigned long long)(rng() & 0xffffffffffffull));
+  name.append(hex);
   return (p.parent_path() / name).string();
 }
 
@@ -43,7 +54,7 @@ inline void fsync_path(const std::string& path) {
 }
 
 [[noreturn]] inline void io_fail(const std::string& what, const std::string& path, int err) {
-  throw std::runtime_error(what + " " + path + ": " + std::strerror(err));
+  throw IoError(what + " " + path + ": " + std::strerror(err));
 }
 
 }  // namespace detail
@@ -78,7 +89,7 @@ class AtomicOutput {
 
 inline void write_file_atomic(const std::string& path, const std::string& content) {
   AtomicOutput out(path);
-  const int fd = ::open(out.temp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int fd = ::open(out.temp_path().c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) detail::io_fail("cannot create", out.temp_path(), errno);
   const char* p = content.data();
   std::size_t left = content.size();
@@ -88,7 +99,7 @@ inline void write_file_atomic(const std::string& path, const std::string& conten
       if (errno == EINTR) continue;
       const int e = errno;
       ::close(fd);
-      detail::io_fail("cannot write", out.temp_path(), e);
+      detail::io_fail("cannot write", out.path(), e);
     }
     p += w;
     left -= std::size_t(w);
@@ -96,9 +107,9 @@ inline void write_file_atomic(const std::string& path, const std::string& conten
   if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
     const int e = errno;
     ::close(fd);
-    detail::io_fail("cannot sync", out.temp_path(), e);
+    detail::io_fail("cannot sync", out.path(), e);
   }
-  if (::close(fd) != 0) detail::io_fail("cannot close", out.temp_path(), errno);
+  if (::close(fd) != 0) detail::io_fail("cannot close", out.path(), errno);
   out.commit();
 }
 

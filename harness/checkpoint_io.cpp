@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "harness/atomic_file.hpp"
+#include "harness/hdf5_image.hpp"
 #include "solvers/common/errors.hpp"
 
 namespace hb {
@@ -120,10 +120,10 @@ H5::H5File open_file(const std::string& path) {
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
-  AtomicOutput out(path);
   H5::Exception::dontPrint();
   try {
-    H5::H5File f(out.temp_path(), H5F_ACC_TRUNC);
+    Hdf5Image image;  // built in memory, written atomically (hdf5_image.hpp)
+    H5::H5File& f = image.file();
     const auto st = vlen_string();
     f.createAttribute("format", st, H5::DataSpace(H5S_SCALAR)).write(st, std::string(kFormat));
     f.createAttribute("version", H5::PredType::STD_I32LE, H5::DataSpace(H5S_SCALAR))
@@ -144,11 +144,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       for (const auto& [k, v] : c.all_strings())
         write_entry(g, k, v.data(), v.size(), 1, H5::PredType::STD_U8LE, H5::PredType::NATIVE_UINT8);
     }
-    f.close();
+    write_hdf5_image(image, path);
   } catch (const H5::Exception& e) {
-    throw std::runtime_error("cannot write checkpoint " + path + ": " + e.getDetailMsg());
+    throw IoError("cannot write checkpoint " + path + ": " + e.getDetailMsg());
   }
-  out.commit();
 }
 
 Checkpoint read_checkpoint(const std::string& path) {

@@ -1,6 +1,10 @@
 // The hydrobench command line: run, list, reference (and, as they land, sweep, report, check).
-// Exit status: 0 ok, 1 check failed, 2 bad input, 3 numerical failure.
+// Exit status: runner.hpp ExitCode (0 ok, 1 check failed, 2 bad input, 3 numerical failure,
+// 4 I/O or resource failure, 5 interrupted by a signal).
 #include "harness/cli.hpp"
+
+#include <H5Epublic.h>
+#include <signal.h>
 
 #include <cmath>
 #include <iostream>
@@ -16,6 +20,7 @@
 #include "harness/runner.hpp"
 #include "harness/sweep_commands.hpp"
 #include "problems/ic_registry.hpp"
+#include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
 
 namespace hb {
@@ -28,7 +33,7 @@ usage:
   hydrobench run SCENE --solver NAME [--tier quick|standard|thesis | --n N]
                  [--set key.path=value]... [--opt key=value]... [--out DIR]
                  [--checkpoint-every T] [--restart FILE] [--walltime HH:MM:SS]
-                 [--no-snapshots] [--max-steps K] [--quiet] [--dry-run]
+                 [--no-snapshots] [--max-steps K] [--quiet] [--dry-run] [--replace]
   hydrobench list [scenes|solvers|metrics]
   hydrobench reference riemann|sedov|noh|gresho ...   (exact solutions as CSV; see README)
   hydrobench sweep --tier quick|standard|thesis [--scenes a,b] [--solvers x,y] [--suite accuracy|stability|effects|ci]
@@ -42,15 +47,21 @@ usage:
 SCENE is a name in problems/ (e.g. gresho_boost) or a path to a scene .json file.
 --set overrides any scene value (e.g. --set t_end=1, --set gamma=1.4, --set initial.left.rho=2);
 --opt sets a solver option (e.g. --opt cfl=0.3 --opt limiter=mc --opt order=1).
-Exit status: 0 done (or interrupted cleanly by --walltime), 2 bad input, 3 numerical failure.
+--out DIR belongs to one run (locked while it runs); --replace removes another run's files there.
+Exit status: 0 done (or interrupted cleanly by --walltime / --max-steps), 1 check failed,
+2 bad input, 3 numerical failure, 4 I/O or resource failure (disk full, unwritable or locked
+--out, not enough memory), 5 interrupted by SIGTERM, SIGUSR1 or SIGINT (checkpoint written).
 )";
 
 double parse_walltime(const std::string& s) {
   int h = 0, m = 0, sec = 0;
-  char c1, c2;
+  char c1 = 0, c2 = 0;
   std::istringstream in(s);
-  if (!(in >> h >> c1 >> m >> c2 >> sec) || c1 != ':' || c2 != ':' || h < 0 || m < 0 || m > 59 || sec < 0 || sec > 59)
-    throw ConfigError("command line", "walltime", "expected HH:MM:SS, got '" + s + "'");
+  // every character is read: "00:00:05junk" and "1:2:3 " are not a wall time
+  const bool read = bool(in >> h >> c1 >> m >> c2 >> sec) && in.peek() == std::char_traits<char>::eof();
+  if (!read || c1 != ':' || c2 != ':' || h < 0 || m < 0 || m > 59 || sec < 0 || sec > 59 || h * 3600.0 + m * 60 + sec <= 0 ||
+      s.find_first_not_of("0123456789:") != std::string::npos)
+    throw ConfigError("command line", "walltime", "expected HH:MM:SS (a positive time), got '" + s + "'");
   return h * 3600.0 + m * 60.0 + sec;
 }
 
@@ -58,37 +69,47 @@ double parse_number(const std::string& flag, const std::string& v) {
   try {
     std::size_t pos = 0;
     const double x = std::stod(v, &pos);
-    if (pos != v.size()) throw 1;
+    if (pos != v.size() || !std::isfinite(x)) throw 1;
     return x;
   } catch (...) {
-    throw ConfigError("command line", flag, "expected a number, got '" + v + "'");
+    throw ConfigError("command line", flag, "expected a finite number, got '" + v + "'");
   }
+}
+
+long long parse_count(const std::string& flag, const std::string& v, long long lo, long long hi) {
+  const double x = parse_number(flag, v);
+  if (x < lo || x > hi || x != std::floor(x) || v.find_first_not_of("0123456789") != std::string::npos)
+    throw ConfigError("command line", flag,
+                      "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+  return (long long)x;
 }
 
 int cmd_run(const std::vector<std::string>& a) {
   RunRequest req;
   req.progress = true;
-  bool have_tier = false, have_n = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     std::string f = a[i], v;
+    bool inline_value = false;  // --flag=value (an empty value is still this flag's value)
     const auto eq = f.find('=');
-    if (f.rfind("--", 0) == 0 && eq != std::string::npos && f != "--set" && f != "--opt") {
+    if (f.rfind("--", 0) == 0 && eq != std::string::npos) {
       v = f.substr(eq + 1);
       f = f.substr(0, eq);
+      inline_value = true;
     }
     auto value = [&]() -> std::string {
-      if (!v.empty()) return v;
+      if (inline_value) {
+        if (v.empty()) throw ConfigError("command line", f, "a value after " + f + "=");
+        return v;
+      }
       if (i + 1 >= a.size()) throw ConfigError("command line", f, "expected a value after " + f);
       return a[++i];
     };
+    auto no_value = [&]() {
+      if (inline_value) throw ConfigError("command line", f, f + " takes no value");
+    };
     if (f == "--solver") req.solver = value();
-    else if (f == "--tier") { req.tier = value(); have_tier = true; }
-    else if (f == "--n") {
-      const double n = parse_number("n", value());
-      if (n < 1 || n != std::floor(n) || n > (1 << 20)) throw ConfigError("command line", "n", "expected an integer N >= 1");
-      req.n = (int)n;
-      have_n = true;
-    }
+    else if (f == "--tier") req.tier = value();
+    else if (f == "--n") req.n = (int)parse_count("n", value(), 1, 1 << 20);
     else if (f == "--set") req.sets.push_back(value());
     else if (f == "--opt") req.opts.push_back(value());
     else if (f == "--out") req.out_dir = value();
@@ -98,17 +119,26 @@ int cmd_run(const std::vector<std::string>& a) {
     }
     else if (f == "--restart") req.restart = value();
     else if (f == "--walltime") req.walltime = parse_walltime(value());
-    else if (f == "--no-snapshots") req.snapshots = false;
-    else if (f == "--max-steps") req.max_steps = (std::int64_t)parse_number("max-steps", value());
-    else if (f == "--quiet") req.progress = false;
-    else if (f == "--dry-run") req.dry_run = true;
-    else if (f.rfind("--", 0) == 0) throw ConfigError("command line", f, "unknown flag (see hydrobench --help)");
+    else if (f == "--no-snapshots") { no_value(); req.snapshots = false; }
+    else if (f == "--max-steps") req.max_steps = parse_count("max-steps", value(), 1, (1LL << 53));
+    else if (f == "--quiet") { no_value(); req.progress = false; }
+    else if (f == "--dry-run") { no_value(); req.dry_run = true; }
+    else if (f == "--replace") { no_value(); req.replace = true; }
+    else if (f.rfind("--", 0) == 0 || f.rfind("-", 0) == 0) throw ConfigError("command line", f, "unknown flag (see hydrobench --help)");
     else if (req.scene.empty()) req.scene = f;
     else throw ConfigError("command line", f, "unexpected argument");
   }
-  (void)have_tier;
-  (void)have_n;
+  for (auto& x : a)
+    if (!valid_utf8(x)) throw ConfigError("command line", "arguments", "UTF-8 text");
+  if (req.solver.empty() && req.restart.empty())
+    throw ConfigError("command line", "solver", "--solver NAME (see hydrobench list solvers)");
   if (req.scene.empty() && req.restart.empty()) throw ConfigError("command line", "scene", "expected a scene name (see hydrobench list scenes)");
+  // Batch schedulers send SIGTERM (Slurm, PBS) or SIGUSR1 (--signal=USR1@T) before the wall-clock
+  // limit: the run stops after its step, writes its checkpoint and ends "interrupted" (exit 5).
+  struct sigaction sa {};
+  sa.sa_handler = [](int sig) { request_interrupt(sig); };
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGTERM, SIGUSR1, SIGINT}) sigaction(sig, &sa, nullptr);
   const RunResult r = run(req);
   const auto& R = r.results;
   if (req.dry_run) {
@@ -119,6 +149,11 @@ int cmd_run(const std::vector<std::string>& a) {
             << r.status << " · " << R["steps"] << " steps · " << R["cpu_seconds"].get<double>() << " CPU s · "
             << R["updates_per_cpu_second"].get<double>() << " updates/CPU s\n";
   if (r.status == "failed") std::cerr << "error: " << R["error"].get<std::string>() << "\n";
+  if (r.status == "interrupted")
+    std::cout << "  interrupted by " << R.value("interrupted_by", "") << " after " << R["outputs"].size() << " output(s)"
+              << (req.out_dir.empty() ? "" : "; continue with --restart " + req.out_dir + "/checkpoint.h5") << "\n";
+  if (!R["outputs_beyond_t_end"].empty())
+    std::cout << "  outputs after t_end not written: " << R["outputs_beyond_t_end"].dump() << "\n";
   for (auto& [k, v] : R["summary"].items()) std::cout << "  " << k << " = " << v.dump() << "\n";
   if (!req.out_dir.empty()) std::cout << "results: " << req.out_dir << "/results.json\n";
   return r.exit_code();
@@ -175,6 +210,8 @@ int cmd_list(const std::vector<std::string>& a) {
 
 int cli_main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  // Messages are the harness' own: HDF5 would print its error stack for every failed call.
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
       std::cout << kUsage;
@@ -202,10 +239,16 @@ int cli_main(int argc, char** argv) {
     throw ConfigError("command line", cmd, "unknown command; expected run, list, reference, sweep, report, check or baseline (see --help)");
   } catch (const ConfigError& e) {
     std::cerr << "hydrobench: error: " << e.what() << "\n";
-    return 2;
+    return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "hydrobench: I/O error: " << e.what() << "\n";
+    return kExitIo;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hydrobench: out of memory (choose a smaller N or a machine with more memory)\n";
+    return kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "hydrobench: error: " << e.what() << "\n";
-    return 2;
+    return kExitBadInput;
   }
 }
 

@@ -132,7 +132,7 @@ DocSection accuracy_cost_section(ReportContext& c) {
           pc.push_back(p.cpu);
         }
       if (pe.empty()) continue;
-      const std::string file = "cost_" + scene + "_" + file_safe(cfg.label) + ".dat";
+      const std::string file = "cost_" + file_safe(scene) + "_" + file_safe(cfg.label) + ".dat";
       write_columns(c.fig_path(file), "N " + m.metric + " cpu_seconds (" + cfg.label + ")", {pn, pe, pc});
       plots += std::string(lines ? ", " : "") + gp_quote(file) + " u 3:2 w lp lw 2 pt 7 t " + gp_quote(cfg.label) +
                ", '' u 3:2:(sprintf('%d', $1)) w labels offset 0.8,0.6 font ',8' notitle";

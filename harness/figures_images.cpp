@@ -154,7 +154,7 @@ void sedov_slice_figures(ReportContext& c, DocSection& s) {
         p.at = sc->effective["initial"]["centre"][2].get<double>();
       const Snapshot& snap = fr[0].snap;
       const Raster img = slice(*sc, snap, p, [&](std::size_t i) { return std::log10(std::max(snap.u[i], 1e-300)); });
-      const std::string base = scene + "_logu_" + file_safe(r->label);
+      const std::string base = file_safe(scene) + "_logu_" + file_safe(r->label);
       write_raster(c.fig_path(base + ".dat"), img, "x y log10(u) (" + r->label + ", t = " + fmt_num(fr[0].t) + ")");
       const std::string body = palette() + "set title " + gp_quote(scene + " · " + r->label + " · N=" + std::to_string(r->n) +
                                                                  " · log10 u · t=" + fmt_num(fr[0].t, 3)) +
@@ -231,7 +231,7 @@ void blob_slice_figures(ReportContext& c, DocSection& s) {
       const int wind = sc->dim - 1;
       Plane p{wind, sc->dim == 3 ? 1 : 0, sc->dim == 3 ? 0 : -1, 0};
       if (sc->dim == 3) p.at = sc->effective["initial"]["centre"][0].get<double>();
-      const std::string base = scene + "_rho_slice_" + file_safe(r->label);
+      const std::string base = file_safe(scene) + "_rho_slice_" + file_safe(r->label);
       std::string body = palette() + "set multiplot layout " + std::to_string(fr.size()) + ",1 title " +
                          gp_quote(scene + " · " + r->label + " · N=" + std::to_string(r->n)) +
                          "\nset size ratio -1\nunset key\nset logscale cb\nset cbrange [0.8:12]\n";

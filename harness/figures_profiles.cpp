@@ -183,7 +183,7 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
         rr.push_back(norm(periodic_offset(*L.scene, L.snap.x[i], ctr)));
         rho.push_back(L.snap.rho[i]);
       }
-      const std::string base = scene + "_rho_" + file_safe(r->label);
+      const std::string base = file_safe(scene) + "_rho_" + file_safe(r->label);
       write_columns(c.fig_path(base + ".dat"), "r rho (" + r->label + (k > 1 ? ", every " + std::to_string(k) + "th element" : "") + ")",
                     {rr, rho});
       const double rmax = 0.5 * L.scene->box.length(0);

@@ -51,7 +51,7 @@ void blob_survival_figure(ReportContext& c, DocSection& s) {
         for (auto& m : R["scene_effective"].value("metrics", json::array()))
           if (m.is_object() && m.contains("tau_kh")) tau = m["tau_kh"].get<double>();
       if (tau <= 0) continue;
-      const std::string file = scene + "_surviving_" + file_safe(r->label) + ".dat";
+      const std::string file = file_safe(scene) + "_surviving_" + file_safe(r->label) + ".dat";
       if (write_series(c, *r, "surviving_fraction", tau, file)) series.push_back({r->label + " N=" + std::to_string(r->n), file});
     }
     if (series.empty()) continue;
@@ -59,7 +59,7 @@ void blob_survival_figure(ReportContext& c, DocSection& s) {
                              "\nset xlabel 't / tau_KH'\nset ylabel 'surviving fraction'\nset yrange [0:1.1]\nset key top right\n"
                              "set arrow from graph 0, first 0.5 to graph 1, first 0.5 nohead dt 2 lc rgb 'gray'\nplot " +
                              plot_lines(series);
-    s.figures({c.draw(scene + "_surviving_fraction", scene + ": mass with rho > 0.64 rho_cloud and T < 0.9 T_ambient over the "
+    s.figures({c.draw(file_safe(scene) + "_surviving_fraction", scene + ": mass with rho > 0.64 rho_cloud and T < 0.9 T_ambient over the "
                                                              "initial cloud mass, against t/tau_KH (dashed: one half, t_half)",
                       body)});
   }
@@ -87,13 +87,13 @@ void effect_series_figure(ReportContext& c, DocSection& s, const std::string& sc
                           const std::string& ylabel, const std::string& caption) {
   std::vector<Series> series;
   for (const RunRef* r : c.tier_runs(scene)) {
-    const std::string file = scene + "_" + metric + "_" + file_safe(r->label) + ".dat";
+    const std::string file = file_safe(scene) + "_" + metric + "_" + file_safe(r->label) + ".dat";
     if (write_series(c, *r, metric, 1, file)) series.push_back({r->label + " N=" + std::to_string(r->n), file});
   }
   if (series.empty()) return;
   const std::string body = "set title " + gp_quote(scene + ": " + ylabel) + "\nset xlabel 't'\nset ylabel " +
                            gp_quote(ylabel) + "\nset key top left\nplot " + plot_lines(series);
-  s.figures({c.draw(scene + "_" + metric, caption, body)});
+  s.figures({c.draw(file_safe(scene) + "_" + metric, caption, body)});
 }
 
 void effects_figures(ReportContext& c, DocSection& s) {

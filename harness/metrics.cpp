@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <sstream>
 
 #include "problems/ic_registry.hpp"
@@ -240,6 +241,7 @@ double crossing(const Profile& p, double level, double xa, double xb, double x_g
 }
 
 double local_spacing(const Profile& p, double x) {
+  if (p.x.empty()) throw std::runtime_error("no elements along the axis");
   std::size_t best = 0;
   for (std::size_t i = 0; i < p.x.size(); ++i)
     if (std::abs(p.x[i] - x) < std::abs(p.x[best] - x)) best = i;
@@ -266,6 +268,7 @@ void wave_metrics(const MetricContext& c, const json& p, json& out, bool want_sh
     qe[i] = e[i].rho;
   }
   const Profile ps = profile_along(c.snap, axis, qs, c.scene.dim), pe = profile_along(c.snap, axis, qe, c.scene.dim);
+  if (ps.x.size() < 2) throw std::runtime_error("fewer than two elements along the axis: no wave to locate");
   const double xc = x0 + w.contact * t;
   // The shock: the right one if it is a shock, else the left one.
   const bool right = w.right_shock;
@@ -616,14 +619,25 @@ void validate_metrics(const Scene& scene) {
   }
 }
 
-json evaluate_metrics(const MetricContext& ctx) {
+json evaluate_metrics(const MetricContext& ctx, json* errors) {
   json out = json::object();
   for (auto& req : ctx.scene.metrics)
     for (auto& m : metric_registry())
       if (m.name == req.name) {
         if (m.needs_exact && !ctx.exact) continue;
-        m.eval(ctx, req.params, out);
+        try {
+          if (ctx.snap.size() == 0) throw std::runtime_error("no elements in the domain (all have left through its boundaries)");
+          m.eval(ctx, req.params, out);
+        } catch (const std::exception& e) {
+          if (!out.contains(req.name)) out[req.name] = nullptr;
+          if (errors) (*errors)[req.name] = e.what();
+        }
       }
+  if (ctx.snap.size() == 0 || ctx.initial.size() == 0) {
+    for (const char* k : {"mass_rel_err", "momentum_err", "energy_rel_err"}) out[k] = nullptr;
+    if (errors) (*errors)["conservation"] = "no elements in the domain";
+    return out;
+  }
   // Conservation, every run (PROBLEMS.md definitions).
   const Totals a = totals(ctx.initial, ctx.scene.gamma), b = totals(ctx.snap, ctx.scene.gamma);
   double vmax = 0, cmax = 0;
@@ -645,7 +659,7 @@ void evaluate_series_metrics(const Scene& scene, const json& outputs, json& summ
   std::vector<double> t, v;
   if (wants("mode_growth_rate") || wants("mode_amplitude_rel_err")) {
     for (auto& o : outputs)
-      if (o["metrics"].contains("mode_amplitude")) {
+      if (o["metrics"].contains("mode_amplitude") && o["metrics"]["mode_amplitude"].is_number()) {
         t.push_back(o["time"].get<double>());
         v.push_back(o["metrics"]["mode_amplitude"].get<double>());
       }
@@ -689,7 +703,7 @@ void evaluate_series_metrics(const Scene& scene, const json& outputs, json& summ
       if (m.name == "t_half" && m.params.contains("tau_kh")) tau = m.params["tau_kh"].get<double>();
     double prev_t = 0, prev_f = 1, th = kNaN;
     for (auto& o : outputs) {
-      if (!o["metrics"].contains("surviving_fraction")) continue;
+      if (!o["metrics"].contains("surviving_fraction") || !o["metrics"]["surviving_fraction"].is_number()) continue;
       const double tt = o["time"].get<double>(), f = o["metrics"]["surviving_fraction"].get<double>();
       if (f < 0.5) {
         th = prev_t + (tt - prev_t) * (prev_f - 0.5) / (prev_f - f);

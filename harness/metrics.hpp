@@ -37,7 +37,9 @@ const std::vector<std::string>& series_metric_names();
 // Throws ConfigError for an unknown metric name.
 void validate_metrics(const Scene& scene);
 // All requested per-output metrics plus conservation errors, as a JSON object.
-nlohmann::json evaluate_metrics(const MetricContext& ctx);
+// A metric that cannot be evaluated on this snapshot (no elements left in the domain, no wave to
+// find) is not fatal: its value is null and `errors` (if given) maps its name to the reason.
+nlohmann::json evaluate_metrics(const MetricContext& ctx, nlohmann::json* errors = nullptr);
 // Adds series metrics (e.g. mode_growth_rate, t_half) into `summary` from results["outputs"].
 void evaluate_series_metrics(const Scene& scene, const nlohmann::json& outputs, nlohmann::json& summary,
                              const std::string& reference_dir);

@@ -36,9 +36,20 @@ Gnuplot find_gnuplot() {
   return g;
 }
 
+// Text from results files (labels, scene names) must stay text: inside single quotes gnuplot
+// expands nothing (backquotes are expanded only in double quotes) and '' is a literal quote, so
+// the only way out is a line break, which ends the command and lets the next line run, e.g. as
+// a shell escape "!cmd". Control characters (CR, LF, NUL, ESC, DEL, ...) are therefore dropped.
+std::string gp_text(const std::string& s) {
+  std::string o;
+  for (char c : s)
+    if ((unsigned char)c >= 0x20 && c != 0x7f && c != '`') o += c;  // no backquote either: inert in '', but never needed
+  return o;
+}
+
 std::string gp_quote(const std::string& s) {
   std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : gp_text(s)) o += c == '\'' ? std::string("''") : std::string(1, c);
   return o + "'";
 }
 
@@ -54,7 +65,7 @@ std::string file_safe(const std::string& label) {
 }
 
 void write_columns(const std::string& path, const std::string& header, const std::vector<std::vector<double>>& cols) {
-  std::string s = "# " + header + "\n";
+  std::string s = "# " + gp_text(header) + "\n";  // one comment line, whatever the labels hold
   const std::size_t n = cols.empty() ? 0 : cols[0].size();
   char buf[64];
   for (std::size_t i = 0; i < n; ++i) {
@@ -71,7 +82,7 @@ PlotOutcome render_plot(const Gnuplot& g, const std::string& dir, const std::str
                         int width, int height) {
   const std::string terminal = g.available ? g.terminal : "pngcairo";
   std::ostringstream gp;
-  gp << "# " << name << ".png: written by `hydrobench report`; rerun with `gnuplot " << name << ".gp` in this folder\n";
+  gp << "# " << gp_text(name) << ".png: written by hydrobench report; to redraw it, run gnuplot " << gp_text(name) << ".gp in this folder\n";
   if (terminal == "pngcairo") gp << "set terminal pngcairo size " << width << "," << height << " noenhanced font ',10'\n";
   else gp << "set terminal png size " << width << "," << height << " noenhanced\n";
   gp << "set output " << gp_quote(name + ".png") << "\n" << body << "\nunset output\n";

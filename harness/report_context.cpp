@@ -62,7 +62,10 @@ std::vector<const RunRef*> ReportContext::image_runs(const std::string& scene) c
 
 json full_results(const ReportContext& c, const RunRef& r) {
   try {
-    return read_json_file_or_throw(c.data.path_of(r, "results.json"));
+    const std::string path = c.data.path_of(r, "results.json");
+    json R = read_json_file_or_throw(path);
+    check_results_object(R, path, "");
+    return R;
   } catch (const std::exception&) {
     return nullptr;
   }

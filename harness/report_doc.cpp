@@ -49,11 +49,27 @@ std::string html_escape(const std::string& s) {
 
 namespace {
 
-std::string md_cell(const std::string& s) {
+// Markdown passes raw HTML through, so text that may come from a results file (labels, scene
+// names, error messages) has '<', '>' and '&' written as entities, and control characters (a line
+// break would start a new block: a heading, a list, an HTML block) as spaces. The harness' own
+// `code` spans keep their backquotes.
+std::string md_inline(const std::string& s) {
   std::string o;
   for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      default: o += (unsigned char)c < 0x20 || c == 0x7f ? ' ' : c;
+    }
+  }
+  return o;
+}
+
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char c : md_inline(s)) {
     if (c == '|') o += "\\|";
-    else if (c == '\n') o += ' ';
     else o += c;
   }
   return o.empty() ? " " : o;
@@ -88,21 +104,21 @@ std::string slurp(const std::string& path) {
 
 std::string render_markdown(const Doc& doc) {
   std::ostringstream o;
-  o << "# " << doc.title << "\n\n";
-  for (auto& l : doc.header_lines) o << l << "  \n";
+  o << "# " << md_inline(doc.title) << "\n\n";
+  for (auto& l : doc.header_lines) o << md_inline(l) << "  \n";
   o << "\n";
   for (auto& sec : doc.sections) {
-    o << "## " << sec.title << "\n\n";
+    o << "## " << md_inline(sec.title) << "\n\n";
     for (auto& b : sec.blocks) {
       switch (b.kind) {
-        case DocBlock::Kind::paragraph: o << b.text << "\n\n"; break;
+        case DocBlock::Kind::paragraph: o << md_inline(b.text) << "\n\n"; break;
         case DocBlock::Kind::list:
-          for (auto& i : b.items) o << "- " << i << "\n";
+          for (auto& i : b.items) o << "- " << md_inline(i) << "\n";
           o << "\n";
           break;
         case DocBlock::Kind::table: {
           const auto& t = b.table;
-          if (!t.caption.empty()) o << t.caption << "\n\n";
+          if (!t.caption.empty()) o << md_inline(t.caption) << "\n\n";
           if (t.header.empty()) break;
           o << "|";
           for (auto& h : t.header) o << " " << md_cell(h) << " |";
@@ -119,8 +135,8 @@ std::string render_markdown(const Doc& doc) {
         }
         case DocBlock::Kind::figure:
           for (auto& f : b.figures) {
-            if (f.missing) o << "*Figure not drawn: " << f.caption << " — " << f.why << "*\n\n";
-            else o << "![" << f.caption << "](" << f.png << ")  \n*" << f.caption << "*\n\n";
+            if (f.missing) o << "*Figure not drawn: " << md_inline(f.caption) << " — " << md_inline(f.why) << "*\n\n";
+            else o << "![" << md_inline(f.caption) << "](" << md_inline(f.png) << ")  \n*" << md_inline(f.caption) << "*\n\n";
           }
           break;
       }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -19,7 +20,9 @@
 #include "harness/metrics.hpp"
 #include "harness/paths.hpp"
 #include "harness/registry.hpp"
+#include "harness/run_dir.hpp"
 #include "harness/snapshot_io.hpp"
+#include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
 #include "solvers/cpu_clock.hpp"
 
@@ -141,14 +144,150 @@ json parse_opts(const std::vector<std::string>& opts) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw ConfigError("command line", "opt", "expected key=value, got '" + o + "'");
     const std::string k = o.substr(0, eq), v = o.substr(eq + 1);
-    try {
-      j[k] = json::parse(v);
-    } catch (...) {
-      j[k] = v;
-    }
+    if (!valid_utf8(o)) throw ConfigError("command line", "opt", "a UTF-8 key=value");
+    j[k] = parse_value_text(v, "command line", "opt " + k);
   }
   return j;
 }
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupt = 0;
+
+std::string scene_name_of(const std::string& name_or_path) {
+  if (name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".json"))
+    return fs::path(name_or_path).stem().string();
+  return name_or_path;
+}
+
+// What a continuation may change in the checkpoint's scene: when it ends and what it writes.
+bool continuation_key(const std::string& pointer) {
+  if (pointer == "/t_end" || pointer == "/outputs" || pointer.rfind("/outputs/", 0) == 0) return true;
+  // /tiers/<tier>/t_end
+  if (pointer.rfind("/tiers/", 0) == 0) {
+    const auto slash = pointer.find('/', 7);
+    return slash != std::string::npos && pointer.substr(slash) == "/t_end";
+  }
+  return false;
+}
+
+std::string dotted(const std::string& pointer) {
+  std::string d;
+  for (char c : pointer.substr(1)) d += c == '/' ? '.' : c;
+  return d;
+}
+
+// A --restart continues the checkpoint's run: anything on the command line that would change its
+// physics (scene, solver, tier, N, an option, a scene value other than t_end / outputs) and
+// disagrees with the checkpoint is refused, naming both values. Returns the scene JSON to run.
+json checked_restart_scene(const RunRequest& req, const Checkpoint& cp, const json& ckpt_scene,
+                           const std::string& ckpt_solver, const json& ckpt_opts) {
+  const std::string& file = req.restart;
+  auto disagree = [&](const std::string& what, const std::string& ckpt, const std::string& given) {
+    throw ConfigError("command line", what,
+                      "the checkpoint's " + what + " (" + ckpt + " in " + file + "), got " + given +
+                          "; a restart continues the checkpoint's run: start a new run to change it");
+  };
+  const std::string ckpt_name = ckpt_scene.value("name", "");
+  if (!req.scene.empty() && scene_name_of(req.scene) != ckpt_name) disagree("scene", ckpt_name, scene_name_of(req.scene));
+  if (!req.solver.empty() && req.solver != ckpt_solver) disagree("solver", ckpt_solver, req.solver);
+  if (!req.tier.empty() && req.tier != cp.string("harness/tier")) disagree("tier", cp.string("harness/tier"), req.tier);
+  if (req.n != 0 && req.n != cp.integer("harness/n")) disagree("n", std::to_string(cp.integer("harness/n")), std::to_string(req.n));
+  if (!req.opts.empty()) {
+    const SolverInfo& info = find_solver(ckpt_solver);
+    const SolverOptions was = SolverOptions::resolve(info.options, ckpt_opts);
+    const json given = parse_opts(req.opts);
+    const SolverOptions now = SolverOptions::resolve(info.options, given);
+    for (auto& [k, v] : given.items())
+      if (now.all().value(k, json()) != was.all().value(k, json()))
+        disagree("opt " + k, was.all().value(k, json()).dump(), now.all().value(k, json()).dump());
+  }
+  json scene = ckpt_scene;
+  apply_overrides(scene, req.sets);
+  for (auto& op : json::diff(ckpt_scene, scene)) {
+    const std::string ptr = op.value("path", "");
+    if (continuation_key(ptr)) continue;
+    const json::json_pointer jp(ptr);
+    const json was = ckpt_scene.contains(jp) ? ckpt_scene.at(jp) : json("absent");
+    const json now = scene.contains(jp) ? scene.at(jp) : json("absent");
+    disagree("set " + dotted(ptr), was.dump(), now.dump());
+  }
+  return scene;
+}
+
+// The harness' own arrays alone (initial and current snapshot views, exact solution samples)
+// take about this much per element, before any solver state.
+constexpr double kHarnessBytesPerElement = 320;
+
+double available_memory_bytes() {
+  double avail = 0;
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") avail = kb * 1024;
+  rlimit rl{};
+  if (getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && (avail == 0 || double(rl.rlim_cur) < avail))
+    avail = double(rl.rlim_cur);
+  return avail;
+}
+
+// Refuses a resolution the machine cannot hold before anything is allocated (it used to end in
+// a bare std::bad_alloc, or in the kernel's OOM killer, minutes into the set-up).
+void check_memory(const Scene& scene) {
+  const auto shape = scene.grid_shape();
+  const double elements = double(shape[0]) * shape[1] * shape[2];
+  const double need = elements * kHarnessBytesPerElement;
+  const double avail = available_memory_bytes();
+  if (avail > 0 && need > avail) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "N = %d gives %.3g elements, which need at least %.3g GiB (%.0f bytes an element "
+                  "before any solver state); this machine has %.3g GiB available",
+                  scene.n, elements, need / 1073741824.0, kHarnessBytesPerElement, avail / 1073741824.0);
+    throw IoError(buf);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGTERM: return "SIGTERM";
+    case SIGUSR1: return "SIGUSR1";
+    case SIGINT: return "SIGINT";
+    default: return "signal";
+  }
+}
+
+// The outputs a restart has already written are those at or before the checkpoint's time; the
+// scene's output list may have grown (a later t_end, more outputs after that time), but an output
+// before the checkpoint's time that the run did not write cannot be made any more.
+std::size_t continued_outputs(const Scene& scene, const json& done, double t_ckpt, const std::string& file) {
+  if (scene.t_end < t_ckpt * (1 - 1e-12))
+    throw ConfigError("command line", "set t_end",
+                      "an end time no earlier than the checkpoint's time " + std::to_string(t_ckpt) + " (" + file + ")");
+  std::size_t k = 0;
+  for (; k < scene.outputs.size() && scene.outputs[k] <= t_ckpt; ++k) {
+    const double t = scene.outputs[k];
+    const bool written = std::any_of(done.begin(), done.end(), [&](const json& o) {
+      return o.is_object() && o.contains("time") && o["time"].is_number() &&
+             std::abs(o["time"].get<double>() - t) <= 1e-12 * std::max(1.0, std::abs(t));
+    });
+    if (!written)
+      throw ConfigError("command line", "set outputs",
+                        "outputs after the checkpoint's time " + std::to_string(t_ckpt) + " (" + file + "), got " +
+                            std::to_string(t) + ", which the run has passed without writing");
+  }
+  return k;
+}
+
+}  // namespace
+
+void request_interrupt(int signal) noexcept { g_interrupt = signal; }
+int interrupt_requested() noexcept { return g_interrupt; }
 
 RunResult run(const RunRequest& req) {
   const double wall0 = wall_seconds();
@@ -159,18 +298,27 @@ RunResult run(const RunRequest& req) {
   Checkpoint restart_cp;
   if (!req.restart.empty()) {
     restart_cp = read_checkpoint(req.restart);
-    json eff = json::parse(restart_cp.string("harness/scene"));
+    const json ckpt_scene = parse_json_text(restart_cp.string("harness/scene"), req.restart, "harness/scene");
+    if (!ckpt_scene.is_object()) throw ConfigError(req.restart, "harness/scene", "a scene object");
+    solver_name = restart_cp.string("harness/solver");
+    given_opts = parse_json_text(restart_cp.string("harness/options"), req.restart, "harness/options");
+    if (!given_opts.is_object()) throw ConfigError(req.restart, "harness/options", "an options object");
+    const json eff = checked_restart_scene(req, restart_cp, ckpt_scene, solver_name, given_opts);
     scene = parse_scene(eff, req.restart, restart_cp.string("harness/tier"), (int)restart_cp.integer("harness/n"));
     // The tier the run started in, which its own checkpoints must record again: without it a run
     // restarted twice was re-read as the quick tier (KHI: t_end 2.1 instead of 8.4) and "completed"
     // at once.
     scene.tier = restart_cp.string("harness/tier");
-    solver_name = restart_cp.string("harness/solver");
-    given_opts = json::parse(restart_cp.string("harness/options"));
   } else {
-    SceneRequest sr{req.scene, problems_dir(), req.tier, req.n, req.sets};
+    if (solver_name.empty()) {
+      std::string names;
+      for (auto& s : solver_registry()) names += (names.empty() ? "" : ", ") + s.name;
+      throw ConfigError("command line", "solver", "--solver NAME, one of " + names);
+    }
+    const std::string tier = req.tier.empty() ? "quick" : req.tier;
+    SceneRequest sr{req.scene, problems_dir(), tier, req.n, req.sets};
     scene = load_scene(sr);
-    scene.tier = req.tier;
+    scene.tier = tier;
   }
   validate_metrics(scene);
   const SolverInfo& info = find_solver(solver_name);
@@ -184,12 +332,34 @@ RunResult run(const RunRequest& req) {
                  {"n", scene.n}, {"options", opts.all()}, {"scene_effective", scene.effective}};
     return r;
   }
+  check_memory(scene);
+  // The run directory is this run's alone: locked, and not holding another run's files.
+  RunDirLock lock;
   if (!req.out_dir.empty()) {
+    lock = RunDirLock(req.out_dir);
+    remove_stale_temporaries(req.out_dir);
+    std::vector<std::string> theirs = run_files_in(req.out_dir);
     std::error_code ec;
-    fs::create_directories(req.out_dir, ec);
-    if (ec) throw ConfigError("command line", "out", "cannot create directory " + req.out_dir + ": " + ec.message());
+    const bool continues_here =
+        !req.restart.empty() && fs::equivalent(fs::path(req.restart).parent_path().empty() ? "." : fs::path(req.restart).parent_path(),
+                                               req.out_dir, ec);
+    if (!theirs.empty() && !continues_here) {
+      if (!req.replace) {
+        std::string list;
+        for (auto& f : theirs) list += (list.empty() ? "" : ", ") + f;
+        throw ConfigError("command line", "out",
+                          "a directory of this run's own; " + req.out_dir + " holds another run's files (" + list +
+                              "): choose another --out, add --replace to remove them, or --restart " +
+                              (fs::path(req.out_dir) / "checkpoint.h5").string() + " to continue that run");
+      }
+      for (auto& f : theirs) {
+        const fs::path p = fs::path(req.out_dir) / f;
+        if (!req.restart.empty() && fs::equivalent(p, req.restart, ec)) continue;  // the one being continued
+        fs::remove(p, ec);
+        if (ec) throw IoError("cannot remove " + p.string() + " (--replace): " + ec.message());
+      }
+    }
   }
-
   RunResult res;
   json& R = res.results;
   R["schema"] = "hydrobench.results/1";
@@ -210,6 +380,7 @@ RunResult run(const RunRequest& req) {
                 {"flags", build::cxx_flags}, {"build_type", build::build_type}};
   R["machine"] = machine_info();
   R["outputs"] = json::array();
+  R["outputs_beyond_t_end"] = scene.outputs_beyond_t_end;
 
   auto solver = info.make();
   const auto exact = scene.initial->exact(scene);
@@ -249,8 +420,9 @@ RunResult run(const RunRequest& req) {
       solver->init_for_restart(scene, opts);
       solver->load(restart_cp);
       initial = get_snapshot(restart_cp, "harness/initial/");
-      next_out = (std::size_t)restart_cp.integer("harness/next_output");
-      R["outputs"] = json::parse(restart_cp.string("harness/outputs"));
+      R["outputs"] = parse_json_text(restart_cp.string("harness/outputs"), req.restart, "harness/outputs");
+      if (!R["outputs"].is_array()) throw ConfigError(req.restart, "harness/outputs", "an array of outputs");
+      next_out = continued_outputs(scene, R["outputs"], solver->time(), req.restart);
       cpu_solver = restart_cp.scalar("harness/cpu_solver");
       prior_wall = restart_cp.scalar("harness/wall");
       R["restarted_from"] = req.restart;
@@ -262,6 +434,10 @@ RunResult run(const RunRequest& req) {
     cpu_init = cpu_seconds() - c0;
 
     bool stop = false;
+    auto stop_reason = [&]() -> std::string {
+      if (g_interrupt) return signal_name(g_interrupt);
+      return req.max_steps > 0 && steps_this_run >= req.max_steps ? "max_steps" : "walltime";
+    };
     while (next_out < scene.outputs.size() && !stop) {
       const double t_out = scene.outputs[next_out];
       // The process CPU clock costs ~1.6 us a call here: read it per output interval and around
@@ -280,7 +456,7 @@ RunResult run(const RunRequest& req) {
           while (next_checkpoint <= solver->time()) next_checkpoint += req.checkpoint_every;
         }
         if ((req.walltime > 0 && wall_seconds() - wall0 > 0.9 * req.walltime) ||
-            (req.max_steps > 0 && steps_this_run >= req.max_steps)) {
+            (req.max_steps > 0 && steps_this_run >= req.max_steps) || g_interrupt) {
           stop = true;
           break;
         }
@@ -288,9 +464,12 @@ RunResult run(const RunRequest& req) {
       cpu_solver += cpu_seconds() - c0;
       if (stop && solver->time() < t_out) {
         status = "interrupted";
+        res.signal = g_interrupt;
+        R["interrupted_by"] = stop_reason();
         write_ckpt();
         break;
       }
+
       // ---- output ----
       c0 = cpu_seconds();
       Snapshot snap = solver->view();
@@ -298,7 +477,9 @@ RunResult run(const RunRequest& req) {
       json o;
       o["time"] = solver->time();
       o["step"] = solver->stats().steps;
-      o["metrics"] = evaluate_metrics(ctx);
+      json metric_errors = json::object();
+      o["metrics"] = evaluate_metrics(ctx, &metric_errors);
+      if (!metric_errors.empty()) o["metric_errors"] = metric_errors;
       cpu_metrics += cpu_seconds() - c0;
       if (!req.out_dir.empty() && req.snapshots) {
         c0 = cpu_seconds();
@@ -314,6 +495,15 @@ RunResult run(const RunRequest& req) {
       R["outputs"].push_back(o);
       if (req.keep_snapshots_in_memory) res.snapshots.push_back(std::move(snap));
       ++next_out;
+      if (stop && next_out < scene.outputs.size()) {
+        // The limit or the signal came in the step that reached this output: it is written, the
+        // run stops here (it used to end as "completed" with the later outputs missing).
+        status = "interrupted";
+        res.signal = g_interrupt;
+        R["interrupted_by"] = stop_reason();
+        write_ckpt();
+        break;
+      }
       if (req.checkpoint_every > 0 && next_out < scene.outputs.size()) write_ckpt();
     }
   } catch (const NumericalFailure& f) {

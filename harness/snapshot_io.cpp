@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "harness/atomic_file.hpp"
+#include "harness/hdf5_image.hpp"
 #include "solvers/common/errors.hpp"
 
 namespace hb {
@@ -175,12 +175,18 @@ void attr_array(H5::H5Object& o, const std::string& name, const H5::PredType& t,
   H5::DataSpace sp(1, &n);
   o.createAttribute(name, t, sp).write(t, v.data());
 }
-void attr_string(H5::H5Object& o, const std::string& name, const std::string& raw) {
+// An attribute lives in its object's header, which holds at most 64 KiB (compact storage, the
+// default file format): a longer text (a scene's description or notes) becomes a scalar string
+// dataset of the same name in the group, which has no limit; read_snapshot_parameters reads both.
+constexpr std::size_t kMaxAttributeText = 60000;
+
+void attr_string(H5::Group& g, const std::string& name, const std::string& raw) {
   const std::string s = escape_ascii(raw);
   H5::StrType t(H5::PredType::C_S1, s.size() + 1);
   t.setCset(H5T_CSET_ASCII);
   t.setStrpad(H5T_STR_NULLTERM);
-  o.createAttribute(name, t, scalar_space()).write(t, s.c_str());
+  if (s.size() > kMaxAttributeText) g.createDataSet(name, t, scalar_space()).write(s.c_str(), t);
+  else g.createAttribute(name, t, scalar_space()).write(t, s.c_str());
 }
 H5::EnumType bool_type() {
   H5::EnumType t(H5::PredType::NATIVE_INT8);
@@ -326,10 +332,10 @@ void write_snapshot(const std::string& path, const Snapshot& s, double box_size,
     throw std::invalid_argument("write_snapshot " + path + ": Snapshot arrays differ in length");
   const json flat = flatten_parameters(parameters);
 
-  AtomicOutput out(path);
   H5::Exception::dontPrint();
   try {
-    H5::H5File f(out.temp_path(), H5F_ACC_TRUNC);
+    Hdf5Image image;  // built in memory, written atomically (hdf5_image.hpp)
+    H5::H5File& f = image.file();
     {
       H5::Group h = f.createGroup("Header");
       attr_double(h, "BoxSize", box_size);
@@ -368,11 +374,10 @@ void write_snapshot(const std::string& path, const Snapshot& s, double box_size,
       H5::Group p = f.createGroup("Parameters");
       write_parameters(p, flat);
     }
-    f.close();
+    write_hdf5_image(image, path);
   } catch (const H5::Exception& e) {
-    throw std::runtime_error("cannot write snapshot " + path + ": " + e.getDetailMsg());
+    throw IoError("cannot write snapshot " + path + ": " + e.getDetailMsg());
   }
-  out.commit();
 }
 
 SnapshotHeader read_snapshot_header(const std::string& path) { return Reader(path).header(); }
@@ -441,6 +446,17 @@ json read_snapshot_parameters(const std::string& path) {
         a.read(H5::PredType::NATIVE_DOUBLE, v.data());
         out[name] = scalar ? json(v.at(0)) : json(v);
       }
+    }
+    // texts too long for an attribute (attr_string)
+    const hsize_t nobj = g.getNumObjs();
+    for (hsize_t i = 0; i < nobj; ++i) {
+      const std::string name = g.getObjnameByIdx(i);
+      if (g.childObjType(name) != H5O_TYPE_DATASET) continue;
+      auto ds = g.openDataSet(name);
+      if (ds.getTypeClass() != H5T_STRING) continue;
+      std::string s;
+      ds.read(s, ds.getStrType());
+      out[name] = unescape_ascii(s.c_str());
     }
   } catch (const H5::Exception& e) {
     throw ConfigError(path, "Parameters", "readable attributes (" + e.getDetailMsg() + ")");

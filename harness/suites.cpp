@@ -5,6 +5,7 @@
 #include <set>
 
 #include "harness/paths.hpp"
+#include "problems/json_text.hpp"
 #include "solvers/common/errors.hpp"
 
 namespace hb {
@@ -142,14 +143,7 @@ Suite parse_suite(const std::string& name, const json& j, const std::string& fil
 }  // namespace
 
 SuitesFile load_suites(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open the suites file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const std::exception& e) {
-    throw ConfigError(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  const json j = read_json_file(path);
   if (!j.is_object()) throw ConfigError(path, "", "expected a JSON object");
   SuitesFile f;
   f.path = path;

@@ -12,6 +12,7 @@
 
 #include "build_info.hpp"
 #include "harness/atomic_file.hpp"
+#include "problems/json_text.hpp"
 #include "harness/spawn.hpp"
 #include "harness/sweep_progress.hpp"
 #include "solvers/common/errors.hpp"
@@ -31,11 +32,11 @@ std::string utc_stamp(const char* fmt) {
 }
 
 json read_json_or_null(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return nullptr;
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return nullptr;
   try {
-    return json::parse(in);
-  } catch (...) {
+    return read_json_file(p.string());
+  } catch (const ConfigError&) {
     return nullptr;
   }
 }
@@ -54,7 +55,8 @@ std::vector<std::string> child_args(const std::string& exe, const PlannedRun& r,
   if (restart) {
     a.insert(a.end(), {"--restart", (dir / "checkpoint.h5").string()});
   } else {
-    a.insert(a.end(), {r.scene, "--solver", r.config.solver, "--tier", opt.tier, "--n", std::to_string(r.n)});
+    // The run's directory is the sweep's: a fresh attempt replaces what an earlier one left.
+    a.insert(a.end(), {r.scene, "--solver", r.config.solver, "--tier", opt.tier, "--n", std::to_string(r.n), "--replace"});
     for (auto& o : r.config.opts) a.insert(a.end(), {"--opt", o});
     for (auto& s : opt.sets) a.insert(a.end(), {"--set", s});
     if (r.seed >= 0) a.insert(a.end(), {"--set", "seed=" + std::to_string(r.seed)});
@@ -237,8 +239,8 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
     const fs::path dir = out / r.dir;
     json R = read_json_or_null(dir / "results.json");
     // A results.json from before this attempt (resume of an interrupted run) does not count unless
-    // the child wrote it: exit codes 0 and 3 are the runner's own.
-    if (R.is_null() || (e.exit_code != 0 && e.exit_code != 3)) {
+    // the child wrote it: exit codes 0, 3 and 5 (a signal: checkpoint written) are the runner's own.
+    if (R.is_null() || (e.exit_code != 0 && e.exit_code != 3 && e.exit_code != 5)) {
       const std::string why = e.describe() + (last_line(dir / "log.txt").empty() ? "" : ": " + last_line(dir / "log.txt"));
       R = stub_results(r, opt.tier, why);
       write_file_atomic((dir / "results.json").string(), R.dump(1) + "\n");

@@ -6,6 +6,7 @@
 
 #include "harness/paths.hpp"
 #include "harness/registry.hpp"
+#include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
 #include "solvers/options.hpp"
 
@@ -50,11 +51,7 @@ PlanConfig check_config(const SolverConfig& c) {
   for (auto& o : c.opts) {
     const auto eq = o.find('=');
     const std::string k = o.substr(0, eq), v = o.substr(eq + 1);
-    try {
-      given[k] = json::parse(v);
-    } catch (...) {
-      given[k] = v;
-    }
+    given[k] = parse_value_text(v, "command line", "solvers " + c.label);
   }
   const SolverOptions resolved = SolverOptions::resolve(it->options, given, "configuration " + c.label);
   // Runs are stored under the runner's own label, so results and directories always agree.

@@ -1,11 +1,14 @@
 #include "harness/sweep_results.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string_view>
 
+#include "problems/json_text.hpp"
 #include "solvers/common/errors.hpp"
 
 namespace hb {
@@ -26,15 +29,7 @@ std::vector<const ConfigColumn*> SweepData::columns_for(const std::vector<std::s
   return v;
 }
 
-json read_json_file_or_throw(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open");
-  try {
-    return json::parse(in);
-  } catch (const std::exception& e) {
-    throw ConfigError(path, "", std::string("not valid JSON: ") + e.what());
-  }
-}
+json read_json_file_or_throw(const std::string& path) { return read_json_file(path); }
 
 double run_metric(const json& R, const std::string& name, double t) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -99,18 +94,104 @@ std::string SweepData::path_of(const RunRef& r, const std::string& file) const {
 
 namespace {
 
-RunRef ref_of(const json& run, const json* results) {
+// A results file is input like any other: report reads what a user (or anyone who mails one)
+// hands it, so every field the report uses is checked for its type here, and names that become
+// file names are plain. `where` is the key path of this run in `file`.
+std::string text_field(const json& j, const char* key, const std::string& file, const std::string& where,
+                       const std::string& fallback) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_string()) throw ConfigError(file, where + key, "a string");
+  return j[key].get<std::string>();
+}
+
+long long int_field(const json& j, const char* key, const std::string& file, const std::string& where, long long fallback,
+                    long long lo, long long hi) {
+  if (!j.contains(key)) return fallback;
+  const json& v = j[key];
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
+    throw ConfigError(file, where + key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v.get<long long>();
+}
+
+bool plain_file_name(const std::string& n) {
+  if (n.empty() || n.size() > 200 || n[0] == '.' || n[0] == '-') return false;
+  for (char c : n)
+    if (!(std::isalnum((unsigned char)c) || c == '_' || c == '-' || c == '.' || c == '+')) return false;
+  return true;
+}
+
+// A label is a solver name and its non-default options (runner: opts.label()). It reaches figure
+// titles, file names, HTML and Markdown, so nothing else is allowed in it.
+bool plain_label(const std::string& l) {
+  if (l.empty() || l.size() > 400) return false;
+  for (char c : l)
+    if (!(std::isalnum((unsigned char)c) || std::string_view("_.,=+-[]:/").find(c) != std::string_view::npos)) return false;
+  return true;
+}
+
+// Run directories are relative and stay below the sweep's directory.
+bool safe_relative_dir(const std::string& d) {
+  if (d.empty() || d == ".") return true;
+  const fs::path p(d);
+  if (p.is_absolute()) return false;
+  for (auto& part : p)
+    if (part == ".." || part.string().empty()) return false;
+  for (char c : d)
+    if ((unsigned char)c < 0x20) return false;
+  return true;
+}
+
+}  // namespace
+
+void check_results_object(const json& R, const std::string& file, const std::string& where) {
+  if (!R.is_object()) throw ConfigError(file, where, "a run's results object");
+  if (R.contains("outputs")) {
+    if (!R["outputs"].is_array()) throw ConfigError(file, where + "outputs", "an array of outputs");
+    for (std::size_t i = 0; i < R["outputs"].size(); ++i) {
+      const json& o = R["outputs"][i];
+      const std::string w = where + "outputs." + std::to_string(i);
+      if (!o.is_object()) throw ConfigError(file, w, "an output object");
+      if (o.contains("time") && !o["time"].is_number()) throw ConfigError(file, w + ".time", "a number");
+      if (o.contains("metrics") && !o["metrics"].is_object()) throw ConfigError(file, w + ".metrics", "an object");
+      if (o.contains("snapshot") && (!o["snapshot"].is_string() || !plain_file_name(o["snapshot"].get<std::string>())))
+        throw ConfigError(file, w + ".snapshot", "a plain file name in the run's directory");
+    }
+  }
+  for (const char* k : {"summary", "phase_seconds", "counters", "options", "options_non_default", "scene_effective"})
+    if (R.contains(k) && !R[k].is_object() && !R[k].is_null()) throw ConfigError(file, where + k, "an object");
+  for (const char* k : {"scene", "label", "solver", "status", "tier", "error"})
+    if (R.contains(k) && !R[k].is_string() && !R[k].is_null()) throw ConfigError(file, where + k, "a string");
+  for (const char* k : {"steps", "element_updates", "cpu_seconds", "wall_seconds", "updates_per_cpu_second", "n"})
+    if (R.contains(k) && !R[k].is_number() && !R[k].is_null()) throw ConfigError(file, where + k, "a number");
+}
+
+namespace {
+
+RunRef ref_of(const json& run, const json* results, const std::string& file, const std::string& where) {
+  if (!run.is_object()) throw ConfigError(file, where.empty() ? "" : where.substr(0, where.size() - 1), "a run object");
+  if (results) check_results_object(*results, file, where.empty() ? "" : where + "results.");
   RunRef r;
-  r.scene = run.value("scene", "");
-  r.label = run.value("label", "");
-  r.solver = run.value("solver", "");
-  r.suite = run.value("suite", "");
-  r.n = run.value("n", 0);
-  r.seed = run.value("seed", -1);
-  r.dir = run.value("dir", "");
-  r.status = run.value("status", results ? results->value("status", "failed") : "not_run");
-  if (run.contains("roles"))
-    for (auto& x : run["roles"]) r.roles.push_back(x.get<std::string>());
+  r.scene = text_field(run, "scene", file, where, "");
+  if (!plain_file_name(r.scene))
+    throw ConfigError(file, where + "scene", "a plain scene name (letters, digits, '_', '-', '.', '+'), got \"" + r.scene + "\"");
+  r.label = text_field(run, "label", file, where, "");
+  if (!plain_label(r.label))
+    throw ConfigError(file, where + "label", "a solver label such as sph[kernel=quintic,cfl=0.3] (letters, digits and _ . , = + - [ ] : /)");
+  r.solver = text_field(run, "solver", file, where, "");
+  r.suite = text_field(run, "suite", file, where, "");
+  r.n = (int)int_field(run, "n", file, where, 0, 0, 1 << 20);
+  r.seed = (int)int_field(run, "seed", file, where, -1, -1, 1LL << 31);
+  r.dir = text_field(run, "dir", file, where, "");
+  if (!safe_relative_dir(r.dir)) throw ConfigError(file, where + "dir", "a relative directory below the sweep's, got \"" + r.dir + "\"");
+  const std::string fallback = results ? text_field(*results, "status", file, where, "failed") : "not_run";
+  r.status = text_field(run, "status", file, where, fallback);
+  if (run.contains("roles")) {
+    if (!run["roles"].is_array()) throw ConfigError(file, where + "roles", "an array of strings");
+    for (auto& x : run["roles"]) {
+      if (!x.is_string()) throw ConfigError(file, where + "roles", "an array of strings");
+      r.roles.push_back(x.get<std::string>());
+    }
+  }
   r.results = results;
   return r;
 }
@@ -125,26 +206,63 @@ SweepData load_sweep_data(const std::string& path) {
   if (d.dir.empty()) d.dir = ".";
   d.merged = read_json_file_or_throw(file.string());
   if (!d.merged.is_object()) throw ConfigError(file.string(), "", "expected a results object");
-  if (d.merged.contains("runs")) {
-    if (!d.merged["runs"].is_array()) throw ConfigError(file.string(), "runs", "expected an array");
-    d.tier = d.merged.value("tier", "");
-    for (auto& run : d.merged["runs"]) {
-      const json* R = run.contains("results") ? &run["results"] : nullptr;
-      d.runs.push_back(ref_of(run, R));
+  const std::string f = file.string();
+  try {
+    if (d.merged.contains("runs")) {
+      if (!d.merged["runs"].is_array()) throw ConfigError(f, "runs", "expected an array");
+      d.tier = text_field(d.merged, "tier", f, "", "");
+      for (std::size_t i = 0; i < d.merged["runs"].size(); ++i) {
+        const json& run = d.merged["runs"][i];
+        const json* R = run.is_object() && run.contains("results") ? &run["results"] : nullptr;
+        d.runs.push_back(ref_of(run, R, f, "runs." + std::to_string(i) + "."));
+      }
+      if (d.merged.contains("configs")) {
+        if (!d.merged["configs"].is_array()) throw ConfigError(f, "configs", "an array");
+        for (std::size_t i = 0; i < d.merged["configs"].size(); ++i) {
+          const json& c = d.merged["configs"][i];
+          const std::string w = "configs." + std::to_string(i) + ".";
+          if (!c.is_object()) throw ConfigError(f, w, "a configuration object");
+          ConfigColumn col{text_field(c, "label", f, w, ""), text_field(c, "solver", f, w, ""), true,
+                           text_field(c, "reason", f, w, ""), {}};
+          if (c.contains("available")) {
+            if (!c["available"].is_boolean()) throw ConfigError(f, w + "available", "true or false");
+            col.available = c["available"].get<bool>();
+          }
+          if (c.contains("only_scenes")) {
+            if (!c["only_scenes"].is_array()) throw ConfigError(f, w + "only_scenes", "an array of scene names");
+            for (auto& x : c["only_scenes"]) {
+              if (!x.is_string()) throw ConfigError(f, w + "only_scenes", "an array of scene names");
+              col.only_scenes.push_back(x.get<std::string>());
+            }
+          }
+          if (!plain_label(col.label)) throw ConfigError(f, w + "label", "a solver label (letters, digits and _ . , = + - [ ] : /)");
+          for (auto& sc : col.only_scenes)
+            if (!plain_file_name(sc)) throw ConfigError(f, w + "only_scenes", "plain scene names");
+          d.configs.push_back(col);
+        }
+      }
+      if (d.merged.contains("scenes")) {
+        if (!d.merged["scenes"].is_array()) throw ConfigError(f, "scenes", "an array");
+        for (std::size_t i = 0; i < d.merged["scenes"].size(); ++i) {
+          const json& sc = d.merged["scenes"][i];
+          const std::string w = "scenes." + std::to_string(i) + ".";
+          if (!sc.is_object()) throw ConfigError(f, w, "a scene object");
+          const std::string name = text_field(sc, "name", f, w, "");
+          if (!plain_file_name(name)) throw ConfigError(f, w + "name", "a plain scene name");
+        }
+      }
+    } else if (d.merged.contains("scene") && d.merged.contains("label")) {
+      // One run's results.json: a sweep of one run, living in its own directory.
+      json run = {{"scene", d.merged["scene"]}, {"label", d.merged["label"]}, {"solver", d.merged.value("solver", json(""))},
+                  {"n", d.merged.value("n", json(0))}, {"roles", {"tier"}}, {"dir", "."}};
+      d.tier = text_field(d.merged, "tier", f, "", "");
+      d.runs.push_back(ref_of(run, &d.merged, f, ""));
+      d.configs.push_back({d.runs[0].label, d.runs[0].solver, true, "", {}});
+    } else {
+      throw ConfigError(f, "", "neither a sweep's merged results.json (\"runs\") nor a run's results.json");
     }
-    if (d.merged.contains("configs"))
-      for (auto& c : d.merged["configs"])
-        d.configs.push_back({c.value("label", ""), c.value("solver", ""), c.value("available", true), c.value("reason", ""),
-                             c.value("only_scenes", std::vector<std::string>{})});
-  } else if (d.merged.contains("scene") && d.merged.contains("label")) {
-    // One run's results.json: a sweep of one run, living in its own directory.
-    json run = {{"scene", d.merged["scene"]}, {"label", d.merged["label"]}, {"solver", d.merged.value("solver", "")},
-                {"n", d.merged.value("n", 0)}, {"roles", {"tier"}}, {"dir", "."}};
-    d.tier = d.merged.value("tier", "");
-    d.runs.push_back(ref_of(run, &d.merged));
-    d.configs.push_back({d.runs[0].label, d.runs[0].solver, true, "", {}});
-  } else {
-    throw ConfigError(file.string(), "", "neither a sweep's merged results.json (\"runs\") nor a run's results.json");
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(f, "", std::string("a results file of hydrobench's layout (") + e.what() + ")");
   }
   // Columns for labels that ran but were not in the plan's configuration list (hand-merged files).
   for (auto& r : d.runs)

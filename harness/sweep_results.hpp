@@ -60,5 +60,7 @@ double run_metric(const nlohmann::json& results, const std::string& name, double
 
 // Reads a JSON file; throws ConfigError naming the path when it is missing or malformed.
 nlohmann::json read_json_file_or_throw(const std::string& path);
+// Throws ConfigError(file, where + key, ...) if a field the report reads has the wrong type.
+void check_results_object(const nlohmann::json& results, const std::string& file, const std::string& where);
 
 }  // namespace hb

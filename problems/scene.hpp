@@ -50,6 +50,7 @@ struct Scene {
   EffectParams effect_params;  // parameters of the listed effects (solvers/effects/effects.hpp)
   double t_end = 1;
   std::vector<double> outputs;  // output times, ascending, last == t_end
+  std::vector<double> outputs_beyond_t_end;  // listed outputs this tier's t_end does not reach
   std::string tier = "quick";
   int n = 0;                    // elements along x (cells: per axis scales with the box; particles: see ic)
   std::uint64_t seed = 1;

@@ -1,12 +1,14 @@
 #include "problems/scene_loader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "problems/ic_registry.hpp"
 #include "problems/json_reader.hpp"
+#include "problems/json_text.hpp"
 
 namespace hb {
 
@@ -19,18 +21,14 @@ std::string resolve_path(const std::string& name_or_path, const std::string& dir
   return (fs::path(dir) / (name_or_path + ".json")).string();
 }
 
-nlohmann::json read_json_file(const std::string& path, const std::string& asked, const std::string& dir) {
-  std::ifstream in(path);
-  if (!in) {
+nlohmann::json read_scene_file(const std::string& path, const std::string& asked, const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
     std::string known;
     for (auto& s : list_scenes(dir)) known += (known.empty() ? "" : ", ") + s;
     throw ConfigError(path, "", "no such scene '" + asked + "'; known scenes: " + known);
   }
-  try {
-    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  return read_json_file(path, /*comments=*/true);
 }
 
 void merge(nlohmann::json& base, const nlohmann::json& over) {
@@ -79,16 +77,34 @@ std::vector<std::string> list_scenes(const std::string& dir) {
   return names;
 }
 
-nlohmann::json load_scene_json(const std::string& name_or_path, const std::string& dir, std::string* file_out) {
+namespace {
+
+// `chain`: the files of the scenes that derive from this one, outermost first, so that a cycle of
+// `parent` keys (a -> b -> a) is refused with the cycle named instead of recursing until the
+// stack overflows.
+nlohmann::json load_scene_chain(const std::string& name_or_path, const std::string& dir, std::string* file_out,
+                                std::vector<std::string>& chain) {
   const std::string path = resolve_path(name_or_path, dir);
-  nlohmann::json j = read_json_file(path, name_or_path, dir);
+  std::error_code ec;
+  const std::string canon = fs::weakly_canonical(path, ec).string();
+  for (std::size_t i = 0; i < chain.size(); ++i)
+    if (chain[i] == canon) {
+      std::string cycle;
+      for (std::size_t k = i; k < chain.size(); ++k) cycle += fs::path(chain[k]).stem().string() + " -> ";
+      throw ConfigError(chain.back(), "parent", "a chain of parent scenes without a cycle, found " + cycle +
+                                                    fs::path(canon).stem().string());
+    }
+  if (chain.size() >= 32) throw ConfigError(path, "parent", "at most 32 levels of parent scenes");
+  nlohmann::json j = read_scene_file(path, name_or_path, dir);
   if (!j.is_object()) throw ConfigError(path, "", "a scene file holds one JSON object");
   if (file_out) *file_out = path;
   if (j.contains("parent")) {
     if (!j["parent"].is_string()) throw ConfigError(path, "parent", "expected the name of the scene this one derives from");
     const std::string parent = j["parent"].get<std::string>();
     if (parent == fs::path(path).stem().string()) throw ConfigError(path, "parent", "a scene cannot derive from itself");
-    nlohmann::json base = load_scene_json(parent, dir);
+    chain.push_back(canon);
+    nlohmann::json base = load_scene_chain(parent, dir, nullptr, chain);
+    chain.pop_back();
     base.erase("parent");
     base.erase("name");  // the derived scene is named after its own file
     base.erase("description");
@@ -100,17 +116,21 @@ nlohmann::json load_scene_json(const std::string& name_or_path, const std::strin
   return j;
 }
 
+}  // namespace
+
+nlohmann::json load_scene_json(const std::string& name_or_path, const std::string& dir, std::string* file_out) {
+  std::vector<std::string> chain;
+  return load_scene_chain(name_or_path, dir, file_out, chain);
+}
+
 void apply_override(nlohmann::json& j, const std::string& assignment, const std::string& origin) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError(origin, assignment, "expected key.path=value");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  if (!valid_utf8(text)) throw ConfigError(origin, path, "a UTF-8 value");
   nlohmann::json value;
-  try {
-    value = nlohmann::json::parse(text);
-  } catch (...) {
-    value = text;  // bare words are strings: --set boundary.0=outflow
-  }
+  value = parse_value_text(text, origin, path);
   nlohmann::json* node = &j;
   std::size_t start = 0;
   while (true) {
@@ -138,12 +158,36 @@ void apply_override(nlohmann::json& j, const std::string& assignment, const std:
   *node = value;
 }
 
+void apply_overrides(nlohmann::json& j, const std::vector<std::string>& sets, const std::string& origin) {
+  for (auto& a : sets) {
+    apply_override(j, a, origin);
+    if (a.rfind("t_end=", 0) == 0 && j.contains("tiers") && j["tiers"].is_object())
+      for (auto& [k, t] : j["tiers"].items())
+        if (t.is_object()) t.erase("t_end");
+  }
+}
+
+namespace {
+
+// Scene names become directory and file names (runs, figures) and report text: keep them plain.
+bool plain_name(const std::string& n) {
+  if (n.empty() || n.size() > 128 || n[0] == '.' || n[0] == '-') return false;
+  for (char c : n)
+    if (!(std::isalnum((unsigned char)c) || c == '_' || c == '-' || c == '.' || c == '+')) return false;
+  return true;
+}
+
+}  // namespace
+
 Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::string& tier_name, int n_override) {
   JsonReader r(j, file);
   Scene s;
   s.file = file;
   s.effective = j;
   s.name = r.string("name");
+  if (!plain_name(s.name))
+    r.fail("name", "a plain scene name (letters, digits, '_', '-', '.', '+'; at most 128 characters; the file's own "
+                   "name when absent), got \"" + s.name + "\"");
   s.parent = r.string_or("parent", "");
   s.description = r.string_or("description", "");
   s.source = r.string_or("source", "");
@@ -245,8 +289,14 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
     s.n = n_override;
   }
   s.t_end = t_end;
-  for (double t : outputs)
+  // An output beyond this tier's (or --set's) end time is the tier's choice (the quick KHI stops
+  // at 2.1 of the thesis' 8.4): not an error, but never dropped silently either: results.json
+  // lists it and `run` says so.
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const double t = outputs[i];
     if (t < t_end * (1 - 1e-12)) s.outputs.push_back(t);
+    else if (t > t_end * (1 + 1e-12)) s.outputs_beyond_t_end.push_back(t);
+  }
   std::sort(s.outputs.begin(), s.outputs.end());
   s.outputs.push_back(t_end);
 
@@ -295,13 +345,7 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
 Scene load_scene(const SceneRequest& req) {
   std::string file;
   nlohmann::json j = load_scene_json(req.name_or_path, req.problems_dir, &file);
-  for (auto& a : req.sets) {
-    apply_override(j, a);
-    // An explicit end time beats the tiers' own: `--set t_end=1` reads naturally.
-    if (a.rfind("t_end=", 0) == 0 && j.contains("tiers") && j["tiers"].is_object())
-      for (auto& [k, t] : j["tiers"].items())
-        if (t.is_object()) t.erase("t_end");
-  }
+  apply_overrides(j, req.sets);
   return parse_scene(j, file, req.tier, req.n);
 }
 

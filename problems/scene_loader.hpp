@@ -22,6 +22,9 @@ nlohmann::json load_scene_json(const std::string& name_or_path, const std::strin
                                std::string* file_out = nullptr);
 // Applies one "key.path=value" override (value parsed as JSON, else taken as a string).
 void apply_override(nlohmann::json& j, const std::string& assignment, const std::string& origin = "--set");
+// Applies the overrides in order; an explicit `t_end=` also drops the tiers' own end times
+// (`--set t_end=1` reads naturally).
+void apply_overrides(nlohmann::json& j, const std::vector<std::string>& sets, const std::string& origin = "--set");
 // Validates JSON into a Scene; `file` names the source in error messages.
 Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::string& tier, int n_override);
 Scene load_scene(const SceneRequest& req);

@@ -1,7 +1,9 @@
-// The two kinds of failure of DESIGN.md's error policy.
+// The three kinds of failure of DESIGN.md's error policy.
 //  - ConfigError: bad scene file, option or CLI argument. Exit status 2, nothing written.
 //  - NumericalFailure: NaN/Inf, non-positive density/pressure/energy, time step below a floor.
 //    Exit status 3; the results JSON records status "failed" with the text.
+//  - IoError: an I/O or resource failure (disk full, unwritable directory, not enough memory, a
+//    run directory in use). Exit status 4; the last good checkpoint stays intact.
 #pragma once
 #include <cstdint>
 #include <stdexcept>
@@ -26,6 +28,11 @@ class ConfigError : public std::runtime_error {
 
  private:
   std::string file_, key_, expected_;
+};
+
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct FailureInfo {

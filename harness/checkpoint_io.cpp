@@ -150,7 +150,25 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   }
 }
 
+namespace {
+
+Checkpoint read_checkpoint_file(const std::string& path);
+
+}  // namespace
+
+// A damaged file can make any HDF5 call throw (H5::Exception is not a std::exception: escaping,
+// it ended the process in std::terminate): all of them become the ConfigError of a bad input.
 Checkpoint read_checkpoint(const std::string& path) {
+  try {
+    return read_checkpoint_file(path);
+  } catch (const H5::Exception& e) {
+    throw ConfigError(path, "", "a readable hydrobench checkpoint (" + e.getDetailMsg() + ")");
+  }
+}
+
+namespace {
+
+Checkpoint read_checkpoint_file(const std::string& path) {
   H5::Exception::dontPrint();
   if (!std::filesystem::exists(path)) throw ConfigError(path, "", "an existing checkpoint file (file not found)");
   H5::H5File f = open_file(path);
@@ -181,5 +199,7 @@ Checkpoint read_checkpoint(const std::string& path) {
                              });
   return c;
 }
+
+}  // namespace
 
 }  // namespace hb

@@ -3,7 +3,7 @@
 // 4 I/O or resource failure, 5 interrupted by a signal).
 #include "harness/cli.hpp"
 
-#include <H5Epublic.h>
+#include <H5Cpp.h>
 #include <signal.h>
 
 #include <cmath>
@@ -248,6 +248,9 @@ int cli_main(int argc, char** argv) {
     return kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "hydrobench: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const H5::Exception& e) {  // not a std::exception; an HDF5 file it read was damaged
+    std::cerr << "hydrobench: error: HDF5: " << e.getFuncName() << ": " << e.getDetailMsg() << "\n";
     return kExitBadInput;
   }
 }

@@ -242,7 +242,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return 0;
   }
   if (args.empty()) {
-    err << "hydrobench reference: expected a solution name (riemann, sedov, noh, gresho)\n" << kUsage;
+    err << "hydrobench reference: error: expected a solution name (riemann, sedov, noh, gresho)\n" << kUsage;
     return 2;
   }
   const std::string& sub = args[0];
@@ -259,7 +259,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     else if (sub == "gresho")
       rc = gresho(args, buf);
     else {
-      err << "hydrobench reference: unknown solution '" << sub
+      err << "hydrobench reference: error: unknown solution '" << sub
           << "', expected one of riemann, sedov, noh, gresho\n"
           << kUsage;
       return 2;
@@ -267,11 +267,11 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     out << buf.str();
     return rc;
   } catch (const ArgError& e) {
-    err << "hydrobench reference " << sub << ": " << e.what() << "\n"
+    err << "hydrobench reference " << sub << ": error: " << e.what() << "\n"
         << "run 'hydrobench reference --help' for the formats\n";
     return 2;
   } catch (const std::invalid_argument& e) {
-    err << "hydrobench reference " << sub << ": " << e.what() << "\n";
+    err << "hydrobench reference " << sub << ": error: " << e.what() << "\n";
     return 2;
   }
 }

@@ -65,12 +65,13 @@ std::string ChildExit::describe() const {
   return "exit status " + std::to_string(exit_code);
 }
 
-ChildExit wait_any_child() {
+ChildExit wait_any_child(const volatile int* stop) {
   ChildExit e;
   int status = 0;
   pid_t pid;
   do {
     pid = ::waitpid(-1, &status, 0);
+    if (pid < 0 && errno == EINTR && stop && *stop) return e;
   } while (pid < 0 && errno == EINTR);
   if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
   e.pid = pid;

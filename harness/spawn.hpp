@@ -25,8 +25,9 @@ struct ChildExit {
   std::string describe() const;
 };
 
-// Blocks until any child exits (EINTR retried).
-ChildExit wait_any_child();
+// Blocks until any child exits (EINTR retried). If `stop` is given and non-zero after a signal
+// interrupted the wait, returns at once with pid -1 (the caller then forwards the signal).
+ChildExit wait_any_child(const volatile int* stop = nullptr);
 
 // Runs a command (looked up on PATH) to completion, stdin from /dev/null, stdout+stderr captured
 // (for gnuplot); returns the exit code (-1 if it could not start or was killed).

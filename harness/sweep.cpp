@@ -1,5 +1,6 @@
 #include "harness/sweep.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "build_info.hpp"
 #include "harness/atomic_file.hpp"
 #include "problems/json_text.hpp"
+#include "harness/run_dir.hpp"
 #include "harness/spawn.hpp"
 #include "harness/sweep_progress.hpp"
 #include "solvers/common/errors.hpp"
@@ -163,6 +165,10 @@ json merge_sweep(const std::string& dir_s) {
   return m;
 }
 
+namespace {
+volatile int g_sweep_signal = 0;
+}  // namespace
+
 SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   SweepOptions opt = opt_in;
   const SuitesFile suites = load_suites();
@@ -177,7 +183,9 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   const fs::path out(opt.out);
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) throw ConfigError("command line", "out", "cannot create " + opt.out + ": " + ec.message());
+  if (ec) throw IoError("cannot create " + opt.out + ": " + ec.message());
+  // One sweep a directory: a second one would write stub results into runs the first is making.
+  const RunDirLock lock(opt.out);
   json plan_json = plan.to_json();
   if (opt.resume) {
     const json old = read_json_or_null(out / "plan.json");
@@ -248,8 +256,23 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
     account(i, R.value("status", "failed"), R.value("cpu_seconds", 0.0), true);
   };
 
-  while (next < plan.runs.size() || !running.empty()) {
-    while (next < plan.runs.size() && int(running.size()) < opt.jobs) {
+  // SIGTERM / SIGUSR1 / SIGINT (a batch scheduler's notice): no new runs; the signal goes on to
+  // the running ones, which checkpoint and end "interrupted"; the sweep then merges what it has
+  // and ends with exit 5, for `--resume` to carry on.
+  g_sweep_signal = 0;
+  struct sigaction sa {}, old_term {}, old_usr1 {}, old_int {};
+  sa.sa_handler = [](int sig) { g_sweep_signal = sig; };
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, &old_term);
+  sigaction(SIGUSR1, &sa, &old_usr1);
+  sigaction(SIGINT, &sa, &old_int);
+  bool forwarded = false;
+  while ((next < plan.runs.size() && !g_sweep_signal) || !running.empty()) {
+    if (g_sweep_signal && !forwarded) {
+      for (auto& [pid, i] : running) ::kill(pid, g_sweep_signal);
+      forwarded = true;
+    }
+    while (next < plan.runs.size() && int(running.size()) < opt.jobs && !g_sweep_signal) {
       const std::size_t i = next++;
       const PlannedRun& r = plan.runs[i];
       const fs::path dir = out / r.dir;
@@ -278,7 +301,8 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
       }
     }
     if (running.empty()) continue;
-    const ChildExit e = wait_any_child();
+    const ChildExit e = wait_any_child(&g_sweep_signal);
+    if (e.pid < 0) continue;  // a signal: forward it above
     auto it = running.find(e.pid);
     if (it == running.end()) continue;  // not one of ours
     const std::size_t i = it->second;
@@ -286,6 +310,13 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
     finish(i, e);
   }
 
+  sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGUSR1, &old_usr1, nullptr);
+  sigaction(SIGINT, &old_int, nullptr);
+  sum.signal = g_sweep_signal;
+  if (sum.signal && !opt.quiet)
+    log << "sweep interrupted by signal " << sum.signal << ": " << plan.runs.size() - next
+        << " run(s) not started; continue with --resume\n";
   sum.wall_seconds = progress.elapsed();
   meta["finished"] = utc_stamp("%Y-%m-%dT%H:%M:%SZ");
   meta["wall_seconds"] = earlier_wall + sum.wall_seconds;
@@ -380,7 +411,7 @@ int sweep_cli(const std::vector<std::string>& a) {
             << s.interrupted << " interrupted; " << s.resumed << " kept from before) in "
             << SweepProgress::clock(s.wall_seconds) << " wall, " << s.cpu_seconds << " CPU s\n"
             << "results: " << s.out << "/results.json\n";
-  return 0;
+  return s.signal ? 5 : 0;
 }
 
 }  // namespace hb

@@ -20,6 +20,7 @@ struct SweepSummary {
   std::string out;
   int total = 0, completed = 0, failed = 0, interrupted = 0, resumed = 0;
   double wall_seconds = 0, cpu_seconds = 0;
+  int signal = 0;  // the signal that stopped the sweep early (exit 5), 0 if none
 };
 
 // Plans, runs and merges. Throws ConfigError for bad options (nothing is run or written).
@@ -29,7 +30,8 @@ SweepSummary run_sweep(const SweepOptions& opt, std::ostream& progress);
 // it is also safe to call on a half-finished sweep). Returns what it wrote.
 nlohmann::json merge_sweep(const std::string& dir);
 
-// `hydrobench sweep ...` (exit 0 when the sweep ran, whatever the runs' outcome; 2 bad input).
+// `hydrobench sweep ...` (exit 0 when the sweep ran, whatever the runs' outcome; 2 bad input;
+// 4 its directory is another sweep's; 5 stopped by SIGTERM / SIGUSR1 / SIGINT, --resume goes on).
 int sweep_cli(const std::vector<std::string>& args);
 
 }  // namespace hb

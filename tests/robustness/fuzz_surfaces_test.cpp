@@ -91,7 +91,7 @@ TEST(FuzzSurfaces, CommandLine) {
   std::vector<std::vector<std::string>> seeds;
   for (auto& l : lines_of(kCorpus / "command_lines.jsonl")) seeds.push_back(json::parse(l).get<std::vector<std::string>>());
   const fs::path d = scratch("fuzz_cli");
-  const ProcOptions in_scratch{d.string(), -1, {{"HYDROBENCH_GNUPLOT", "/nonexistent"}}};
+  const ProcOptions in_scratch = in_dir(d.string(), {{"HYDROBENCH_GNUPLOT", "/nonexistent"}});
   int k = 0;
   for (auto& s : seeds) expect_clean("command line", join(s), hydrobench(s, in_scratch), {0, 2}), ++k;
   for (; k < 150; ++k) {
@@ -270,7 +270,7 @@ TEST(FuzzSurfaces, ResultsFilesForReportAndCheck) {
   }
   const auto hostile = hostile_values();
   std::mt19937_64 rng(31337);
-  const ProcOptions no_gnuplot{d.string(), -1, {{"HYDROBENCH_GNUPLOT", "/nonexistent"}}};
+  const ProcOptions no_gnuplot = in_dir(d.string(), {{"HYDROBENCH_GNUPLOT", "/nonexistent"}});
   const json replacements[] = {json::object(), json::array(), json(nullptr), json(-1), json(1e308), json("x"), json(true),
                                json::array({json::object()})};
   for (int k = 0; k < 90; ++k) {

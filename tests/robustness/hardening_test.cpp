@@ -67,7 +67,7 @@ TEST(Hardening, ReportRefusesALabelThatWouldRunACommand) {
     json R = good;
     R["label"] = label;
     write_text(d / "run/results.json", R.dump());
-    const ProcResult r = hydrobench({"report", (d / "run").string()}, {d.string()});
+    const ProcResult r = hydrobench({"report", (d / "run").string()}, in_dir(d.string()));
     EXPECT_FALSE(r.crashed()) << r.describe();
     EXPECT_EQ(r.exit_code, 2) << r.describe();
     EXPECT_NE(r.output.find("label"), std::string::npos) << r.output;
@@ -78,7 +78,7 @@ TEST(Hardening, ReportRefusesALabelThatWouldRunACommand) {
   }
   // The real label: the report is drawn and every script it wrote is inert.
   write_text(d / "run/results.json", good.dump());
-  const ProcResult r = hydrobench({"report", (d / "run").string()}, {d.string()});
+  const ProcResult r = hydrobench({"report", (d / "run").string()}, in_dir(d.string()));
   ASSERT_EQ(r.exit_code, 0) << r.describe();
   int scripts = 0;
   expect_inert_scripts(d / "run", &scripts);
@@ -138,7 +138,7 @@ TEST(Hardening, DiskFullIsAnIoErrorThatKeepsTheLastCheckpoint) {
   // Every file write past 50 KB fails with EFBIG (SIGXFSZ ignored), as on a full disk.
   const ProcResult r = hydrobench({"run", "--restart", (run / "checkpoint.h5").string(), "--out", run.string(), "--quiet",
                                    "--checkpoint-every", "0.001"},
-                                  {.fsize_limit = 50000});
+                                  file_size_limit(50000));
   ASSERT_FALSE(r.crashed()) << r.describe();
   EXPECT_EQ(r.exit_code, 4) << r.describe();
   EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
@@ -149,7 +149,7 @@ TEST(Hardening, DiskFullIsAnIoErrorThatKeepsTheLastCheckpoint) {
   EXPECT_FALSE(fs::exists(run / ".hydrobench.lock"));
   // A snapshot that does not fit either.
   const ProcResult s = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "4000", "--out", (d / "snap").string(), "--quiet"},
-                                  {.fsize_limit = 50000});
+                                  file_size_limit(50000));
   ASSERT_FALSE(s.crashed()) << s.describe();
   EXPECT_EQ(s.exit_code, 4) << s.describe();
   EXPECT_TRUE(leftover_temporaries(d).empty());
@@ -179,7 +179,7 @@ TEST(Hardening, ParentCycleIsRefusedNamingTheCycle) {
   fs::create_directories(home / "problems");
   write_text(home / "problems/a.json", R"({"parent": "b", "description": "a"})");
   write_text(home / "problems/b.json", R"({"parent": "a", "description": "b"})");
-  const ProcOptions o{.env = {{"HYDROBENCH_HOME", home.string()}}};
+  const ProcOptions o = with_env({{"HYDROBENCH_HOME", home.string()}});
   for (const auto& args : std::vector<std::vector<std::string>>{{"run", "a", "--solver", "cartesian", "--dry-run"}, {"list", "scenes"}}) {
     const ProcResult r = hydrobench(args, o);
     ASSERT_FALSE(r.crashed()) << r.describe();
@@ -412,7 +412,7 @@ TEST(Hardening, AnInvalidSceneInsideACheckpointNamesTheCheckpoint) {
                         "--no-snapshots"}).exit_code, 0);
   hb::Checkpoint cp = hb::read_checkpoint((d / "checkpoint.h5").string());
   json scene = json::parse(cp.string("harness/scene"));
-  for (const std::string bad : {std::string("{not json"), json({{"dimension", 7}}).dump(), [&] {
+  for (const std::string& bad : {std::string("{not json"), json({{"dimension", 7}}).dump(), [&] {
                                   json s = scene;
                                   s["gamma"] = -1;
                                   return s.dump();
@@ -461,4 +461,38 @@ TEST(Hardening, SigtermAndSigusr1WriteACheckpointAndEndInterrupted) {
     EXPECT_GT(read_json(d / "results.json")["steps"].get<long>(), R["steps"].get<long>());
     fs::remove_all(d);
   }
+}
+
+TEST(Hardening, ASweepPassesTheSignalOnAndResumes) {
+  const fs::path d = scratch("sweepsig");
+  const std::vector<std::string> sweep = {"sweep", "--tier", "quick", "--scenes", "kelvin_helmholtz", "--solvers", "cartesian",
+                                          "--ladder", "128", "--set", "t_end=0.6", "--jobs", "1", "--out", (d / "s").string()};
+  Child c(sweep);
+  // Wait for the run to be stepping (its directory's lock), then signal the sweep alone.
+  bool started = false;
+  for (int i = 0; i < 500 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::error_code ec;
+    for (auto& e : fs::recursive_directory_iterator(d / "s", ec))
+      if (e.path().filename() == ".hydrobench.lock" && e.path().parent_path() != d / "s") started = true;
+  }
+  ASSERT_TRUE(started);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  c.kill(SIGTERM);
+  const ProcResult r = c.wait();
+  ASSERT_FALSE(r.crashed()) << r.describe();
+  EXPECT_EQ(r.exit_code, 5) << r.describe();
+  EXPECT_FALSE(fs::exists(d / "s/.hydrobench.lock"));
+  int interrupted = 0;
+  for (auto& e : fs::recursive_directory_iterator(d / "s"))
+    if (e.path().filename() == "results.json" && e.path().parent_path() != d / "s")
+      interrupted += read_json(e.path()).value("status", "") == "interrupted";
+  EXPECT_EQ(interrupted, 1) << r.output;
+  std::vector<std::string> resume = sweep;
+  resume.push_back("--resume");
+  const ProcResult again = hydrobench(resume);
+  EXPECT_EQ(again.exit_code, 0) << again.describe();
+  const json merged = read_json(d / "s/results.json");
+  for (auto& run : merged["runs"]) EXPECT_EQ(run.value("status", ""), "completed") << run.dump().substr(0, 300);
+  fs::remove_all(d);
 }

@@ -30,6 +30,23 @@ struct ProcOptions {
   std::vector<std::pair<std::string, std::string>> env;  // added to the environment
 };
 
+inline ProcOptions in_dir(const std::string& cwd, std::vector<std::pair<std::string, std::string>> env = {}) {
+  ProcOptions o;
+  o.cwd = cwd;
+  o.env = std::move(env);
+  return o;
+}
+inline ProcOptions file_size_limit(long bytes) {
+  ProcOptions o;
+  o.fsize_limit = bytes;
+  return o;
+}
+inline ProcOptions with_env(std::vector<std::pair<std::string, std::string>> env) {
+  ProcOptions o;
+  o.env = std::move(env);
+  return o;
+}
+
 struct ProcResult {
   int exit_code = -1;         // -1 when killed by a signal
   int signal = 0;

@@ -1,6 +1,8 @@
 // The CI regression guard (label `regression`: this folder's tests): runs the quick CI subset of
 // problems/suites/suites.json (suite "ci": sod_toro1 128, sod 320, gresho 32^2, sedov_2d 32^2,
-// sound_wave 64, noh_2d 50^2, einfeldt_123 and toro3 128, cold_flow 32^2, with cartesian and exact)
+// sound_wave 64, noh_2d 50^2, einfeldt_123 and toro3 128, cold_flow 32^2, with every solver
+// configuration of the quick tier: cartesian, cartesian[order=1], exact, voronoi, sph, tsph, mfm, mfv;
+// 72 runs, about a minute of CPU; a guard that covers one family does not guard the comparison)
 // through the hydrobench binary and checks it against the committed reports/baselines/quick.json,
 // so CI fails when accuracy regresses; then proves on those same real results that the guard
 // catches a worsened copy.

@@ -89,7 +89,7 @@ foreach(s voronoi sph mfm)
     endif()
   endif()
 endforeach()
-hb_library(hb_harness DIRS harness EXCLUDE "harness/main\\.cpp$"
+hb_library(hb_harness DIRS harness harness/metrics EXCLUDE "harness/main\\.cpp$"
            DEPS ${HB_SOLVER_LIBS} hb_core HDF5::HDF5)
 target_compile_definitions(hb_harness PUBLIC HB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

@@ -253,8 +253,12 @@ TEST(SweepPlan, LargestRunUnderTheBudgetWritesTheImagesWhenTheTierRunIsSkipped) 
     const bool has = std::count(r.roles.begin(), r.roles.end(), "images") == 1;
     images += has;
     EXPECT_EQ(has, r.scene == "gresho" && r.n == 16) << r.dir;
-    if (has) EXPECT_TRUE(r.snapshots) << r.dir;
-    if (r.scene == "gresho" && r.n == 8) EXPECT_FALSE(r.snapshots) << r.dir;
+    if (has) {
+      EXPECT_TRUE(r.snapshots) << r.dir;
+    }
+    if (r.scene == "gresho" && r.n == 8) {
+      EXPECT_FALSE(r.snapshots) << r.dir;
+    }
   }
   EXPECT_EQ(images, 1);  // sod_toro1 keeps its tier run at 32, which writes the snapshots itself
 }

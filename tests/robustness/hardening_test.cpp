@@ -361,8 +361,9 @@ TEST(Hardening, CommandLineValuesAreCheckedWhole) {
       {"run", "sod"},  // no --solver: not silently cartesian
       {"run", "sod", "--solver", "cartesian", "--quiet=yes"},
   };
+  const fs::path d = scratch("cli");
   for (auto& a : bad) {
-    const ProcResult r = hydrobench(a);
+    const ProcResult r = hydrobench(a, in_dir(d.string()));
     std::string line;
     for (auto& x : a) line += x + " ";
     SCOPED_TRACE(line);
@@ -370,7 +371,8 @@ TEST(Hardening, CommandLineValuesAreCheckedWhole) {
     EXPECT_EQ(r.exit_code, 2) << r.describe();
     EXPECT_NE(r.output.find("command line"), std::string::npos) << r.output;
   }
-  EXPECT_FALSE(fs::exists("somewhere"));
+  EXPECT_FALSE(fs::exists(d / "somewhere"));
+  fs::remove_all(d);
 }
 
 TEST(Hardening, SceneValuesNameTheirFile) {

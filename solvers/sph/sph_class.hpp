@@ -1,0 +1,152 @@
+// The SPH solver's class: its state (structure of arrays over particles), settings and workspace.
+// Part of the one translation unit sph_solver.cpp, which includes it once, in its order: the rooms of
+// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "problems/ic_builders.hpp"
+#include "problems/outflow_buffer.hpp"
+#include "solvers/common/errors.hpp"
+#include "solvers/common/kernels.hpp"
+#include "solvers/common/neighbours.hpp"
+#include "solvers/common/smoothing_length.hpp"
+#include "solvers/effects/effects.hpp"
+#include "solvers/sph/interactions.hpp"
+#include "solvers/sph/sph_solver.hpp"
+#include "solvers/cpu_clock.hpp"
+#include "solvers/step_clock.hpp"
+
+namespace hb::sph {
+namespace {
+
+double cpu_seconds() { return process_cpu_seconds(); }
+
+constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread
+constexpr double kSearchSlack = 1.08;       // gather radius / previous H (x1.6 when too small)
+
+template <class V>
+void fit(V& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 8);
+  v.resize(n);
+}
+
+struct ImageTransform {
+  std::array<double, 3> sv{1, 1, 1};
+  bool mirror = false, inflow = false;
+  Primitive inflow_state;
+};
+
+template <int Dim>
+class Sph final : public Solver {
+ public:
+  explicit Sph(const Settings& s) : set_(s) {}
+  std::string_view name() const override { return "sph"; }
+  void init(const Scene& scene, const SolverOptions& opts) override;
+  void init_for_restart(const Scene& scene, const SolverOptions& opts) override {
+    restarting_ = true;
+    init(scene, opts);
+    restarting_ = false;
+  }
+  double advance(double t_stop) override;
+  double time() const override { return t_; }
+  Snapshot view() const override;
+  StepStats stats() const override;
+  void save(Checkpoint& c) const override;
+  void load(const Checkpoint& c) override;
+
+ private:
+  struct Workspace {
+    CellGrid grid;
+    std::vector<Part> pk;
+    std::vector<double> divv, curl;
+    std::vector<std::vector<NeighbourEntry>> parts;  // per-thread gather lists
+    std::vector<std::uint32_t> goff;                 // gather list sizes, then offsets
+    std::vector<std::uint32_t> nb_off, fill;         // symmetric lists
+    std::vector<NeighbourEntry> gl, nb;
+    std::size_t bytes() const;
+  };
+
+  bool psph() const { return set_.formulation == Formulation::psph; }
+  double u_from(double s, double rho) const {
+    return psph() ? s : s * std::pow(rho, gamma_ - 1) / (gamma_ - 1);
+  }
+  void density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
+               std::vector<double>& H, Workspace& w) const;
+  void build_lists(int nth, Workspace& w) const;
+  void update_alpha(double dt, Workspace& w);
+  void forces(const std::vector<Vec3>& pos, Workspace& w);
+  void image_part(Part& p, std::uint8_t code) const;
+  bool settles(const Scene& scene, const ElementSet& e) const;
+  void settle(const Scene& scene, const ElementSet& e);
+  bool restarting_ = false;  // init_for_restart: the settled positions come from the checkpoint
+  void step(double dt);
+  double next_dt() const;
+  void health_check() const;
+  [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
+  // s after adding ds, kept positive (half of the old value where the update would cross zero)
+  double positive(double s, double ds, std::int64_t& floors) const {
+    const double t = s + ds;
+    if (t > 0) return t;
+    ++floors;
+    return 0.5 * s;
+  }
+
+  Settings set_;
+  Kernel kernel_;
+  ParticleDomain dom_;
+  BufferedParticles measured_;  // the scene's box within the evolved domain (outflow buffers); e empty
+  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0, H_cap_ = 1;
+  std::array<ImageTransform, 125> xf_{};
+
+  std::vector<Vec3> x_, v_, acc_;
+  std::vector<double> m_, s_, ds_, H_, alpha_, divv_old_, vsig_;
+  Workspace ws_;
+  std::vector<Vec3> vp_;  // predicted velocities
+  std::vector<double> sp_;
+
+  double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
+  std::int64_t steps_ = 0, updates_ = 0, floors_ = 0, wall_reflections_ = 0, settle_sweeps_ = 0;
+  double sec_density_ = 0, sec_forces_ = 0, sec_update_ = 0;
+
+  // Effects (solvers/effects/effects.hpp), built only when the scene lists them; a hydro-only run
+  // takes none of these branches (each is tested once per step, outside the particle loops).
+  //  gravity.uniform: g joins the acceleration of every force evaluation (effect_rates), so both
+  //   half kicks and the prediction of the KDK leapfrog carry it: a free fall is integrated exactly
+  //   and the work v.g appears as kinetic energy (u and A are untouched: gravity does no work on the
+  //   thermal energy). Reflective walls along g are held in hydrostatic balance by a frozen layer of
+  //   particles (H15 §4.8 fixes the particles near the Rayleigh-Taylor walls; as solvers/mfm does): the
+  //   particles within `wall_layer` support radii H of such a wall at t = 0 keep x, v and u (or A) and
+  //   act only as neighbours. Two supports, not one: a free particle then interacts only with frozen
+  //   particles whose own sums (pressure, density, grad-h terms) hold no wall mirror images, which
+  //   bend the smoothed hydrostatic profile at the wall. (Measured, docs/sph.md: 0, 1 and 2 supports hold
+  //   the 32x64 hydrostatic box alike, 4.2e-3 / 4.8e-3 / 4.6e-3: the SPH mirror images nearly balance a
+  //   wall by themselves; the residual comes from the interior.) Frozen neighbours are at rest: for the
+  //   viscosity they are a no-slip wall.
+  //  scalar: a particle carries its concentration unchanged (Lagrangian, exact; no work at all).
+  //  viscosity / conduction: interactions.hpp diffusion_pair, a pair pass of its own after the force
+  //   pass with the same predicted state, added to acc and du/dt; time step joins the CFL step.
+  std::optional<GravityParams> gravity_;
+  std::vector<std::uint32_t> frozen_;
+  bool scalar_ = false;
+  std::vector<double> c_;
+  EffectParams fx_;
+  bool diffusion_ = false;
+  double sec_gravity_ = 0, sec_diffusion_ = 0;
+  void effect_rates(const std::vector<Vec3>& pos, Workspace& w);
+  struct Held {
+    Vec3 x, v;
+    double s;
+  };
+  std::vector<Held> held_;
+};
+
+}  // namespace
+}  // namespace hb::sph

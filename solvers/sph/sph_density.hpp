@@ -1,0 +1,230 @@
+// The density pass (gather): smoothing lengths, the kernel sums, div v and curl v; and the symmetric neighbour lists (geometry).
+// Part of the one translation unit sph_solver.cpp, which includes it once, in its order: the rooms of
+// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+#pragma once
+#include "solvers/sph/sph_class.hpp"
+
+namespace hb::sph {
+namespace {
+
+// ------------------------------------------------------------------------------------------------ density
+
+template <int Dim>
+void Sph<Dim>::image_part(Part& p, std::uint8_t code) const {
+  const ImageTransform& t = xf_[code];
+  if (!t.mirror) return;
+  if (t.inflow) {
+    for (int a = 0; a < Dim; ++a) p.v[a] = t.inflow_state.v[a];
+    return;
+  }
+  for (int a = 0; a < Dim; ++a) p.v[a] *= t.sv[a];
+}
+
+// Per particle: H_i (Newton/bisection on one gather query, repeated with a larger radius if needed),
+// the kernel sums and their H-derivatives, div v, |curl v|, and the gather list {j' : r < H_i}.
+template <int Dim>
+void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
+                       std::vector<double>& H, Workspace& w) const {
+  const std::size_t n = pos.size();
+  {
+    double hs = 0;
+    for (std::size_t i = 0; i < n; ++i) hs += H[i];
+    w.grid.build(dom_, pos, 0.6 * kSearchSlack * hs / double(n));
+  }
+  w.pk.resize(n);
+  w.divv.resize(n);
+  w.curl.resize(n);
+  w.goff.assign(n + 1, 0);
+  const int nth = n < kParallelMin ? 1 : omp_get_max_threads();
+  if (int(w.parts.size()) < nth) w.parts.resize(nth);
+  const Kernel kernel = kernel_;
+  const double gm1 = gamma_ - 1;
+  const bool ps = psph();
+  // weight x_j of particle j (H13): (gamma-1) m u (psph) or m (tsph); images carry their own u
+  auto weight = [&](std::uint32_t j, std::uint8_t code) {
+    if (!ps) return m_[j];
+    const ImageTransform& t = xf_[code];
+    if (t.inflow) return gm1 * m_[j] * t.inflow_state.P / (gm1 * t.inflow_state.rho);
+    return gm1 * m_[j] * s[j];
+  };
+#pragma omp parallel num_threads(nth)
+  {
+    struct Cand {
+      Vec3 d;
+      NeighbourEntry e;
+    };
+    std::vector<Cand> cand;
+    std::vector<double> rs;
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
+    std::vector<NeighbourEntry>& out = w.parts[t];
+    if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
+    out.clear();
+    for (std::size_t i = ib; i < ie; ++i) {
+      const Vec3 xi = pos[i];
+      double R = std::min(H_cap_, kSearchSlack * H[i]);
+      SmoothingLengthResult res;
+      for (;;) {
+        cand.clear();
+        rs.clear();
+        const double R2 = R * R;
+        w.grid.gather(xi, R, [&](std::uint32_t j, std::uint8_t code) {
+          const Vec3 d = dom_.displacement(xi, pos[j], code);
+          const double r2 = dot(d, d);
+          if (r2 < R2) {
+            cand.push_back({d, pack_neighbour(j, code)});
+            rs.push_back(std::sqrt(r2));
+          }
+        });
+        res = solve_smoothing_length(kernel, rs.data(), rs.size(), n_target_, std::min(H[i], R), R, set_.h_tolerance,
+                                     100, false);
+        if (res.beyond_radius && R < H_cap_) {
+          R = std::min(H_cap_, 1.6 * R);
+          continue;
+        }
+        break;
+      }
+      const double Hi = res.H, ih = 1 / Hi;
+      // sums of f(q) and of d f/dH terms: W = norm f, dW/dH = -(norm/H)(d f + q f')
+      double sn = 0, dsn = 0, srho = 0, dsrho = 0, sy = 0, dsy = 0, sdiv = 0;
+      std::array<double, 3> scurl{0, 0, 0};
+      const Vec3 vi = vel[i];
+      const std::size_t start = out.size();
+      for (std::size_t k = 0; k < cand.size(); ++k) {
+        const double q = rs[k] * ih;
+        if (q >= 1) continue;
+        const std::uint32_t j = neighbour_index(cand[k].e);
+        const std::uint8_t code = neighbour_image(cand[k].e);
+        const double f = kernel.f(q), fp = kernel.df(q);
+        const double g = Dim * f + q * fp;
+        const double xj = weight(j, code);
+        sn += f;
+        dsn += g;
+        srho += m_[j] * f;
+        dsrho += m_[j] * g;
+        sy += xj * f;
+        dsy += xj * g;
+        if (rs[k] > 0) {
+          // Monaghan (1992) eqs. 3.4-3.5 (with rho_i applied below): sum_j m_j (v_j - v_i) . x_ij W'/r
+          Vec3 vj = vel[j];
+          const ImageTransform& tf = xf_[code];
+          if (tf.inflow)
+            for (int a = 0; a < Dim; ++a) vj[a] = tf.inflow_state.v[a];
+          else if (tf.mirror)
+            for (int a = 0; a < Dim; ++a) vj[a] *= tf.sv[a];
+          const Vec3& d = cand[k].d;
+          const double wr = -fp / rs[k];  // -f'(q)/r (times norm/H below)
+          double dv[3] = {0, 0, 0};
+          for (int a = 0; a < Dim; ++a) dv[a] = vj[a] - vi[a];
+          double vdd = 0;
+          for (int a = 0; a < Dim; ++a) vdd += dv[a] * d[a];
+          sdiv += m_[j] * vdd * wr;
+          if constexpr (Dim == 2) {
+            scurl[2] += m_[j] * (dv[0] * d[1] - dv[1] * d[0]) * wr;
+          } else if constexpr (Dim == 3) {
+            scurl[0] += m_[j] * (dv[1] * d[2] - dv[2] * d[1]) * wr;
+            scurl[1] += m_[j] * (dv[2] * d[0] - dv[0] * d[2]) * wr;
+            scurl[2] += m_[j] * (dv[0] * d[1] - dv[1] * d[0]) * wr;
+          }
+        }
+        if (!(j == i && code == 0)) out.push_back(cand[k].e);
+      }
+      std::sort(out.begin() + std::ptrdiff_t(start), out.end());
+      w.goff[i + 1] = std::uint32_t(out.size() - start);
+      const double nrm = kernel.norm(Hi), dn = -nrm * ih;
+      // Dehnen & Aly (2012) eq. 18: remove eps times the self contribution (W(0) = norm f(0))
+      const double f0 = kernel.f(0.0), eps = da_eps_;
+      double n_i = nrm * (sn - eps * f0), dn_i = dn * (dsn - eps * Dim * f0);
+      double rho = nrm * (srho - eps * m_[i] * f0);
+      const double xi_w = weight(std::uint32_t(i), 0);
+      double y = nrm * (sy - eps * xi_w * f0), dy = dn * (dsy - eps * Dim * xi_w * f0);
+      if (!ps) {
+        y = rho;
+        dy = dn * (dsrho - eps * Dim * m_[i] * f0);
+      }
+      const double hd = Hi / (Dim * n_i);
+      Part& p = w.pk[i];
+      p.v = vi;
+      p.m = m_[i];
+      p.H = Hi;
+      p.xw = xi_w;
+      p.y = y;
+      p.corr = hd * dy / (1 + hd * dn_i);
+      p.rho = rho;
+      p.P = ps ? y : s[i] * std::pow(rho, gamma_);
+      p.u = u_from(s[i], rho);
+      // psph: the particle's own sound speed sqrt(gamma (gamma-1) u) (H13 §2.2); tsph: sqrt(gamma P / rho)
+      p.c = ps ? std::sqrt(gamma_ * gm1 * std::max(s[i], 0.0)) : std::sqrt(gamma_ * std::max(p.P, 0.0) / rho);
+      const double k = nrm * ih / rho;  // W' = norm/H f'
+      w.divv[i] = sdiv * k;
+      w.curl[i] = std::sqrt(scurl[0] * scurl[0] + scurl[1] * scurl[1] + scurl[2] * scurl[2]) * k;
+      H[i] = Hi;
+    }
+  }
+  build_lists(nth, w);
+}
+
+// Symmetric lists {j' : |x_j' - x_i| < max(H_i, H_j)}: the gather list of i united with the transpose of
+// all gather lists (i' lies in j's gather list under the inverse image), sorted, duplicates removed.
+template <int Dim>
+void Sph<Dim>::build_lists(int nth, Workspace& w) const {
+  std::vector<std::uint32_t>& goff = w.goff;
+  const std::size_t n = goff.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) goff[i + 1] += goff[i];
+  // the thread parts hold contiguous particle ranges in order: concatenated they are the gather lists
+  fit(w.gl, goff[n]);
+  {
+    std::size_t o = 0;
+    for (int t = 0; t < nth; ++t) {
+      std::copy(w.parts[t].begin(), w.parts[t].end(), w.gl.begin() + std::ptrdiff_t(o));
+      o += w.parts[t].size();
+    }
+  }
+  std::vector<std::uint32_t>& off = w.nb_off;
+  off.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) off[i + 1] = goff[i + 1] - goff[i];
+  for (NeighbourEntry e : w.gl) ++off[neighbour_index(e) + 1];
+  for (std::size_t i = 0; i < n; ++i) off[i + 1] += off[i];
+  fit(w.nb, off[n]);
+  // own (sorted) gather list first, then the transposed entries, which arrive in increasing source
+  // index and so are sorted too unless one pair holds several images (tiny periodic boxes)
+  w.fill.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::copy(w.gl.begin() + goff[i], w.gl.begin() + goff[i + 1], w.nb.begin() + off[i]);
+    w.fill[i] = off[i] + (goff[i + 1] - goff[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = goff[i]; k < goff[i + 1]; ++k) {
+      const NeighbourEntry e = w.gl[k];
+      w.nb[w.fill[neighbour_index(e)]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(e)));
+    }
+  // merge the two runs and drop the duplicates (pairs within both supports), then compact
+  std::vector<std::uint32_t>& len = w.fill;
+#pragma omp parallel num_threads(nth)
+  {
+    std::vector<NeighbourEntry> buf;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      NeighbourEntry* b = w.nb.data() + off[i];
+      NeighbourEntry* m = b + (goff[i + 1] - goff[i]);
+      NeighbourEntry* e = w.nb.data() + off[i + 1];
+      if (!std::is_sorted(m, e)) std::sort(m, e);
+      buf.resize(std::size_t(e - b));
+      std::merge(b, m, m, e, buf.begin());
+      len[i] = std::uint32_t(std::unique(buf.begin(), buf.end()) - buf.begin());
+      std::copy(buf.begin(), buf.begin() + len[i], b);
+    }
+  }
+  std::size_t o = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t b = off[i];
+    for (std::uint32_t k = 0; k < len[i]; ++k) w.nb[o + k] = w.nb[b + k];
+    off[i] = std::uint32_t(o);
+    o += len[i];
+  }
+  off[n] = std::uint32_t(o);
+  w.nb.resize(o);
+}
+
+}  // namespace
+}  // namespace hb::sph

@@ -1,0 +1,255 @@
+// The meshless solver's class (MFM and MFV): its state (structure of arrays over particles), settings, workspace, small-matrix inverses and pair-flux records.
+// Part of the one translation unit meshless.cpp, which includes it once, in its order: the rooms of
+// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "problems/ic_builders.hpp"
+#include "problems/outflow_buffer.hpp"
+#include "solvers/common/errors.hpp"
+#include "solvers/common/kernels.hpp"
+#include "solvers/common/neighbours.hpp"
+#include "solvers/common/smoothing_length.hpp"
+#include "solvers/mfm/interactions.hpp"
+#include "solvers/step_clock.hpp"
+#include "solvers/cpu_clock.hpp"
+
+namespace hb::mfm {
+namespace {
+
+double cpu_seconds() { return process_cpu_seconds(); }
+
+constexpr double kCondDanger = 1000;  // GIZMO's CONDITION_NUMBER_DANGER
+
+// resize with 1/8 headroom when growing: list sizes fluctuate from step to step, and the default
+// doubling would leave buffers twice as large as needed
+template <class V>
+void fit(V& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 8);
+  v.resize(n);
+}
+constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread (OpenMP overhead dominates)
+constexpr double kSearchSlack = 1.08;  // gather radius / previous H (repeated with 1.6x when too small)
+
+// How an image (periodic copy or wall mirror) transforms a particle's state: spatial sign per axis
+// (gradients, B), velocity sign per component, or the fixed inflow state.
+struct ImageTransform {
+  std::array<double, 3> sx{1, 1, 1}, sv{1, 1, 1};
+  bool mirror = false, inflow = false;
+  Primitive inflow_state;
+};
+
+template <int Dim>
+using Mat = std::array<double, Dim * Dim>;
+
+// Inverse of a symmetric positive semi-definite Dim x Dim matrix and its Frobenius condition number
+// |E|_F |E^-1|_F / Dim; returns false when singular.
+template <int Dim>
+bool invert(const Mat<Dim>& e, Mat<Dim>& inv, double& cond) {
+  double det;
+  if constexpr (Dim == 1) {
+    det = e[0];
+    if (!(det > 0)) return false;
+    inv[0] = 1 / det;
+  } else if constexpr (Dim == 2) {
+    det = e[0] * e[3] - e[1] * e[2];
+    if (!(std::abs(det) > 1e-300)) return false;
+    const double id = 1 / det;
+    inv = {e[3] * id, -e[1] * id, -e[2] * id, e[0] * id};
+  } else {
+    const double c00 = e[4] * e[8] - e[5] * e[7], c01 = e[5] * e[6] - e[3] * e[8], c02 = e[3] * e[7] - e[4] * e[6];
+    det = e[0] * c00 + e[1] * c01 + e[2] * c02;
+    if (!(std::abs(det) > 1e-300)) return false;
+    const double id = 1 / det;
+    inv[0] = c00 * id;
+    inv[1] = (e[2] * e[7] - e[1] * e[8]) * id;
+    inv[2] = (e[1] * e[5] - e[2] * e[4]) * id;
+    inv[3] = c01 * id;
+    inv[4] = (e[0] * e[8] - e[2] * e[6]) * id;
+    inv[5] = (e[2] * e[3] - e[0] * e[5]) * id;
+    inv[6] = c02 * id;
+    inv[7] = (e[1] * e[6] - e[0] * e[7]) * id;
+    inv[8] = (e[0] * e[4] - e[1] * e[3]) * id;
+  }
+  double fe = 0, fi = 0;
+  for (int k = 0; k < Dim * Dim; ++k) {
+    fe += e[k] * e[k];
+    fi += inv[k] * inv[k];
+  }
+  cond = std::sqrt(fe * fi) / Dim;
+  return std::isfinite(cond);
+}
+
+// Writes the n distinct entries of `in` to `out` in increasing order. A gather list (a few tens of entries
+// at most) is placed by rank, rank(e) = #{entries < e}: n^2 comparisons without a branch,
+// where std::sort's insertion sort mispredicts at almost every step (the largest source of
+// mispredicted branches of the MFM step in cachegrind). Long lists take std::sort.
+inline void sort_unique(const NeighbourEntry* in, std::size_t n, NeighbourEntry* out) {
+  if (n > 96) {
+    std::copy(in, in + n, out);
+    std::sort(out, out + n);
+    return;
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    const NeighbourEntry e = in[a];
+    std::size_t rank = 0;
+    for (std::size_t b = 0; b < n; ++b) rank += std::size_t(in[b] < e);
+    out[rank] = e;
+  }
+}
+
+// One pair's flux (through the face from the first particle to the second) and signal speed.
+template <int Dim>
+struct PairFlux {
+  double mass = 0;
+  std::array<double, Dim> mom{};
+  double energy = 0;
+  double vsig = 0;
+};
+
+struct Counters {
+  std::int64_t exact_fallbacks = 0, face_fallbacks = 0, sph_faces = 0;
+  void add(const Counters& o) {
+    exact_fallbacks += o.exact_fallbacks;
+    face_fallbacks += o.face_fallbacks;
+    sph_faces += o.sph_faces;
+  }
+};
+
+template <int Dim>
+class Meshless final : public Solver {
+ public:
+  static constexpr int NQ = Dim + 2;  // primitive quantities rho, v_0..v_{Dim-1}, P
+  using Prim = std::array<double, NQ>;
+  using Grad = std::array<double, NQ * Dim>;  // grad[q * Dim + b] = d q / d x_b
+
+  explicit Meshless(const Settings& s) : set_(s) {}
+
+  std::string_view name() const override { return set_.motion == FaceMotion::mfm ? "mfm" : "mfv"; }
+  void init(const Scene& scene, const SolverOptions& opts) override;
+  double advance(double t_stop) override;
+  double time() const override { return t_; }
+  Snapshot view() const override;
+  StepStats stats() const override;
+  void save(Checkpoint& c) const override;
+  void load(const Checkpoint& c) override;
+
+ private:
+  // Per-step scratch: geometry, primitives, gradients, neighbour lists, accumulators.
+  // What a face needs from one particle, packed so that a pair touches two contiguous records.
+  struct Pack {
+    Vec3 x;          // evaluation position
+    double H = 1, inv_h = 1;
+    double area_k = 0;  // V sigma / (omega H^d): A_ij's weight per unit kernel shape (H15 eq. 18)
+    double sph_k = 0;   // V^2 sigma / H^(d+1): the SPH-like area's weight
+    double c = 0;       // sound speed of w
+    int ill = 0, smooth = 1;
+    Mat<Dim> B{};
+    Prim w{};           // centre primitives (predicted to the half step at order 2)
+    Grad g{};           // limited gradients
+  };
+
+  struct Workspace {
+    CellGrid grid;
+    std::vector<double> omega, vol, cond;
+    std::vector<Pack> pk;
+    std::vector<std::uint32_t> nb_off;
+    std::vector<NeighbourEntry> nb;
+    std::vector<std::uint32_t> partner;  // stored mode: slot of the same pair in the partner's list
+    std::vector<PairFlux<Dim>> pair;     // stored mode: flux of each owned entry
+    std::vector<double> divv, vrel2, vsig;
+    std::vector<double> dm, dE;
+    std::vector<std::array<double, Dim>> dp;
+    std::int64_t ill_count = 0;
+    // list-building buffers, kept between steps (fresh allocations each step cost page faults)
+    std::vector<std::vector<NeighbourEntry>> parts;
+    std::vector<std::uint32_t> goff, toff, fill;
+    std::vector<std::vector<std::uint32_t>> tcount;
+    std::vector<NeighbourEntry> tr;
+    std::vector<const NeighbourEntry*> gptr;
+    std::size_t bytes() const;
+  };
+
+  void compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const;
+  void build_lists(int nth, Workspace& w) const;
+  void primitives(Workspace& w) const;
+  void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w) const;
+  void predict(double dt, Workspace& w) const;
+  void fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w, Counters& cnt) const;
+  PairFlux<Dim> pair_flux(const Pack& pa, const Pack& pb, std::uint8_t code, Counters& cnt) const;
+  void transform_image(Pack& p, std::uint8_t code) const;
+  void signal_speeds(const std::vector<Vec3>& pos, Workspace& w) const;
+  void image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const;
+  double sound(const Prim& q) const { return std::sqrt(gamma_ * q[NQ - 1] / q[0]); }
+  void step(double dt);
+  bool outside_outflow(const Vec3& x) const;
+  void remove_outflowed();
+  double next_dt(const Workspace& w) const;
+  void health_check() const;
+  [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
+  double u_of(std::size_t i) const {
+    double v2 = 0;
+    for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
+    return E_[i] / m_[i] - 0.5 * v2 / (m_[i] * m_[i]);
+  }
+
+  Settings set_;
+  Kernel kernel_;
+  ParticleDomain dom_;
+  BufferedParticles measured_;  // the scene's box within the evolved domain (outflow buffers); e empty
+  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0, H_cap_ = 1;
+  bool stored_ = false;
+  std::array<ImageTransform, 125> xf_{};
+
+  std::vector<Vec3> x_, p_;
+  std::vector<double> m_, E_, H_;
+  Workspace ws_;
+  std::vector<Vec3> xh_;  // half-step positions
+
+  double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
+  std::int64_t steps_ = 0, updates_ = 0, entropy_uses_ = 0, wall_reflections_ = 0, outflowed_ = 0;
+  Counters cnt_;
+  double sec_geometry_ = 0, sec_gradients_ = 0, sec_fluxes_ = 0, sec_update_ = 0;
+
+  // Effects (solvers/effects/effects.hpp), built only when the scene lists them.
+  //  gravity.uniform: the predictor's face states get the half-step kick g dt/2 (so that a
+  //   hydrostatic -grad P/rho + g = 0 predicts no motion), and after the flux update every particle is
+  //   kicked p += dt m g with the work g . (p^n + p^{n+1})/2 dt added to E (exact for a free fall; zero
+  //   in balance, where the kick of the pressure and of gravity cancel) and drifted the extra g dt^2/2. Reflective walls along g are
+  //   held in balance by a frozen layer of particles (H15 §4.8 holds the particles near the RT walls
+  //   fixed): those within one kernel support H of the wall at t = 0 keep their position and state;
+  //   they act only as neighbours. Frozen particles are restored after the update, so the hydro loop
+  //   itself has no branch for them.
+  //  scalar: an MFM particle carries its concentration c unchanged, exactly (no mass flux); an MFV
+  //   particle's tracer mass m c moves with each pair's mass flux, upwind (F_c = F_m c of the particle
+  //   the mass leaves; the stored pair fluxes are reused, so MFV with a scalar always stores them).
+  std::optional<GravityParams> gravity_;
+  std::vector<std::uint32_t> frozen_;  // indices of the frozen wall layer
+  bool scalar_ = false;
+  std::vector<double> c_;
+  double sec_gravity_ = 0, sec_scalar_ = 0;
+  void gravity_kick(double dt, const std::vector<Vec3>& p_start);
+  //  viscosity / conduction: explicit Navier-Stokes fluxes through each pair's effective face A_ij,
+  //   added to the step's flux sums (so the update loop applies them): the face velocity gradient is
+  //   the mean of the two particles' gradients with the compact correction along their separation
+  //   d, G_f = G_mean + ((v_j - v_i)/|d| - G_mean d^) d^, as GIZMO's diffusion operators (Hopkins 2017,
+  //   MNRAS 466, 3387, §2.2, eqs. 8-10); tau = rho_f nu (G + G^T - 2/3 tr G I), momentum tau.A, energy
+  //   (tau.A).v_f + rho_f chi (u_j - u_i)/|d| |A|. From the half-step (time-centred) states; walls are
+  //   free slip and adiabatic (no flux with mirror images). Each pair's flux is one pure function of
+  //   the pair taken in a fixed order, entering both particles with opposite signs (conservative).
+  EffectParams fx_;
+  bool diffusion_ = false;
+  double nu_ = 0, chi_ = 0, sec_diffusion_ = 0;
+  void diffusion_fluxes(Workspace& w);
+};
+
+}  // namespace
+}  // namespace hb::mfm

@@ -22,8 +22,28 @@ class Checkpoint {
   const std::vector<double>& reals(const std::string& key) const { return find(reals_, key); }
   const std::vector<std::int64_t>& ints(const std::string& key) const { return find(ints_, key); }
   const std::string& string(const std::string& key) const { return find(strings_, key); }
-  double scalar(const std::string& key) const { return reals(key).at(0); }
-  std::int64_t integer(const std::string& key) const { return ints(key).at(0); }
+  double scalar(const std::string& key) const {
+    const auto& v = reals(key);
+    if (v.size() != 1) throw ConfigError(file, key, "one value");
+    return v[0];
+  }
+  std::int64_t integer(const std::string& key) const {
+    const auto& v = ints(key);
+    if (v.size() != 1) throw ConfigError(file, key, "one value");
+    return v[0];
+  }
+  // A step or event count: in [0, 2^62], so that adding to it cannot overflow (a crafted file).
+  std::int64_t counter(const std::string& key) const {
+    const std::int64_t x = integer(key);
+    if (x < 0 || x > (std::int64_t(1) << 62)) throw ConfigError(file, key, "a count in [0, 2^62]");
+    return x;
+  }
+  const std::vector<std::int64_t>& counters(const std::string& key) const {
+    const auto& v = ints(key);
+    for (auto x : v)
+      if (x < 0 || x > (std::int64_t(1) << 62)) throw ConfigError(file, key, "counts in [0, 2^62]");
+    return v;
+  }
   bool has(const std::string& key) const {
     return reals_.count(key) || ints_.count(key) || strings_.count(key);
   }

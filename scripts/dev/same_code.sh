@@ -3,6 +3,7 @@
 # flags of the build in BUILD (compile_commands.json), and compares their machine code
 # (objdump -d, addresses stripped). Identical code means identical results and speed.
 #   scripts/dev/same_code.sh solvers/sph/sph_solver.cpp HEAD [build]
+# REV may also be a file: the old text of the unit itself.
 set -eu
 src=$1
 rev=$2
@@ -14,7 +15,7 @@ cmd=$(python3 -c "
 import json,sys
 cc=json.load(open('$build/compile_commands.json'))
 print([x for x in cc if x['file'].endswith('/$src')][0]['command'])")
-git -C "$root" show "$rev:$src" > "$tmp/old.cpp"
+if [ -f "$rev" ]; then cp "$rev" "$tmp/old.cpp"; else git -C "$root" show "$rev:$src" > "$tmp/old.cpp"; fi
 # the old unit sits beside the new one (as .cc: no build glob takes it), so that its includes resolve alike
 cp "$tmp/old.cpp" "$root/$src.old.cc"
 trap 'rm -rf "$tmp" "$root/$src.old.cc"' EXIT

@@ -110,11 +110,11 @@ void Godunov<Dim>::load(const Checkpoint& c) {
     if (shape.at(d) != blk_.n[d])
       throw ConfigError(c.file, "cartesian.shape", "the mesh of the scene being restarted");
   t_ = c.scalar("cartesian.time");
-  steps_ = c.integer("cartesian.steps");
-  updates_ = c.integer("cartesian.element_updates");
-  fallbacks_ = c.integer("cartesian.hlle_fallbacks");
-  predictor_fallbacks_ = c.integer("cartesian.predictor_fallbacks");
-  first_order_fixes_ = c.integer("cartesian.first_order_fixes");
+  steps_ = c.counter("cartesian.steps");
+  updates_ = c.counter("cartesian.element_updates");
+  fallbacks_ = c.counter("cartesian.hlle_fallbacks");
+  predictor_fallbacks_ = c.counter("cartesian.predictor_fallbacks");
+  first_order_fixes_ = c.counter("cartesian.first_order_fixes");
   const std::size_t n = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
   for (int v = 0; v < NV; ++v) {
     const auto& a = c.reals("cartesian.U" + std::to_string(v));

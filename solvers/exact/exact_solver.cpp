@@ -53,7 +53,7 @@ class ExactSolver : public Solver {
   }
   void load(const Checkpoint& c) override {
     t_ = c.scalar("exact/time");
-    stats_.steps = c.integer("exact/steps");
+    stats_.steps = c.counter("exact/steps");
   }
 
  private:

@@ -122,9 +122,9 @@ void Meshless<Dim>::load(const Checkpoint& c) {
   const std::size_t n = std::size_t(c.integer(pre + "n"));
   t_ = c.scalar(pre + "time");
   dt_next_ = c.scalar(pre + "dt_next");
-  steps_ = c.integer(pre + "steps");
-  updates_ = c.integer(pre + "element_updates");
-  const auto& k = c.ints(pre + "counters");
+  steps_ = c.counter(pre + "steps");
+  updates_ = c.counter(pre + "element_updates");
+  const auto& k = c.counters(pre + "counters");
   if (k.size() != 6) throw ConfigError(c.file, pre + "counters", "6 counters");
   cnt_.exact_fallbacks = k[0];
   cnt_.face_fallbacks = k[1];

@@ -126,9 +126,9 @@ void Sph<Dim>::load(const Checkpoint& c) {
   const std::size_t n = std::size_t(c.integer(pre + "n"));
   t_ = c.scalar(pre + "time");
   dt_next_ = c.scalar(pre + "dt_next");
-  steps_ = c.integer(pre + "steps");
-  updates_ = c.integer(pre + "element_updates");
-  const auto& k = c.ints(pre + "counters");
+  steps_ = c.counter(pre + "steps");
+  updates_ = c.counter(pre + "element_updates");
+  const auto& k = c.counters(pre + "counters");
   if (k.size() != 2) throw ConfigError(c.file, pre + "counters", "2 counters");
   floors_ = k[0];
   wall_reflections_ = k[1];

@@ -685,7 +685,9 @@ TEST(Viscosity, SphDiffusionOperatorsOnALattice) {
       const auto q = sph::diffusion_pair<2>(B, A, back, K, nu_, chi_);
       EXPECT_NEAR(r.F[0], -q.F[0], 1e-15 * (std::abs(r.F[0]) + 1e-300));
       EXPECT_NEAR(r.F[1], -q.F[1], 1e-15 * (std::abs(r.F[1]) + 1e-300));
-      if (chi_ > 0) EXPECT_EQ(r.eA + r.eB, 0.0);
+      if (chi_ > 0) {
+        EXPECT_EQ(r.eA + r.eB, 0.0);
+      }
       du += r.eA / m;
       dv[0] += r.F[0] / m;
       dv[1] += r.F[1] / m;

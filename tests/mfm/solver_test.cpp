@@ -52,7 +52,9 @@ void expect_conserved(const std::string& solver, const std::string& scene, int n
   for (int k = 0; k < steps; ++k) s->advance(1e9);
   ASSERT_EQ(s->stats().steps, steps);
   const Totals b = totals(s->view(), sc.gamma);
-  if (solver == "mfm") EXPECT_EQ(a.M, b.M) << scene;  // masses never change
+  if (solver == "mfm") {
+    EXPECT_EQ(a.M, b.M) << scene;  // masses never change
+  }
   EXPECT_LE(std::abs(b.M - a.M) / a.M, 1e-13) << solver << " " << scene;
   const double pscale = a.M * std::max(a.vmax, a.cmax);
   for (int d = 0; d < 3; ++d) EXPECT_LE(std::abs(b.P[d] - a.P[d]) / pscale, 1e-12) << solver << " " << scene << " axis " << d;

@@ -1,0 +1,145 @@
+// Output and I/O: the snapshot view, statistics, checkpoint save and load.
+// Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of
+// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+#pragma once
+#include "solvers/voronoi/moving_mesh_class.hpp"
+
+namespace hb::voronoi {
+namespace {
+
+template <int Dim>
+Snapshot Voronoi<Dim>::view() const {
+  Snapshot s;
+  s.time = t_;
+  s.dim = Dim;
+  s.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    Vec3 x = mesh_.centroid[i];
+    wrap(x);
+    s.x[i] = x;
+    s.v[i] = v_[i];
+    s.volume[i] = mesh_.volume[i];
+    s.mass[i] = qm_[i];
+    s.rho[i] = rho_[i];
+    s.P[i] = P_[i];
+    s.u[i] = P_[i] / ((gamma_ - 1) * rho_[i]);
+    s.h[i] = std::pow(mesh_.volume[i], 1.0 / Dim);
+    s.id[i] = std::uint64_t(i);
+  }
+  if (scalar_) {
+    s.scalar.resize(n_);
+    for (int i = 0; i < n_; ++i) s.scalar[i] = qs_[i] / qm_[i];
+  }
+  return s;
+}
+
+template <int Dim>
+StepStats Voronoi<Dim>::stats() const {
+  StepStats st;
+  st.steps = steps_;
+  st.element_updates = updates_;
+  st.phase_seconds["tessellation"] = sec_tess_;
+  st.phase_seconds["gradients"] = sec_grad_;
+  st.phase_seconds["fluxes"] = sec_flux_;
+  st.phase_seconds["other"] = sec_other_;
+  if (gravity_) st.phase_seconds["effect:gravity.uniform"] = sec_gravity_;
+  if (scalar_) st.phase_seconds["effect:scalar"] = sec_scalar_;
+  // Viscosity and conduction share one face loop: listed together, each is charged half of it.
+  const double share = (fx_.viscosity && fx_.conduction) ? 0.5 : 1.0;
+  if (fx_.viscosity) st.phase_seconds["effect:viscosity"] = share * sec_diffusion_;
+  if (fx_.conduction) st.phase_seconds["effect:conduction"] = share * sec_diffusion_;
+  st.counters["hlle_fallbacks"] = hlle_fallbacks_;
+  st.counters["reconstruction_fallbacks"] = recon_fallbacks_;
+  st.counters["predictor_fallbacks"] = predictor_fallbacks_;
+  st.counters["regularised_cell_steps"] = regularised_;
+  st.counters["first_order_retries"] = first_order_retries_;
+  st.counters["first_order_cells"] = first_order_cells_;
+  st.counters["first_order_cell_retries"] = cell_retries_;
+  st.counters["second_pass_repairs"] = pass2_repairs_;
+  st.counters["ghost_retries"] = tess_ ? tess_->ghost_retries : 0;
+  st.counters["ghosts"] = std::int64_t(mesh_.ghosts);
+  if (Dim == 3) st.counters["exact_circumcentres"] = tess_ ? tess_->exact_circumcentres : 0;
+  st.counters["faces"] = std::int64_t(mesh_.faces.size());
+  st.last_dt = dt_;
+  // Everything the solver holds, at capacity: the mesh (with the triangulation at its peak during a
+  // build), per-cell state and scratch, per-face fluxes, the copy kept for a retried step.
+  std::size_t bytes = mesh_.bytes() + keep_mesh_.bytes() - keep_mesh_.triangulation_bytes;
+  for (auto* a : {&r_, &w_, &origin_, &qp_, &v_, &grho_, &gP_, &v1_, &dp_, &fp_, &keep_qp_, &keep_r_})
+    bytes += a->capacity() * sizeof(Vec3);
+  for (auto& g : gv_) bytes += g.capacity() * sizeof(Vec3);
+  for (auto* a : {&qm_, &qe_, &rho_, &P_, &cs_, &rho1_, &P1_, &dm_, &de_, &fm_, &fe_, &keep_qm_, &keep_qe_, &qs_,
+                  &ds_, &keep_qs_})
+    bytes += a->capacity() * sizeof(double);
+  bytes += (blo_.capacity() + bhi_.capacity()) * sizeof(blo_[0]) + lo_cell_.capacity();
+  st.bytes = bytes;
+  return st;
+}
+
+template <int Dim>
+void Voronoi<Dim>::save(Checkpoint& c) const {
+  c.put_string("solver", "voronoi");
+  c.put_int("voronoi.dim", Dim);
+  c.put_int("voronoi.n", n_);
+  c.put_scalar("voronoi.time", t_);
+  c.put_scalar("voronoi.ghost_width", tess_->ghost_width);
+  c.put("voronoi.counters", std::vector<std::int64_t>{steps_, updates_, hlle_fallbacks_, recon_fallbacks_,
+                                                      predictor_fallbacks_, regularised_, tess_->ghost_retries,
+                                                      first_order_retries_, first_order_cells_, cell_retries_,
+                                                      pass2_repairs_});
+  std::vector<double> r(3 * n_), p(3 * n_);
+  for (int i = 0; i < n_; ++i)
+    for (int k = 0; k < 3; ++k) {
+      r[3 * i + k] = r_[i][k];
+      p[3 * i + k] = qp_[i][k];
+    }
+  c.put("voronoi.generators", std::move(r));
+  c.put("voronoi.mass", qm_);
+  c.put("voronoi.momentum", std::move(p));
+  c.put("voronoi.energy", qe_);
+  if (scalar_) c.put("voronoi.scalar0", qs_);
+}
+
+template <int Dim>
+void Voronoi<Dim>::load(const Checkpoint& c) {
+  if (c.integer("voronoi.dim") != Dim) throw ConfigError(c.file, "voronoi.dim", "a checkpoint of this dimension");
+  if (c.integer("voronoi.n") != n_) throw ConfigError(c.file, "voronoi.n", "the cell count of the scene restarted");
+  t_ = c.scalar("voronoi.time");
+  tess_->ghost_width = c.scalar("voronoi.ghost_width");
+  const auto& cnt = c.counters("voronoi.counters");
+  if (cnt.size() != 8 && cnt.size() != 10 && cnt.size() != 11)
+    throw ConfigError(c.file, "voronoi.counters", "8, 10 or 11 counters");
+  first_order_retries_ = cnt[7];
+  first_order_cells_ = cnt.size() > 8 ? cnt[8] : 0;
+  cell_retries_ = cnt.size() > 9 ? cnt[9] : 0;
+  pass2_repairs_ = cnt.size() > 10 ? cnt[10] : 0;
+  steps_ = cnt[0];
+  updates_ = cnt[1];
+  hlle_fallbacks_ = cnt[2];
+  recon_fallbacks_ = cnt[3];
+  predictor_fallbacks_ = cnt[4];
+  regularised_ = cnt[5];
+  tess_->ghost_retries = cnt[6];
+  const auto& r = c.reals("voronoi.generators");
+  const auto& p = c.reals("voronoi.momentum");
+  const auto& m = c.reals("voronoi.mass");
+  const auto& e = c.reals("voronoi.energy");
+  const std::size_t n = std::size_t(n_);
+  if (r.size() != 3 * n || p.size() != 3 * n || m.size() != n || e.size() != n)
+    throw ConfigError(c.file, "voronoi.generators", "arrays of " + std::to_string(n) + " cells");
+  for (int i = 0; i < n_; ++i)
+    for (int k = 0; k < 3; ++k) {
+      r_[i][k] = r[3 * i + k];
+      qp_[i][k] = p[3 * i + k];
+    }
+  qm_ = m;
+  qe_ = e;
+  if (scalar_) {
+    qs_ = c.reals("voronoi.scalar0");
+    if (qs_.size() != n) throw ConfigError(c.file, "voronoi.scalar0", std::to_string(n) + " values");
+  }
+  rebuild_mesh();
+  primitives_and_check();
+}
+
+}  // namespace
+}  // namespace hb::voronoi

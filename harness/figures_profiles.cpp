@@ -166,6 +166,8 @@ void gresho_figures(ReportContext& c, DocSection& s) {
   s.figures(figs);
 }
 
+void sedov_shock_radius_note(ReportContext& c, DocSection& s);
+
 void sedov_profile_figures(ReportContext& c, DocSection& s) {
   std::vector<DocFigure> figs;
   for (const std::string scene : {"sedov_thesis", "sedov", "sedov_2d"}) {
@@ -205,6 +207,35 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
   }
   if (figs.empty()) s.paragraph("Sedov (Fig. 5.3): no run of `sedov_thesis`, `sedov` or `sedov_2d` in this sweep.");
   s.figures(figs);
+  sedov_shock_radius_note(c, s);
+}
+
+// The finding the issues' 5% / 3% shock-radius bound ran into (docs/cartesian.md, docs/mfm.md): on
+// the binned half-height measure of PROBLEMS.md a captured shock of the schemes that exchange mass
+// between elements (cartesian, mfv) sits 0.6-0.8 element spacings outside r_s at every resolution,
+// so its relative error falls only as 1/N (+6.7% / +3.6% / +1.3% for cartesian at 32^3 / 64^3 /
+// 128^3); mfm's, whose particles carry the shock, does not. Shown with this sweep's own numbers.
+void sedov_shock_radius_note(ReportContext& c, DocSection& s) {
+  std::vector<std::string> items;
+  for (const RunRef* r : c.tier_runs("sedov")) {
+    if (!r->results) continue;
+    const double e = run_metric(*r->results, "shock_radius_rel_err");
+    const double rs = run_metric(*r->results, "shock_radius");
+    if (!std::isfinite(e) || !std::isfinite(rs) || r->n <= 0) continue;
+    // r_s = shock_radius / (1 + raw error); the spacing of N elements along the unit box is 1/N
+    // (sedov.json: the box is [0, 1]^3)
+    const double raw = run_metric(*r->results, "shock_radius_rel_err_raw");
+    const double r_exact = std::isfinite(raw) ? rs / (1 + raw) : rs;
+    items.push_back(r->label + " N=" + std::to_string(r->n) + ": " + fmt_num(100 * e, 3) + "% against the exact profile binned alike; " +
+                    (std::isfinite(raw) ? fmt_num(raw * r_exact * r->n, 2) + " spacings outside r_s" : std::string("raw offset not recorded")));
+  }
+  if (items.empty()) return;
+  s.paragraph("Sedov shock radius on the binned half-height measure (PROBLEMS.md `shock_radius_rel_err`): a captured "
+              "shock of the mass-exchanging schemes (cartesian, mfv) lies 0.6-0.8 element spacings outside r_s at "
+              "every resolution, so the relative error falls only as 1/N (cartesian +6.7% / +3.6% / +1.3% at 32^3 / "
+              "64^3 / 128^3); mfm's does not. The issues' bounds of 5% at 32^3 and 3% at 64^3 are therefore not met "
+              "by cartesian and mfv: a finding of the comparison (docs/cartesian.md, docs/mfm.md). This sweep:");
+  s.list(items);
 }
 
 }  // namespace hb

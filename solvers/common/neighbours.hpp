@@ -1,15 +1,12 @@
-// Neighbour search for the particle methods (MFM/MFV here, SPH later): a kd-tree over the particle
-// positions (median splits along the widest axis, O(N log N) to build, O(log N + k) per query; for any
-// spread of radii) and a uniform cell grid (O(N) to build, faster when radii are alike), both of which
-// know the boundaries of the domain, so every query also returns the *images* of particles:
+// Neighbour search for the particle methods (MFM/MFV, SPH): a uniform cell grid (O(N) to build; a
+// query scans the cells overlapping its box) that knows the boundaries of the domain, so every
+// query also returns the *images* of particles:
 //   - periodic axes: copies shifted by +-L (minimum-image and beyond, whatever lies within reach);
 //   - non-periodic axes (reflective, outflow, inflow walls): mirror copies about the wall, the
 //     ghost particles of the wall (as SWIFT and GIZMO place mirror particles at reflecting walls);
 //     the caller decides what state a mirror carries (reflected velocity, copied, or the inflow state).
-// Two kinds of query, the two that kernel methods need:
-//   gather(q, R)    : candidates with |x_j' - q| < R            (density, gradients with one's own H)
-//   symmetric(q, R) : candidates with |x_j' - q| < max(R, H_j)  (pair interactions of MFM and SPH
-//                     forces, which exist when either kernel reaches the other particle)
+// The query is gather(q, R): candidates with |x_j' - q| < R (density, gradients with one's own H;
+// the pair lists of MFM and SPH, r < max(H_i, H_j), are built by the solvers from such gathers).
 // Queries report candidates with a small slack; callers decide membership with displacement(),
 // which is exactly antisymmetric in floating point (displacement(i, j, c) == -displacement(j, i,
 // inverse(c)) bit for bit for periodic images), so a pair test r^2 < max(H_i, H_j)^2 written with it
@@ -123,156 +120,9 @@ inline std::uint32_t neighbour_index(NeighbourEntry e) { return e >> 7; }
 inline std::uint8_t neighbour_image(NeighbourEntry e) { return std::uint8_t(e & 127u); }
 inline constexpr std::size_t kMaxNeighbourParticles = std::size_t(1) << 25;
 
-class NeighbourTree {
- public:
-  static constexpr int kLeafSize = 8;
-
-  // Builds the tree over x (positions of particles in or near the domain). Deterministic.
-  void build(const ParticleDomain& domain, const std::vector<Vec3>& x);
-  // Support radii H_j, needed by symmetric(); refreshes the per-node maxima. Call after build().
-  void set_support(const std::vector<double>& H);
-
-  const ParticleDomain& domain() const { return dom_; }
-  std::size_t size() const { return order_.size(); }
-  double max_support() const { return nodes_.empty() ? 0.0 : nodes_[0].hmax; }
-  std::size_t bytes() const;
-
-  // f(j, code) for every image of every particle j that may lie within R of q (R^2 with a relative
-  // slack of 1e-9; the caller tests membership exactly).
-  template <class F>
-  void gather(const Vec3& q, double R, F&& f) const {
-    query<false>(q, R, f);
-  }
-  // f(j, code) for every image that may satisfy |x_j' - q| < max(R, H_j).
-  template <class F>
-  void symmetric(const Vec3& q, double R, F&& f) const {
-    query<true>(q, R, f);
-  }
-
- private:
-  struct Node {
-    double lo[3], hi[3];  // bounding box of the node's particles
-    double hmax;          // largest support radius among them
-    std::uint32_t begin, end;
-    std::int32_t left;    // first child (the second is left + 1); -1 for a leaf
-  };
-
-  void build_node(std::int32_t id, std::uint32_t begin, std::uint32_t end);
-  void refresh_hmax(std::int32_t n);
-
-  template <bool Symmetric, class F>
-  void query(const Vec3& q, double R, F& f) const;
-  template <int D, bool Symmetric, class F>
-  void query_dim(const Vec3& q, double R, F& f) const;
-
-  ParticleDomain dom_;
-  std::vector<Node> nodes_;
-  std::vector<std::uint32_t> order_;  // particle index of each tree slot
-  std::vector<Vec3> xs_;              // positions in tree order
-  std::vector<double> hs_;            // support radii in tree order
-};
-
-template <bool Symmetric, class F>
-void NeighbourTree::query(const Vec3& q, double R, F& f) const {
-  switch (dom_.dim) {
-    case 1: query_dim<1, Symmetric>(q, R, f); break;
-    case 2: query_dim<2, Symmetric>(q, R, f); break;
-    default: query_dim<3, Symmetric>(q, R, f); break;
-  }
-}
-
-template <int D, bool Symmetric, class F>
-void NeighbourTree::query_dim(const Vec3& q, double R, F& f) const {
-  if (nodes_.empty()) return;
-  const Node& root = nodes_[0];
-  const double reach = Symmetric ? (R > root.hmax ? R : root.hmax) : R;
-  const double slack = 1 + 1e-9;
-  const double reach2 = reach * reach * slack;
-  const double R2 = R * R * slack;
-  // Per axis, the image transforms of the query point that can see the particles' bounding box.
-  int ncode[3] = {1, 1, 1};
-  int codes[3][3];
-  double qa[3][3];
-  for (int a = 0; a < 3; ++a) {
-    codes[a][0] = 0;
-    qa[a][0] = q[a];
-  }
-  for (int a = 0; a < D; ++a) {
-    const int base[2] = {dom_.periodic[a] ? 1 : 3, dom_.periodic[a] ? 2 : 4};
-    for (int k = 0; k < 2; ++k) {
-      const int c = base[k];
-      // query point that finds particles whose image c lies near q
-      double p;
-      switch (c) {
-        case 1: p = q[a] - dom_.L[a]; break;             // image x + L near q  <=>  x near q - L
-        case 2: p = q[a] + dom_.L[a]; break;             // image x - L near q  <=>  x near q + L
-        case 3: p = 2 * dom_.lo[a] - q[a]; break;        // mirror about lo
-        default: p = 2 * dom_.hi[a] - q[a]; break;       // mirror about hi
-      }
-      const double t = p < root.lo[a] ? root.lo[a] - p : (p > root.hi[a] ? p - root.hi[a] : 0.0);
-      if (t * t < reach2) {
-        codes[a][ncode[a]] = c;
-        qa[a][ncode[a]] = p;
-        ++ncode[a];
-      }
-    }
-  }
-  auto dist2 = [](const Node& n, const double* p) {
-    double d2 = 0;
-    for (int a = 0; a < D; ++a) {
-      const double t = p[a] < n.lo[a] ? n.lo[a] - p[a] : (p[a] > n.hi[a] ? p[a] - n.hi[a] : 0.0);
-      d2 += t * t;
-    }
-    return d2;
-  };
-  auto inside = [&](const Node& n, double d2) {
-    if (Symmetric) {
-      const double r = R > n.hmax ? R : n.hmax;
-      return d2 < r * r * slack;
-    }
-    return d2 < R2;
-  };
-  std::int32_t stack[128];
-  static constexpr int pw[3] = {1, 5, 25};
-  for (int i2 = 0; i2 < ncode[2]; ++i2)
-    for (int i1 = 0; i1 < ncode[1]; ++i1)
-      for (int i0 = 0; i0 < ncode[0]; ++i0) {
-        const double p[3] = {qa[0][i0], qa[1][i1], qa[2][i2]};
-        const std::uint8_t code = std::uint8_t(codes[0][i0] * pw[0] + codes[1][i1] * pw[1] + codes[2][i2] * pw[2]);
-        if (!inside(root, dist2(root, p))) continue;
-        int sp = 0;
-        stack[sp++] = 0;
-        while (sp > 0) {
-          const Node& n = nodes_[stack[--sp]];
-          if (n.left < 0) {
-            for (std::uint32_t s = n.begin; s < n.end; ++s) {
-              double r2 = 0;
-              for (int a = 0; a < D; ++a) {
-                const double t = xs_[s][a] - p[a];
-                r2 += t * t;
-              }
-              if (Symmetric) {
-                const double h = hs_[s];
-                if (r2 < R2 || r2 < h * h * slack) f(order_[s], code);
-              } else if (r2 < R2) {
-                f(order_[s], code);
-              }
-            }
-            continue;
-          }
-          // children are tested before they are pushed
-          const Node& c0 = nodes_[n.left];
-          const Node& c1 = nodes_[n.left + 1];
-          if (inside(c1, dist2(c1, p))) stack[sp++] = n.left + 1;
-          if (inside(c0, dist2(c0, p))) stack[sp++] = n.left;
-        }
-      }
-}
-
-// A uniform cell-linked grid (Hockney & Eastwood 1988) with the same gather() as NeighbourTree:
-// cheaper than the tree when the query radii are similar (a query scans the cells overlapping its
-// box), still correct for any radius (a large one scans more cells). Images are found as the tree
-// finds them: the query point is transformed, then a plain range search runs in the grid.
+// A uniform cell-linked grid (Hockney & Eastwood 1988): correct for any query radius (a large one
+// scans more cells). Images: the query point is transformed, then a plain range search runs in the
+// grid. (A kd-tree stood beside it, used only by its own test: removed, issue 21.)
 class CellGrid {
  public:
   // cell: the cell side (typically the median query radius); the grid covers the particles' bounds.

@@ -1,4 +1,4 @@
-// The kd-tree and cell-grid neighbour searches (solvers/common/neighbours.hpp) against brute force over
+// The cell-grid neighbour search (solvers/common/neighbours.hpp) against brute force over
 // every image, on random sets with widely varying support radii, in 1D/2D/3D with periodic, reflective
 // and mixed boundaries (the idea of SWIFT's tests/test27cells: the optimised search must find exactly the
 // interactions the brute-force loop finds), plus the exact antisymmetry that keeps pair lists
@@ -77,27 +77,22 @@ void check_case(const Case& c, std::uint64_t seed) {
   // a few particles exactly on the walls and corners
   x[0] = d.lo;
   for (int a = 0; a < c.dim; ++a) x[1][a] = d.periodic[a] ? d.lo[a] : d.hi[a];
-  NeighbourTree tree;
-  tree.build(d, x);
-  tree.set_support(H);
   CellGrid grid;
   grid.build(d, x, 0.7 * h0);
+  const double hmax = *std::max_element(H.begin(), H.end());
   const auto codes = all_codes(d);
   std::size_t total_gather = 0, total_sym = 0;
   for (std::size_t i = 0; i < c.n; ++i) {
-    Found g_tree, s_tree, g_brute, s_brute, g_grid;
-    tree.gather(x[i], H[i], [&](std::uint32_t j, std::uint8_t code) {
-      const Vec3 dx = d.displacement(x[i], x[j], code);
-      if (dot(dx, dx) < H[i] * H[i]) g_tree.insert({j, code});
-    });
+    Found g_grid, s_grid, g_brute, s_brute;
     grid.gather(x[i], H[i], [&](std::uint32_t j, std::uint8_t code) {
       const Vec3 dx = d.displacement(x[i], x[j], code);
       if (dot(dx, dx) < H[i] * H[i]) g_grid.insert({j, code});
     });
-    tree.symmetric(x[i], H[i], [&](std::uint32_t j, std::uint8_t code) {
+    // symmetric membership r < max(H_i, H_j): a gather with the largest support, filtered
+    grid.gather(x[i], std::max(H[i], hmax), [&](std::uint32_t j, std::uint8_t code) {
       const Vec3 dx = d.displacement(x[i], x[j], code);
       const double hm = std::max(H[i], H[j]);
-      if (dot(dx, dx) < hm * hm) s_tree.insert({j, code});
+      if (dot(dx, dx) < hm * hm) s_grid.insert({j, code});
     });
     for (std::uint32_t j = 0; j < c.n; ++j)
       for (std::uint8_t code : codes) {
@@ -107,13 +102,12 @@ void check_case(const Case& c, std::uint64_t seed) {
         const double hm = std::max(H[i], H[j]);
         if (r2 < hm * hm) s_brute.insert({j, code});
       }
-    ASSERT_EQ(g_tree, g_brute) << "gather, particle " << i << " dim " << c.dim;
     ASSERT_EQ(g_grid, g_brute) << "grid gather, particle " << i << " dim " << c.dim;
-    ASSERT_EQ(s_tree, s_brute) << "symmetric, particle " << i << " dim " << c.dim;
-    total_gather += g_tree.size();
-    total_sym += s_tree.size();
+    ASSERT_EQ(s_grid, s_brute) << "symmetric, particle " << i << " dim " << c.dim;
+    total_gather += g_grid.size();
+    total_sym += s_grid.size();
     // pair symmetry: j sees i under the inverse image, with the exactly negated displacement
-    for (auto [j, code] : s_tree) {
+    for (auto [j, code] : s_grid) {
       if (ParticleDomain::mirrored(code)) continue;
       const std::uint8_t inv = ParticleDomain::inverse(code);
       const Vec3 a = d.displacement(x[i], x[j], code), b = d.displacement(x[j], x[i], inv);
@@ -124,18 +118,18 @@ void check_case(const Case& c, std::uint64_t seed) {
   EXPECT_GE(total_sym, total_gather);
 }
 
-TEST(Neighbours, TreeMatchesBruteForce1D) {
+TEST(Neighbours, GridMatchesBruteForce1D) {
   check_case({1, {true, true, true}, 300, 3.0}, 1);
   check_case({1, {false, true, true}, 300, 3.0}, 2);
 }
 
-TEST(Neighbours, TreeMatchesBruteForce2D) {
+TEST(Neighbours, GridMatchesBruteForce2D) {
   check_case({2, {true, true, true}, 600, 2.5}, 3);
   check_case({2, {false, false, true}, 600, 2.5}, 4);
   check_case({2, {true, false, true}, 600, 4.0}, 5);
 }
 
-TEST(Neighbours, TreeMatchesBruteForce3D) {
+TEST(Neighbours, GridMatchesBruteForce3D) {
   check_case({3, {true, true, true}, 700, 2.0}, 6);
   check_case({3, {false, true, false}, 700, 2.0}, 7);
   check_case({3, {false, false, false}, 500, 3.0}, 8);

@@ -1,5 +1,5 @@
 // `hydrobench reference` entry point for the main CLI. The parsing and printing live in
-// reference/cli.cpp (tested with the reference library alone, tests/reference/test_cli.cpp).
+// reference/cli.cpp (tested with the reference library alone, tests/reference/cli_test.cpp).
 #include "harness/reference_cli.hpp"
 
 #include "reference/cli.hpp"

@@ -185,6 +185,16 @@ class Meshless final : public Solver {
   void predict(double dt, Workspace& w) const;
   void fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w, Counters& cnt) const;
   PairFlux<Dim> pair_flux(const Pack& pa, const Pack& pb, std::uint8_t code, Counters& cnt) const;
+  // The effective face area vector of the pair (a, b) at separation d, |d| = r (Hopkins 2015 eq.
+  // 18: A = V_a W(r, H_a)/omega_a B_a d + V_b W(r, H_b)/omega_b B_b d), or the SPH-like face
+  // -(dW_a + dW_b) d / r where a gradient matrix is ill-conditioned or A.d <= 0 (GIZMO's fallback;
+  // `sph` says which). One function for the hydro fluxes and the diffusion fluxes.
+  struct EffectiveFace {
+    std::array<double, Dim> A;
+    bool sph;
+  };
+  EffectiveFace effective_face(const Pack& pa, const Pack& pb, const std::array<double, Dim>& d, double r,
+                               double inv_r) const;
   void transform_image(Pack& p, std::uint8_t code) const;
   void signal_speeds(const std::vector<Vec3>& pos, Workspace& w) const;
   void image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const;

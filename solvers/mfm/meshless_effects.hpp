@@ -24,27 +24,8 @@ void Meshless<Dim>::diffusion_fluxes(Workspace& w) {
       r2 += d[k] * d[k];
     }
     const double r = std::sqrt(r2);
-    // effective face (as pair_flux: H15 eq. 18, with the SPH-like fallback)
-    const double qa = r * pa.inv_h, qb = r * pb.inv_h;
-    const double ca = qa < 1 ? pa.area_k * kernel_.f(qa) : 0.0;
-    const double cb = qb < 1 ? pb.area_k * kernel_.f(qb) : 0.0;
-    std::array<double, Dim> A;
-    double adotd = 0;
-    for (int k = 0; k < Dim; ++k) {
-      double sa = 0, sb = 0;
-      for (int l = 0; l < Dim; ++l) {
-        sa += pa.B[k * Dim + l] * d[l];
-        sb += pb.B[k * Dim + l] * d[l];
-      }
-      A[k] = ca * sa + cb * sb;
-      adotd += A[k] * d[k];
-    }
-    if (pa.ill || pb.ill || !(adotd > 0)) {
-      const double dwa = qa < 1 ? pa.sph_k * kernel_.df(qa) : 0.0;
-      const double dwb = qb < 1 ? pb.sph_k * kernel_.df(qb) : 0.0;
-      const double sc = -(dwa + dwb) / r;
-      for (int k = 0; k < Dim; ++k) A[k] = sc * d[k];
-    }
+    // the effective face of the hydro fluxes (H15 eq. 18, with the SPH-like fallback)
+    const std::array<double, Dim> A = effective_face(pa, pb, d, r, 1 / r).A;
     double G[Dim][Dim];  // G[p][q] = d v_q / d x_p at the face
     for (int q = 0; q < Dim; ++q) {
       double along = 0;

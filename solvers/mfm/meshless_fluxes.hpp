@@ -51,29 +51,10 @@ PairFlux<Dim> Meshless<Dim>::pair_flux(const Pack& pa, const Pack& pb, std::uint
     }
   }
   const double r = std::sqrt(r2), inv_r = 1 / r;
-  // --- effective face area (H15 eq. 18): A = V_a W(r,H_a)/omega_a B_a d + V_b W(r,H_b)/omega_b B_b d
-  const double qa = r * pa.inv_h, qb = r * pb.inv_h;
-  const double ca = qa < 1 ? pa.area_k * kernel_.f(qa) : 0.0;
-  const double cb = qb < 1 ? pb.area_k * kernel_.f(qb) : 0.0;
-  std::array<double, Dim> A;
-  double adotd = 0;
-  for (int k = 0; k < Dim; ++k) {
-    double sa = 0, sb = 0;
-    for (int l = 0; l < Dim; ++l) {
-      sa += pa.B[k * Dim + l] * d[l];
-      sb += pb.B[k * Dim + l] * d[l];
-    }
-    A[k] = ca * sa + cb * sb;
-    adotd += A[k] * d[k];
-  }
-  if (pa.ill || pb.ill || !(adotd > 0)) {
-    // SPH-like face (GIZMO's fallback for ill-conditioned gradient matrices)
-    const double dwa = qa < 1 ? pa.sph_k * kernel_.df(qa) : 0.0;
-    const double dwb = qb < 1 ? pb.sph_k * kernel_.df(qb) : 0.0;
-    const double sc = -(dwa + dwb) * inv_r;
-    for (int k = 0; k < Dim; ++k) A[k] = sc * d[k];
-    ++cnt.sph_faces;
-  }
+  // --- the effective face (H15 eq. 18, meshless_geometry.hpp)
+  const EffectiveFace face = effective_face(pa, pb, d, r, inv_r);
+  const std::array<double, Dim>& A = face.A;
+  if (face.sph) ++cnt.sph_faces;
   double A2 = 0;
   for (int k = 0; k < Dim; ++k) A2 += A[k] * A[k];
   const double area = std::sqrt(A2);

@@ -310,5 +310,34 @@ void Meshless<Dim>::build_lists(int nth, Workspace& w) const {
   }
 }
 
+// Inlined into both face loops, as the code it replaces was (one call per pair otherwise).
+template <int Dim>
+[[gnu::always_inline]] inline typename Meshless<Dim>::EffectiveFace Meshless<Dim>::effective_face(const Pack& pa, const Pack& pb,
+                                                                    const std::array<double, Dim>& d, double r,
+                                                                    double inv_r) const {
+  const double qa = r * pa.inv_h, qb = r * pb.inv_h;
+  const double ca = qa < 1 ? pa.area_k * kernel_.f(qa) : 0.0;
+  const double cb = qb < 1 ? pb.area_k * kernel_.f(qb) : 0.0;
+  EffectiveFace face;
+  double adotd = 0;
+  for (int k = 0; k < Dim; ++k) {
+    double sa = 0, sb = 0;
+    for (int l = 0; l < Dim; ++l) {
+      sa += pa.B[k * Dim + l] * d[l];
+      sb += pb.B[k * Dim + l] * d[l];
+    }
+    face.A[k] = ca * sa + cb * sb;
+    adotd += face.A[k] * d[k];
+  }
+  face.sph = pa.ill || pb.ill || !(adotd > 0);
+  if (face.sph) {
+    const double dwa = qa < 1 ? pa.sph_k * kernel_.df(qa) : 0.0;
+    const double dwb = qb < 1 ? pb.sph_k * kernel_.df(qb) : 0.0;
+    const double sc = -(dwa + dwb) * inv_r;
+    for (int k = 0; k < Dim; ++k) face.A[k] = sc * d[k];
+  }
+  return face;
+}
+
 }  // namespace
 }  // namespace hb::mfm

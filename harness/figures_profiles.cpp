@@ -212,9 +212,10 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
 
 // The finding the issues' 5% / 3% shock-radius bound ran into (docs/cartesian.md, docs/mfm.md): on
 // the binned half-height measure of PROBLEMS.md a captured shock of the schemes that exchange mass
-// between elements (cartesian, mfv) sits 0.6-0.8 element spacings outside r_s at every resolution,
-// so its relative error falls only as 1/N (+6.7% / +3.6% / +1.3% for cartesian at 32^3 / 64^3 /
-// 128^3); mfm's, whose particles carry the shock, does not. Shown with this sweep's own numbers.
+// between elements (cartesian, mfv) sits most of a spacing outside r_s at every resolution (the
+// quick tier at 32^3: cartesian 0.82, mfv 0.89 spacings raw), so its relative error falls only as
+// 1/N (+6.7% / +3.6% / +1.3% for cartesian at 32^3 / 64^3 / 128^3); mfm's, whose particles carry
+// the shock, sits 0.49 out and scores 0.9%. Shown with this sweep's own numbers.
 void sedov_shock_radius_note(ReportContext& c, DocSection& s) {
   std::vector<std::string> items;
   for (const RunRef* r : c.tier_runs("sedov")) {
@@ -230,11 +231,13 @@ void sedov_shock_radius_note(ReportContext& c, DocSection& s) {
                     (std::isfinite(raw) ? fmt_num(raw * r_exact * r->n, 2) + " spacings outside r_s" : std::string("raw offset not recorded")));
   }
   if (items.empty()) return;
-  s.paragraph("Sedov shock radius on the binned half-height measure (PROBLEMS.md `shock_radius_rel_err`): a captured "
-              "shock of the mass-exchanging schemes (cartesian, mfv) lies 0.6-0.8 element spacings outside r_s at "
-              "every resolution, so the relative error falls only as 1/N (cartesian +6.7% / +3.6% / +1.3% at 32^3 / "
-              "64^3 / 128^3); mfm's does not. The issues' bounds of 5% at 32^3 and 3% at 64^3 are therefore not met "
-              "by cartesian and mfv: a finding of the comparison (docs/cartesian.md, docs/mfm.md). This sweep:");
+  s.paragraph("Sedov shock radius on the binned half-height measure (PROBLEMS.md `shock_radius_rel_err`, normalised by "
+              "the exact profile binned alike): the captured shock of the mass-exchanging schemes (cartesian, mfv) lies "
+              "most of an element spacing outside r_s at every resolution, so the relative error falls only as 1/N "
+              "(cartesian +6.7% / +3.6% / +1.3% at 32^3 / 64^3 / 128^3, docs/cartesian.md); mfm's lies about half a "
+              "spacing out, as the exact profile binned alike nearly does too, and its normalised error is small. The "
+              "issues' bounds of 5% at 32^3 and 3% at 64^3 are therefore not met by cartesian and mfv: a finding of "
+              "the comparison (docs/cartesian.md, docs/mfm.md). This sweep (raw offsets in spacings of 1/N):");
   s.list(items);
 }
 

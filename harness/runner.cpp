@@ -167,7 +167,6 @@ const char* signal_name(int sig) {
 }  // namespace
 
 void request_interrupt(int signal) noexcept { g_interrupt = signal; }
-int interrupt_requested() noexcept { return g_interrupt; }
 
 RunResult run(const RunRequest& req) {
   const double wall0 = wall_seconds();

@@ -51,7 +51,6 @@ struct RunResult {
 // "interrupted" (what batch schedulers' SIGTERM / SIGUSR1 before the wall-clock limit mean).
 // Async-signal-safe: the CLI calls it from its signal handler.
 void request_interrupt(int signal) noexcept;
-int interrupt_requested() noexcept;
 
 // Throws ConfigError for bad input (before anything is written). Numerical failures are caught and
 // recorded (status "failed", exit code 3).

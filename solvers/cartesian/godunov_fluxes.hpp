@@ -22,12 +22,9 @@
 namespace hb::cartesian {
 namespace {
 
-// Phase timer. The process CPU clock is a system call here (1.6 us, 15% of a 1D step of 1024 cells
-// at a dozen calls per step), so phases are timed with the monotonic clock (vDSO, ~20 ns): on one
-// thread the figures are CPU seconds; on several they are the phases' wall time.
-double cpu_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+// Phase timer: the monotonic clock (solvers/cpu_clock.hpp: the CPU clock would cost 15% of a 1D
+// step of 1024 cells); on one thread the figures are CPU seconds, on several the phases' wall time.
+double phase_seconds() { return monotonic_seconds(); }
 
 // The effects' phases (scalar, gravity, viscosity: once or twice a step) are timed with the process
 // CPU clock instead: the harness subtracts them from the run's CPU seconds to give hydro's share,

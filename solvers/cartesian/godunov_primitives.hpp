@@ -9,13 +9,13 @@ namespace {
 
 template <int Dim>
 void Godunov<Dim>::fill_ghosts(Arrays& w) {
-  const double t0 = cpu_seconds();
+  const double t0 = phase_seconds();
   auto p = ptrs(w);
   for (int d = 0; d < Dim; ++d) hb::fill_ghosts<Dim>(p.data(), blk_, d, bc_[d]);
   if (gravity_axis_ >= 0)
     hydrostatic_ghosts<Dim>(p.data(), blk_, gravity_axis_, bc_[gravity_axis_], gravity_->g[gravity_axis_],
                             dx_[gravity_axis_]);
-  sec_boundaries_ += cpu_seconds() - t0;
+  sec_boundaries_ += phase_seconds() - t0;
 }
 
 // W = W(U) on the interior. With `check`: the health check of Solver::advance and the CFL rate
@@ -26,7 +26,7 @@ void Godunov<Dim>::fill_ghosts(Arrays& w) {
 // 1 (a sound wave along the 3D diagonal grows at 0.36 per axis with Athena++'s rule alone).
 template <int Dim>
 typename Godunov<Dim>::PrimitiveScan Godunov<Dim>::primitives(const Arrays& u, Arrays* w_out, bool check) {
-  const double t0 = cpu_seconds();
+  const double t0 = phase_seconds();
   const double gm1 = gamma_ - 1;
   const int nx = blk_.n[0], ny = blk_.n[1], nz = blk_.n[2];
   const int rows = ny * nz;
@@ -87,7 +87,7 @@ typename Godunov<Dim>::PrimitiveScan Godunov<Dim>::primitives(const Arrays& u, A
     rate = rate < rrow ? rrow : rate;
     bad += brow;
   }
-  sec_primitives_ += cpu_seconds() - t0;
+  sec_primitives_ += phase_seconds() - t0;
   return {rate, bad};
 }
 

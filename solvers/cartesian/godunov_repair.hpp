@@ -105,7 +105,7 @@ void Godunov<Dim>::correct_faces(const Arrays& wc_a, const Arrays& ws_a, const A
 template <int Dim>
 void Godunov<Dim>::first_order_fix(Limiter lim, bool hllc_high, const Arrays& wc, const Arrays& ws,
                                    const Arrays& wlow, Arrays& u, double dt) {
-  const double t0 = cpu_seconds();
+  const double t0 = phase_seconds();
   auto run = [&]<Limiter L>() {
     if (!hllc_high) {
       correct_faces<L, Flux::hlle>(wc, ws, wlow, u, dt);
@@ -126,7 +126,7 @@ void Godunov<Dim>::first_order_fix(Limiter lim, bool hllc_high, const Arrays& wc
     case Limiter::van_leer: run.template operator()<Limiter::van_leer>(); break;
     case Limiter::mc: run.template operator()<Limiter::mc>(); break;
   }
-  sec_fixes_ += cpu_seconds() - t0;
+  sec_fixes_ += phase_seconds() - t0;
 }
 
 template <int Dim>

@@ -13,7 +13,7 @@ namespace {
 // the prediction is not positive the cell keeps W^n (counted as predictor_fallbacks).
 template <int Dim>
 void Godunov<Dim>::predict_muscl_hancock(double dt) {
-  const double t0 = cpu_seconds();
+  const double t0 = phase_seconds();
   const int nx = blk_.n[0], ny = blk_.n[1], nz = blk_.n[2];
   const int rows = ny * nz;
   const auto W = cptrs(w_);
@@ -50,7 +50,7 @@ void Godunov<Dim>::predict_muscl_hancock(double dt) {
     }
   }
   predictor_fallbacks_ += fixes;
-  sec_predict_ += cpu_seconds() - t0;
+  sec_predict_ += phase_seconds() - t0;
 }
 
 // After each update, cells left with rho <= 0 or P <= 0 (counted in the last sweep) get the

@@ -254,7 +254,7 @@ template <int Dim>
 std::int64_t Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter lim, const Arrays& uin, Arrays& uout,
                                   double dt) {
   std::int64_t bad = 0;
-  const double t0 = cpu_seconds();
+  const double t0 = phase_seconds();
   if constexpr (Dim == 3) {
     switch (lim) {
       case Limiter::none: sweep_fused3_flux<Limiter::none>(wc, ws, uin, uout, dt, true, bad); break;
@@ -262,7 +262,7 @@ std::int64_t Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter li
       case Limiter::van_leer: sweep_fused3_flux<Limiter::van_leer>(wc, ws, uin, uout, dt, true, bad); break;
       case Limiter::mc: sweep_fused3_flux<Limiter::mc>(wc, ws, uin, uout, dt, true, bad); break;
     }
-    sec_fluxes_ += cpu_seconds() - t0;
+    sec_fluxes_ += phase_seconds() - t0;
     return bad;
   }
   for (int d = 0; d < Dim; ++d) {
@@ -275,7 +275,7 @@ std::int64_t Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter li
       case Limiter::mc: sweep_flux<Limiter::mc>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
     }
   }
-  sec_fluxes_ += cpu_seconds() - t0;
+  sec_fluxes_ += phase_seconds() - t0;
   return bad;
 }
 

@@ -27,7 +27,6 @@
 // Each solver reports the CPU seconds of an effect as phase_seconds["effect:<name>"]; the runner
 // lists every effect of the scene with its seconds ("hydro" = the rest of the solver time).
 #pragma once
-#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -97,11 +96,6 @@ inline void uniform_gravity_kick(double mass, const Vec3& mom_stage, const Vec3&
     work += mom_stage[d] * g[d];
   }
   energy_out += dt * work;
-}
-
-// Seconds of an effect, timed by the monotonic clock (as the solvers' phases).
-inline double effect_clock() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace hb

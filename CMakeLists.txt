@@ -27,7 +27,6 @@ find_package(HDF5 REQUIRED COMPONENTS CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
-find_package(CGAL QUIET)
 
 # Provenance baked into results JSON.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -64,29 +63,28 @@ function(hb_library name)
 endfunction()
 
 hb_library(hb_reference DIRS reference DEPS nlohmann_json::nlohmann_json Eigen3::Eigen)
-hb_library(hb_core DIRS solvers solvers/common solvers/effects problems
+hb_library(hb_core DIRS solvers solvers/common solvers/effects problems problems/vocabulary
            DEPS hb_reference nlohmann_json::nlohmann_json Eigen3::Eigen OpenMP::OpenMP_CXX)
-hb_library(hb_exact DIRS solvers/exact DEPS hb_core)
-hb_library(hb_cartesian DIRS solvers/cartesian DEPS hb_core)
-set(HB_SOLVER_LIBS hb_exact hb_cartesian)
-foreach(s voronoi sph mfm)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/solvers/${s})
-    file(GLOB _s CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/solvers/${s}/*.cpp)
-    if(_s)
-      set(_deps hb_core)
-      if(s STREQUAL "voronoi")
-        list(APPEND _deps CGAL::CGAL)
-        # TBB (libtbb-dev): CGAL's parallel 3D triangulation when running on more than one thread.
-        find_package(TBB QUIET)
-        include(CGAL_TBB_support)
-        if(TARGET CGAL::TBB_support)
-          list(APPEND _deps CGAL::TBB_support)
-        endif()
+# Every family folder under solvers/ is one library (common/ and effects/ belong to hb_core): adding a
+# solver is a folder plus one line in harness/registry.cpp.
+find_package(CGAL REQUIRED)
+# TBB (libtbb-dev): CGAL's parallel 3D triangulation when running on more than one thread.
+find_package(TBB QUIET)
+include(CGAL_TBB_support)
+set(HB_SOLVER_LIBS)
+file(GLOB _families LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/solvers/*)
+foreach(d ${_families})
+  get_filename_component(s ${d} NAME)
+  if(IS_DIRECTORY ${d} AND NOT s STREQUAL "common" AND NOT s STREQUAL "effects")
+    set(_deps hb_core)
+    if(s STREQUAL "voronoi")
+      list(APPEND _deps CGAL::CGAL)
+      if(TARGET CGAL::TBB_support)
+        list(APPEND _deps CGAL::TBB_support)
       endif()
-      hb_library(hb_${s} DIRS solvers/${s} DEPS ${_deps})
-      list(APPEND HB_SOLVER_LIBS hb_${s})
-      target_compile_definitions(hb_core PUBLIC HB_HAVE_${s})
     endif()
+    hb_library(hb_${s} DIRS solvers/${s} DEPS ${_deps})
+    list(APPEND HB_SOLVER_LIBS hb_${s})
   endif()
 endforeach()
 hb_library(hb_harness DIRS harness harness/metrics EXCLUDE "harness/main\\.cpp$"

@@ -22,7 +22,7 @@
 #include <string>
 #include <system_error>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -8,7 +8,7 @@
 
 #include "harness/atomic_file.hpp"
 #include "harness/sweep_results.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

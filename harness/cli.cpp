@@ -35,13 +35,16 @@ usage:
                  [--checkpoint-every T] [--restart FILE] [--walltime HH:MM:SS]
                  [--no-snapshots] [--max-steps K] [--quiet] [--dry-run] [--replace]
   hydrobench list [scenes|solvers|metrics]
-  hydrobench reference riemann|sedov|noh|gresho ...   (exact solutions as CSV; see README)
-  hydrobench sweep --tier quick|standard|thesis [--scenes a,b] [--solvers x,y] [--suite accuracy|stability|effects|ci]
+  hydrobench reference riemann --gamma G --left RHO,V,P --right RHO,V,P --x0 X0 --t T --x A:B:N [--star]
+  hydrobench reference sedov --dim D --gamma G --energy E --rho RHO --t T --r A:B:N
+  hydrobench reference noh --dim D --gamma G --t T --r A:B:N
+  hydrobench reference gresho --r A:B:N
+  hydrobench sweep --tier quick|standard|thesis [--scenes a,b] [--solvers x,y] [--suite accuracy|stability|effects|ci|stability_ci]
                    [--jobs J] [--out DIR] [--resume] [--n N] [--ladder N1,N2,..] [--set key.path=value]...
                    [--walltime HH:MM:SS] [--checkpoints K] [--seeds K1,K2,..] [--dry-run]
-  hydrobench report DIR        (DIR/report.md, DIR/index.html, DIR/figures/ from a sweep)
-  hydrobench check RESULTS --baseline FILE      (exit 1 lists every metric worse than its tolerance)
-  hydrobench baseline update RESULTS --out FILE
+  hydrobench report DIR                            # DIR/report.md, DIR/index.html, DIR/figures/ (PNG + data + .gp)
+  hydrobench check RESULTS --baseline FILE         # exit 1 lists every metric worse than its tolerance
+  hydrobench baseline update RESULTS --out FILE    # rewrite a baseline on purpose
   hydrobench --help | --version
 
 SCENE is a name in problems/ (e.g. gresho_boost) or a path to a scene .json file.

@@ -3,7 +3,7 @@
 #include <atomic>
 
 #include "harness/atomic_file.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

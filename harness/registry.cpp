@@ -1,36 +1,25 @@
 #include "harness/registry.hpp"
 
+#include <algorithm>
+
 #include "solvers/cartesian/cartesian.hpp"
 #include "solvers/exact/exact_solver.hpp"
-#ifdef HB_HAVE_mfm
 #include "solvers/mfm/mfm.hpp"
-#endif
-#ifdef HB_HAVE_sph
 #include "solvers/sph/sph.hpp"
-#endif
-#ifdef HB_HAVE_voronoi
 #include "solvers/voronoi/voronoi.hpp"
-#endif
 
 namespace hb {
 
 const std::vector<SolverInfo>& solver_registry() {
-  static const std::vector<SolverInfo> r = [] {
-    std::vector<SolverInfo> v;
-    v.push_back(cartesian_info());
-    v.push_back(exact_info());
-#ifdef HB_HAVE_mfm
-    v.push_back(mfm_info());
-    v.push_back(mfv_info());
-#endif
-#ifdef HB_HAVE_voronoi
-    v.push_back(voronoi_info());
-#endif
-#ifdef HB_HAVE_sph
-    v.push_back(sph_info());
-#endif
-    return v;
-  }();
+  // One line per solver, in the order `list solvers` prints them.
+  static const std::vector<SolverInfo> r = {
+      cartesian_info(),
+      exact_info(),
+      mfm_info(),
+      mfv_info(),
+      voronoi_info(),
+      sph_info(),
+  };
   return r;
 }
 
@@ -49,6 +38,21 @@ const SolverInfo& find_solver(const std::string& name) {
   throw ConfigError("command line", "solver",
                     (planned ? "solver '" + name + "' is not implemented yet" : "unknown solver '" + name + "'") +
                         "; available: " + avail);
+}
+
+void check_effects_supported(const Scene& scene, const SolverInfo& solver) {
+  for (std::size_t i = 0; i < scene.effects.size(); ++i) {
+    const std::string& name = scene.effects[i];
+    const std::string key = "effects." + std::to_string(i);
+    if (!find_effect(name)) throw ConfigError(scene.file, key, "unknown effect '" + name + "'");
+    if (std::find(solver.effects.begin(), solver.effects.end(), name) != solver.effects.end()) continue;
+    std::string who;
+    for (auto& s : solver_registry())
+      if (std::find(s.effects.begin(), s.effects.end(), name) != s.effects.end()) who += (who.empty() ? "" : ", ") + s.name;
+    throw ConfigError(scene.file, key,
+                      "effect '" + name + "' is not implemented by solver '" + solver.name + "' (implemented by: " +
+                          (who.empty() ? "none" : who) + ")");
+  }
 }
 
 }  // namespace hb

@@ -12,5 +12,8 @@ const std::vector<SolverInfo>& solver_registry();
 const std::vector<std::string>& planned_solvers();
 // Throws ConfigError listing the available solvers if `name` is not one of them.
 const SolverInfo& find_solver(const std::string& name);
+// Throws ConfigError when `solver` does not implement an effect of the scene (SolverInfo::effects):
+// no scene runs with an effect silently dropped.
+void check_effects_supported(const Scene& scene, const SolverInfo& solver);
 
 }  // namespace hb

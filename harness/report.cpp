@@ -11,7 +11,7 @@
 #include "harness/stability_matrix.hpp"
 #include "harness/sweep.hpp"
 #include "harness/thesis_table.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -12,7 +12,7 @@
 
 #include "harness/registry.hpp"
 #include "problems/scene_loader.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -201,8 +201,8 @@ RunResult run(const RunRequest& req) {
   }
   validate_metrics(scene);
   const SolverInfo& info = find_solver(solver_name);
-  // Effects the solver does not implement are a clear error, never a silent skip (effects.hpp).
-  check_effects_supported(scene, info.name);
+  // Effects the solver does not implement are a clear error, never a silent skip.
+  check_effects_supported(scene, info);
   const SolverOptions opts = SolverOptions::resolve(info.options, given_opts);
   if (req.dry_run) {
     RunResult r;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "harness/hdf5_image.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

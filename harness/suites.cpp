@@ -6,7 +6,7 @@
 
 #include "harness/paths.hpp"
 #include "problems/json_text.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -17,7 +17,7 @@
 #include "harness/run_dir.hpp"
 #include "harness/spawn.hpp"
 #include "harness/sweep_progress.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

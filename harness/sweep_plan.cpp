@@ -254,7 +254,7 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
         continue;
       }
       try {
-        check_effects_supported(f.scene, c.config.solver);
+        check_effects_supported(f.scene, find_solver(c.config.solver));
       } catch (const ConfigError& e) {
         plan.skipped.push_back(w.scene + " / " + c.config.label + ": " + e.expected());
         continue;

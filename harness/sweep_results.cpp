@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "problems/json_text.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

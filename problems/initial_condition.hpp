@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "solvers/common/state.hpp"
+#include "problems/vocabulary/state.hpp"
 
 namespace hb {
 

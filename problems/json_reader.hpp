@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "solvers/common/errors.hpp"
-#include "solvers/common/state.hpp"
+#include "problems/vocabulary/errors.hpp"
+#include "problems/vocabulary/state.hpp"
 
 namespace hb {
 

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -12,7 +12,7 @@
 
 #include "problems/ic_builders.hpp"
 #include "problems/initial_condition.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

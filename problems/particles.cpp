@@ -60,7 +60,7 @@
 #include <cstdlib>
 
 #include "problems/ic_builders.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

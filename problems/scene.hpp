@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "problems/effect_params.hpp"
 #include "problems/initial_condition.hpp"
-#include "solvers/common/state.hpp"
-#include "solvers/effects/effects.hpp"
+#include "problems/vocabulary/state.hpp"
 
 namespace hb {
 
@@ -47,7 +47,7 @@ struct Scene {
   std::array<AxisBoundary, 3> boundary;
   double gamma = 5.0 / 3.0;
   std::vector<std::string> effects{"hydro"};
-  EffectParams effect_params;  // parameters of the listed effects (solvers/effects/effects.hpp)
+  EffectParams effect_params;  // parameters of the listed effects (problems/effect_params.hpp)
   double t_end = 1;
   std::vector<double> outputs;  // output times, ascending, last == t_end
   std::vector<double> outputs_beyond_t_end;  // listed outputs this tier's t_end does not reach

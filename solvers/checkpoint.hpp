@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "solvers/common/vec.hpp"
+#include "problems/vocabulary/vec.hpp"
 
 namespace hb {
 

@@ -46,10 +46,12 @@ class Solver {
   virtual void init_for_restart(const Scene& s, const SolverOptions& o) { init(s, o); }
 };
 
+// What the harness knows of a solver before making one.
 struct SolverInfo {
   std::string name;
   std::string description;
-  std::vector<OptionSpec> options;
+  std::vector<OptionSpec> options;   // its OptionTable's specs
+  std::vector<std::string> effects;  // the effects it implements (problems/effect_params.hpp names)
   std::function<std::unique_ptr<Solver>()> make;
 };
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "harness/metrics/metric_kinds.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -47,7 +47,8 @@ struct Settings {
   static Settings from(const SolverOptions& o);
 };
 
-std::vector<OptionSpec> option_specs();
+// Every option of `cartesian`, bound to the member it sets (solvers/cartesian/cartesian.cpp).
+const OptionTable<Settings>& option_table();
 
 class CartesianSolver : public Solver {
  public:

@@ -15,7 +15,7 @@
 #include "solvers/cartesian/effects.hpp"
 #include "solvers/cartesian/godunov.hpp"
 #include "solvers/common/boundaries.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "solvers/cpu_clock.hpp"
 #include "solvers/step_clock.hpp"
 

@@ -26,8 +26,10 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 
@@ -39,6 +41,14 @@ inline KernelKind kernel_from_name(std::string_view s) {
   if (s == "wendland_c2" || s == "wc2") return KernelKind::wendland_c2;
   if (s == "wendland_c4" || s == "wc4") return KernelKind::wendland_c4;
   throw ConfigError("command line", "opt.kernel", "expected one of cubic|quintic|wendland_c2|wendland_c4");
+}
+
+// The kernels by their option names, in the order `--opt kernel=` lists them.
+inline std::vector<std::pair<std::string, KernelKind>> kernel_choices() {
+  return {{"cubic", KernelKind::cubic},
+          {"quintic", KernelKind::quintic},
+          {"wendland_c2", KernelKind::wendland_c2},
+          {"wendland_c4", KernelKind::wendland_c4}};
 }
 
 inline const char* kernel_name(KernelKind k) {

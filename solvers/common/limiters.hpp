@@ -11,7 +11,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

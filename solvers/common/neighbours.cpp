@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "problems/scene.hpp"
-#include "solvers/common/vec.hpp"
+#include "problems/vocabulary/vec.hpp"
 
 namespace hb {
 

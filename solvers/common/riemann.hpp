@@ -30,7 +30,7 @@
 #include <string_view>
 
 #include "reference/riemann_exact.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb::riemann {
 

@@ -1,12 +1,7 @@
-// Effects: physics beyond Euler hydro that a scene asks for by name (DESIGN.md "Effects").
-//
-//   "effects": ["hydro", "gravity.uniform", "scalar", "viscosity", "conduction"]
-//   "effect_parameters": {"gravity.uniform": {"g": [0, -0.5]}, "viscosity": {"nu": 2e-5}, ...}
-//
-// What this file holds is solver-neutral: the registry of effect names (with the parameters each
-// reads and the solvers that implement it), the parsed parameters a Scene carries, and the source
-// kernels that need no discretisation of their own (uniform gravity acts on the conserved state of
-// any element: cell, Voronoi cell or particle alike).
+// Effects: physics beyond Euler hydro that a scene asks for by name (DESIGN.md "Effects"). The names
+// and the parameters a scene carries are scene vocabulary (problems/effect_params.hpp); this file holds
+// the solver side that needs no discretisation of its own (uniform gravity acts on the conserved state
+// of any element: cell, Voronoi cell or particle alike) and the explicit diffusion step limit.
 //
 // Cost of an unlisted effect: nothing. A solver builds an effect object only when
 // Scene::effect_params holds it (std::optional, filled from the scene's list only); the hydro loops
@@ -22,62 +17,15 @@
 //   2. scalar: a particle carries its tracer value c unchanged (Lagrangian, exact).
 //   3. viscosity / conduction: pairwise Navier-Stokes terms behind the same names (SPH: Brookshaw's
 //      Laplacian with Morris, Fox & Zhu 1997 and Cleary & Monaghan 1999); their dt limit joins the CFL.
-//   4. the solver is listed in the effect's `solvers` in effects.cpp. The runner refuses an effect a
-//      solver does not list, with a clear ConfigError, so no scene runs with an effect silently dropped.
+//   4. the solver lists the effect in its SolverInfo::effects. The runner refuses an effect a solver
+//      does not list, with a clear ConfigError, so no scene runs with an effect silently dropped.
 // Each solver reports the CPU seconds of an effect as phase_seconds["effect:<name>"]; the runner
 // lists every effect of the scene with its seconds ("hydro" = the rest of the solver time).
 #pragma once
-#include <optional>
-#include <string>
-#include <vector>
-
-#include <nlohmann/json.hpp>
-
-#include "solvers/common/vec.hpp"
+#include "problems/effect_params.hpp"
+#include "problems/vocabulary/vec.hpp"
 
 namespace hb {
-
-class JsonReader;
-struct Scene;
-
-struct GravityParams {
-  Vec3 g{0, 0, 0};  // constant acceleration
-};
-struct ScalarParams {
-  int count = 1;  // passive scalars (concentrations) carried by the flow; only 1 is implemented
-  std::optional<double> uniform;  // a constant c everywhere instead of the IC's tracer (consistency tests)
-};
-struct ViscosityParams {
-  double nu = 0;  // kinematic shear viscosity: stress = rho nu (grad v + grad v^T - 2/3 div v I)
-};
-struct ConductionParams {
-  double chi = 0;  // thermal diffusivity: heat flux = -rho chi grad u (diffusion of specific energy)
-};
-
-// The parsed parameters of the effects a scene lists; an effect not listed stays empty.
-struct EffectParams {
-  std::optional<GravityParams> gravity;
-  std::optional<ScalarParams> scalar;
-  std::optional<ViscosityParams> viscosity;
-  std::optional<ConductionParams> conduction;
-  bool any_beyond_hydro() const { return gravity || scalar || viscosity || conduction; }
-};
-
-struct EffectInfo {
-  std::string name;
-  std::string help;
-  std::vector<std::string> solvers;  // solvers that implement it ("*": all)
-};
-
-const std::vector<EffectInfo>& effect_registry();
-
-// Reads the scene's `effects` list (already in scene.effects) and its `effect_parameters` object into
-// scene.effect_params. Unknown effect names, parameters of effects not listed, and unknown keys are
-// ConfigErrors with the key path. `params` is the reader of `effect_parameters` (may be absent).
-void parse_effect_parameters(const nlohmann::json* params, const std::string& file, Scene& scene);
-
-// Throws ConfigError when `solver` does not implement an effect of the scene.
-void check_effects_supported(const Scene& scene, const std::string& solver);
 
 // Explicit diffusion step limit, Delta t <= C Delta x^2 / (2 d D), D the largest diffusivity (nu, chi,
 // and 4/3 nu for the compressive part of the stress): the von Neumann bound of the explicit

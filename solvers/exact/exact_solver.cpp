@@ -8,6 +8,19 @@ namespace hb {
 
 namespace {
 
+struct Settings {
+  bool particles = false;  // sample at the particle positions of the scene instead of the cell centres
+};
+
+const OptionTable<Settings>& option_table() {
+  static const OptionTable<Settings> t = [] {
+    OptionTable<Settings> o;
+    o.choice("layout", &Settings::particles, {{"cells", false}, {"particles", true}}, "where to sample: cells | particles");
+    return o;
+  }();
+  return t;
+}
+
 class ExactSolver : public Solver {
  public:
   std::string_view name() const override { return "exact"; }
@@ -15,7 +28,7 @@ class ExactSolver : public Solver {
     scene_ = scene;
     exact_ = scene.initial->exact(scene);
     if (!exact_) throw ConfigError(scene.file, "initial.type", "scene '" + scene.name + "' has no exact solution for the exact pseudo-solver");
-    elements_ = opt.choice("layout") == "particles" ? build_particles(scene) : build_cells(scene);
+    elements_ = option_table().settings(opt).particles ? build_particles(scene) : build_cells(scene);
     // The initial state is the sampled IC itself (cell averages, the Sedov energy deposit), as for any
     // solver; later times are the exact solution at the element positions.
     initial_ = elements_;
@@ -67,11 +80,14 @@ class ExactSolver : public Solver {
 }  // namespace
 
 SolverInfo exact_info() {
-  return {"exact",
-          "pseudo-solver: the scene's exact solution sampled at cell centres (or particle positions)",
-          {{"layout", OptionSpec::Type::choice, "cells", "where to sample: cells | particles", -1e300, 1e300, false,
-            {"cells", "particles"}}},
-          [] { return std::make_unique<ExactSolver>(); }};
+  SolverInfo info;
+  info.name = "exact";
+  info.description = "pseudo-solver: the scene's exact solution sampled at cell centres (or particle positions)";
+  info.options = option_table().specs();
+  // The reference solution is what it is whatever the physics: every effect a scene may list.
+  for (auto& e : effect_registry()) info.effects.push_back(e.name);
+  info.make = [] { return std::make_unique<ExactSolver>(); };
+  return info;
 }
 
 }  // namespace hb

@@ -14,10 +14,11 @@
 
 #include "problems/ic_builders.hpp"
 #include "problems/outflow_buffer.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/smoothing_length.hpp"
+#include "solvers/effects/effects.hpp"
 #include "solvers/mfm/interactions.hpp"
 #include "solvers/step_clock.hpp"
 #include "solvers/cpu_clock.hpp"

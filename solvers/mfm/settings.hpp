@@ -33,6 +33,7 @@ struct Settings {
   static Settings from(const SolverOptions& o, FaceMotion motion);
 };
 
-std::vector<OptionSpec> option_specs(FaceMotion motion);
+// Every option of `mfm` or `mfv`, bound to the member it sets (solvers/mfm/mfm.cpp).
+const OptionTable<Settings>& option_table(FaceMotion motion);
 
 }  // namespace hb::mfm

@@ -34,7 +34,7 @@
 #include <cmath>
 
 #include "solvers/common/kernels.hpp"
-#include "solvers/common/vec.hpp"
+#include "problems/vocabulary/vec.hpp"
 
 namespace hb::sph {
 

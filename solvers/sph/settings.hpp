@@ -31,6 +31,7 @@ struct Settings {
   static Settings from(const SolverOptions& o);
 };
 
-std::vector<OptionSpec> option_specs();
+// Every option of `sph`, bound to the member it sets (solvers/sph/sph.cpp).
+const OptionTable<Settings>& option_table();
 
 }  // namespace hb::sph

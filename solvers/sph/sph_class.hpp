@@ -14,7 +14,7 @@
 
 #include "problems/ic_builders.hpp"
 #include "problems/outflow_buffer.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/smoothing_length.hpp"

@@ -2,7 +2,7 @@
 // the choice of tessellator by dimension. No CGAL here.
 #include <algorithm>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
 
 namespace hb::voronoi {

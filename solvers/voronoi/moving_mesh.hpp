@@ -70,7 +70,8 @@ struct Settings {
   static Settings from(const SolverOptions& o);
 };
 
-std::vector<OptionSpec> option_specs();
+// Every option of `voronoi`, bound to the member it sets (solvers/voronoi/voronoi.cpp).
+const OptionTable<Settings>& option_table();
 
 class MovingMeshSolver : public Solver {
  public:

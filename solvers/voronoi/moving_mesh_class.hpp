@@ -12,7 +12,8 @@
 #include <string>
 
 #include "problems/ic_builders.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
+#include "solvers/effects/effects.hpp"
 #include "solvers/voronoi/moving_mesh.hpp"
 #include "solvers/cpu_clock.hpp"
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
 
 namespace hb::voronoi {

@@ -19,7 +19,7 @@
 
 #include <cmath>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
 
 namespace hb::voronoi {

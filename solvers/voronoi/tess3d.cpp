@@ -26,7 +26,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
 
 namespace hb::voronoi {

@@ -11,8 +11,9 @@
 #include <unistd.h>
 
 #include "harness/paths.hpp"
+#include "harness/registry.hpp"
 #include "harness/runner.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "problems/ic_builders.hpp"
 #include "problems/scene_loader.hpp"
 #include "solvers/cartesian/effects.hpp"
@@ -57,17 +58,26 @@ TEST(EffectRegistry, UnknownUnlistedAndUnsupportedEffectsAreConfigErrors) {
   EXPECT_NE(config_error("shear_wave", "cartesian", {"effect_parameters.viscosity.mu=1"}).find("viscosity.mu"),
             std::string::npos);
   // A solver without the effect refuses it instead of dropping it silently (every solver now has every
-  // effect, so the check is exercised with a name no solver registers).
+  // effect, so the check is exercised with a solver that declares hydro only).
   Scene sc;
   sc.file = "shear_wave.json";
   sc.effects = {"hydro", "viscosity"};
+  SolverInfo hydro_only;
+  hydro_only.name = "hydro_only";
+  hydro_only.effects = {"hydro"};
   try {
-    check_effects_supported(sc, "no_such_solver");
+    check_effects_supported(sc, hydro_only);
     ADD_FAILURE() << "an effect of a solver that does not implement it was accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("not implemented by solver 'no_such_solver'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not implemented by solver 'hydro_only' (implemented by: cartesian, exact, mfm, mfv, voronoi, sph)"),
+              std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW(check_effects_supported(sc, "sph"));
+  EXPECT_NO_THROW(check_effects_supported(sc, find_solver("sph")));
+  // Each solver declares the effects it implements, and every declared name is one a scene may list.
+  for (auto& s : solver_registry()) {
+    EXPECT_FALSE(s.effects.empty()) << s.name;
+    for (auto& e : s.effects) EXPECT_NE(find_effect(e), nullptr) << s.name << ": " << e;
+  }
 }
 
 TEST(EffectRegistry, ResultsListTheEffectsRunWithTheirSeconds) {

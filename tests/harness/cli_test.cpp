@@ -45,6 +45,46 @@ TEST(Cli, HelpVersionList) {
     EXPECT_NE(l.text.find(s), std::string::npos) << s;
 }
 
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+// The usage block of `--help` is the README's "Command line" block, line for line (indented by two).
+TEST(Cli, HelpUsageIsTheReadmeUsage) {
+  const std::string readme = read_text(fs::path(HB_SOURCE_DIR) / "README.md");
+  const auto sec = readme.find("## Command line");
+  ASSERT_NE(sec, std::string::npos);
+  const auto open = readme.find("```\n", sec);
+  ASSERT_NE(open, std::string::npos);
+  const auto close = readme.find("```", open + 4);
+  const std::string block = readme.substr(open + 4, close - open - 4);
+  const std::string help = hb("--help").text;
+  const auto u = help.find("usage:\n");
+  ASSERT_NE(u, std::string::npos);
+  std::istringstream lines(help.substr(u + 7));
+  std::string line, usage;
+  while (std::getline(lines, line) && !line.empty()) {
+    ASSERT_EQ(line.rfind("  ", 0), 0u) << line;
+    usage += line.substr(2) + "\n";
+  }
+  EXPECT_EQ(usage, block);
+}
+
+// `list solvers` is what users read to learn the options and their defaults: it changes only on
+// purpose (copy the new output to tests/harness/list_solvers.txt in the commit that changes it).
+TEST(Cli, ListSolversIsUnchanged) {
+  const auto r = hb("list solvers");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(r.text, read_text(fs::path(HB_SOURCE_DIR) / "tests/harness/list_solvers.txt"));
+}
+
 TEST(Cli, BadInputExitsTwoNamingTheKeyAndWritesNothing) {
   const fs::path d = fresh_dir("bad");
   struct Case {

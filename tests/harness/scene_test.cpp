@@ -9,7 +9,7 @@
 #include "harness/registry.hpp"
 #include "problems/ic_builders.hpp"
 #include "problems/scene_loader.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 using namespace hb;
 

@@ -10,7 +10,7 @@
 
 #include "harness/snapshot_io.hpp"
 #include "io_test_util.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "tests/support/snapshot_checks.hpp"
 
 namespace hb {

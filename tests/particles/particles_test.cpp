@@ -7,7 +7,7 @@
 #include <numeric>
 
 #include "particle_test_util.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 namespace hb {
 namespace {

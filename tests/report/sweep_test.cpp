@@ -15,7 +15,7 @@
 #include "harness/sweep.hpp"
 #include "harness/sweep_results.hpp"
 #include "problems/scene_loader.hpp"
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 #include "test_util.hpp"
 
 using namespace hb;

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "solvers/common/vec.hpp"
+#include "problems/vocabulary/vec.hpp"
 
 namespace hb {
 

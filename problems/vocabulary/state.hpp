@@ -1,6 +1,6 @@
 // Primitive and conserved states of an ideal gas with adiabatic index gamma.
 #pragma once
-#include "solvers/common/vec.hpp"
+#include "problems/vocabulary/vec.hpp"
 
 namespace hb {
 

@@ -1,4 +1,4 @@
-#include "solvers/common/errors.hpp"
+#include "problems/vocabulary/errors.hpp"
 
 #include <sstream>
 

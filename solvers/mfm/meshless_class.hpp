@@ -17,6 +17,7 @@
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"
+#include "solvers/common/particle_base.hpp"
 #include "solvers/common/smoothing_length.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/mfm/interactions.hpp"
@@ -32,21 +33,8 @@ constexpr double kCondDanger = 1000;  // GIZMO's CONDITION_NUMBER_DANGER
 
 // resize with 1/8 headroom when growing: list sizes fluctuate from step to step, and the default
 // doubling would leave buffers twice as large as needed
-template <class V>
-void fit(V& v, std::size_t n) {
-  if (n > v.capacity()) v.reserve(n + n / 8);
-  v.resize(n);
-}
 constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread (OpenMP overhead dominates)
 constexpr double kSearchSlack = 1.08;  // gather radius / previous H (repeated with 1.6x when too small)
-
-// How an image (periodic copy or wall mirror) transforms a particle's state: spatial sign per axis
-// (gradients, B), velocity sign per component, or the fixed inflow state.
-struct ImageTransform {
-  std::array<double, 3> sx{1, 1, 1}, sv{1, 1, 1};
-  bool mirror = false, inflow = false;
-  Primitive inflow_state;
-};
 
 template <int Dim>
 using Mat = std::array<double, Dim * Dim>;
@@ -126,7 +114,7 @@ struct Counters {
 };
 
 template <int Dim>
-class Meshless final : public Solver {
+class Meshless final : public ParticleBase {
  public:
   static constexpr int NQ = Dim + 2;  // primitive quantities rho, v_0..v_{Dim-1}, P
   using Prim = std::array<double, NQ>;
@@ -137,7 +125,6 @@ class Meshless final : public Solver {
   std::string_view name() const override { return set_.motion == FaceMotion::mfm ? "mfm" : "mfv"; }
   void init(const Scene& scene, const SolverOptions& opts) override;
   double advance(double t_stop) override;
-  double time() const override { return t_; }
   Snapshot view() const override;
   StepStats stats() const override;
   void save(Checkpoint& c) const override;
@@ -162,8 +149,7 @@ class Meshless final : public Solver {
     CellGrid grid;
     std::vector<double> omega, vol, cond;
     std::vector<Pack> pk;
-    std::vector<std::uint32_t> nb_off;
-    std::vector<NeighbourEntry> nb;
+    PairLists lists;  // symmetric neighbour lists (solvers/common/pair_lists.hpp)
     std::vector<std::uint32_t> partner;  // stored mode: slot of the same pair in the partner's list
     std::vector<PairFlux<Dim>> pair;     // stored mode: flux of each owned entry
     std::vector<double> divv, vrel2, vsig;
@@ -171,11 +157,8 @@ class Meshless final : public Solver {
     std::vector<std::array<double, Dim>> dp;
     std::int64_t ill_count = 0;
     // list-building buffers, kept between steps (fresh allocations each step cost page faults)
-    std::vector<std::vector<NeighbourEntry>> parts;
-    std::vector<std::uint32_t> goff, toff, fill;
-    std::vector<std::vector<std::uint32_t>> tcount;
-    std::vector<NeighbourEntry> tr;
-    std::vector<const NeighbourEntry*> gptr;
+    std::vector<std::vector<NeighbourEntry>> parts;  // per-thread gather lists
+    std::vector<std::uint32_t> goff, fill;
     std::size_t bytes() const;
   };
 
@@ -205,7 +188,6 @@ class Meshless final : public Solver {
   void remove_outflowed();
   double next_dt(const Workspace& w) const;
   void health_check() const;
-  [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
   double u_of(std::size_t i) const {
     double v2 = 0;
     for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
@@ -214,19 +196,16 @@ class Meshless final : public Solver {
 
   Settings set_;
   Kernel kernel_;
-  ParticleDomain dom_;
-  BufferedParticles measured_;  // the scene's box within the evolved domain (outflow buffers); e empty
-  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0, H_cap_ = 1;
+  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0;
   bool stored_ = false;
-  std::array<ImageTransform, 125> xf_{};
 
-  std::vector<Vec3> x_, p_;
-  std::vector<double> m_, E_, H_;
+  // x_, m_, H_ and the effects' state are the particle base's (solvers/common/particle_base.hpp).
+  std::vector<Vec3> p_;
+  std::vector<double> E_;
   Workspace ws_;
   std::vector<Vec3> xh_;  // half-step positions
 
-  double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
-  std::int64_t steps_ = 0, updates_ = 0, entropy_uses_ = 0, wall_reflections_ = 0, outflowed_ = 0;
+  std::int64_t entropy_uses_ = 0, outflowed_ = 0;
   Counters cnt_;
   double sec_geometry_ = 0, sec_gradients_ = 0, sec_fluxes_ = 0, sec_update_ = 0;
 
@@ -242,11 +221,6 @@ class Meshless final : public Solver {
   //  scalar: an MFM particle carries its concentration c unchanged, exactly (no mass flux); an MFV
   //   particle's tracer mass m c moves with each pair's mass flux, upwind (F_c = F_m c of the particle
   //   the mass leaves; the stored pair fluxes are reused, so MFV with a scalar always stores them).
-  std::optional<GravityParams> gravity_;
-  std::vector<std::uint32_t> frozen_;  // indices of the frozen wall layer
-  bool scalar_ = false;
-  std::vector<double> c_;
-  double sec_gravity_ = 0, sec_scalar_ = 0;
   void gravity_kick(double dt, const std::vector<Vec3>& p_start);
   //  viscosity / conduction: explicit Navier-Stokes fluxes through each pair's effective face A_ij,
   //   added to the step's flux sums (so the update loop applies them): the face velocity gradient is
@@ -256,9 +230,7 @@ class Meshless final : public Solver {
   //   (tau.A).v_f + rho_f chi (u_j - u_i)/|d| |A|. From the half-step (time-centred) states; walls are
   //   free slip and adiabatic (no flux with mirror images). Each pair's flux is one pure function of
   //   the pair taken in a fixed order, entering both particles with opposite signs (conservative).
-  EffectParams fx_;
-  bool diffusion_ = false;
-  double nu_ = 0, chi_ = 0, sec_diffusion_ = 0;
+  double nu_ = 0, chi_ = 0;
   void diffusion_fluxes(Workspace& w);
 };
 

@@ -57,9 +57,9 @@ void Meshless<Dim>::diffusion_fluxes(Workspace& w) {
   for (std::size_t i = 0; i < n; ++i) {
     std::array<double, Dim> sp{};
     double se = 0;
-    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-      const std::uint32_t j = neighbour_index(w.nb[k]);
-      const std::uint8_t code = neighbour_image(w.nb[k]);
+    for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.lists.nb[k]);
+      const std::uint8_t code = neighbour_image(w.lists.nb[k]);
       if (ParticleDomain::mirrored(code)) continue;  // walls: free slip, adiabatic
       const bool own = std::uint32_t(i) < j || (std::uint32_t(i) == j && code < ParticleDomain::inverse(code));
       std::array<double, Dim> mom;

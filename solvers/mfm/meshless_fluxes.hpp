@@ -198,7 +198,7 @@ void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<doubl
     if (ParticleDomain::mirrored(code)) return true;
     return i < j || (i == j && code < ParticleDomain::inverse(code));
   };
-  if (stored_) fit(w.pair, w.nb.size());
+  if (stored_) fit(w.pair, w.lists.nb.size());
   auto eval = [&](std::uint32_t a, std::uint32_t b, std::uint8_t code, Counters& c) {
     if (!xf_[code].mirror) return pair_flux(w.pk[a], w.pk[b], code, c);
     Pack pb = w.pk[b];
@@ -212,9 +212,9 @@ void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<doubl
     if (stored_) {
 #pragma omp for schedule(dynamic, 128)
       for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-          const std::uint32_t j = neighbour_index(w.nb[k]);
-          const std::uint8_t code = neighbour_image(w.nb[k]);
+        for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+          const std::uint32_t j = neighbour_index(w.lists.nb[k]);
+          const std::uint8_t code = neighbour_image(w.lists.nb[k]);
           if (owned(std::uint32_t(i), j, code)) w.pair[k] = eval(std::uint32_t(i), j, code, c);
         }
     }
@@ -223,9 +223,9 @@ void Meshless<Dim>::fluxes(const std::vector<Vec3>& pos, const std::vector<doubl
       double dm = 0, dE = 0, vs = 0;
       std::array<double, Dim> dp{};
       Counters dummy;
-      for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-        const std::uint32_t j = neighbour_index(w.nb[k]);
-        const std::uint8_t code = neighbour_image(w.nb[k]);
+      for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+        const std::uint32_t j = neighbour_index(w.lists.nb[k]);
+        const std::uint8_t code = neighbour_image(w.lists.nb[k]);
         const bool own = owned(std::uint32_t(i), j, code);
         PairFlux<Dim> f;
         if (stored_) {

@@ -158,145 +158,65 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
   build_lists(nth, w);
 }
 
-// Symmetric neighbour lists: every image j' with |x_j' - x_i| < max(H_i, H_j), sorted, self excluded:
-// the union of the gather list of i and the transpose of all gather lists (i' appears in j's gather
-// list under the inverse image). The pair test is made with exactly antisymmetric displacements, so
-// the relation is symmetric bit for bit.
+// Symmetric neighbour lists (solvers/common/pair_lists.hpp) and, when pair fluxes are stored, the
+// partner slot of every entry.
 template <int Dim>
 void Meshless<Dim>::build_lists(int nth, Workspace& w) const {
-  std::vector<std::uint32_t>& goff = w.goff;
-  const std::size_t n = goff.size() - 1;
-  for (std::size_t i = 0; i < n; ++i) goff[i + 1] += goff[i];
-  // the gather list of i, in place in its thread's buffer (threads took contiguous ranges)
-  std::vector<const NeighbourEntry*>& gp = w.gptr;
-  gp.resize(n);
-  for (int t = 0; t < nth; ++t) {
-    const std::size_t ib = n * t / nth, ie = n * (t + 1) / nth;
-    for (std::size_t i = ib; i < ie; ++i) gp[i] = w.parts[t].data() + (goff[i] - goff[ib]);
-  }
-  // transpose: a counting sort in which every target receives its sources in increasing order. Each
-  // thread counts its own (contiguous) block of sources per target; a target's slots are then laid
-  // out block after block, so the result is the serial one for any number of threads.
-  std::vector<std::uint32_t>& toff = w.toff;
-  toff.assign(n + 1, 0);
-  std::vector<std::vector<std::uint32_t>>& cnt = w.tcount;
-  if (int(cnt.size()) < nth) cnt.resize(nth);
-#pragma omp parallel num_threads(nth)
-  {
-    const int t = omp_get_thread_num();
-    std::vector<std::uint32_t>& c = cnt[t];
-    c.assign(n, 0);
-    for (NeighbourEntry e : w.parts[t]) ++c[neighbour_index(e)];
-  }
-  for (std::size_t j = 0; j < n; ++j) {
-    std::uint32_t s = toff[j];
-    for (int t = 0; t < nth; ++t) {
-      const std::uint32_t k = cnt[t][j];
-      cnt[t][j] = s;  // now the first slot of block t for target j
-      s += k;
-    }
-    toff[j + 1] = s;
-  }
-  std::vector<NeighbourEntry>& tr = w.tr;
-  fit(tr, goff[n]);
-#pragma omp parallel num_threads(nth)
-  {
-    const int t = omp_get_thread_num();
-    std::vector<std::uint32_t>& fill = cnt[t];
-    const std::size_t ib = n * t / nth, ie = n * (t + 1) / nth;
-    for (std::size_t i = ib; i < ie; ++i) {
-      const NeighbourEntry* g = gp[i];
-      const std::uint32_t c = goff[i + 1] - goff[i];
-      for (std::uint32_t k = 0; k < c; ++k) {
-        const std::uint32_t j = neighbour_index(g[k]);
-        tr[fill[j]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(g[k])));
-      }
-    }
-  }
-  // merge: counts, then entries
-  w.nb_off.assign(n + 1, 0);
+  const std::size_t n = w.goff.size() - 1;
   const bool par = n >= kParallelMin;
-  auto merge = [&](std::size_t i, NeighbourEntry* out) {
-    NeighbourEntry* t0 = tr.data() + toff[i];
-    NeighbourEntry* t1 = tr.data() + toff[i + 1];
-    // sources arrive in increasing order; one source's images may be out of order
-    for (NeighbourEntry* p = t0 + 1; p < t1; ++p)
-      for (NeighbourEntry* q = p; q > t0 && *(q - 1) > *q; --q) std::swap(*(q - 1), *q);
-    const NeighbourEntry* a = gp[i];
-    const NeighbourEntry* ae = a + (goff[i + 1] - goff[i]);
-    const NeighbourEntry* b = t0;
-    std::uint32_t c = 0;
-    while (a < ae || b < t1) {
-      NeighbourEntry v;
-      if (b >= t1 || (a < ae && *a < *b)) v = *a++;
-      else if (a >= ae || *b < *a) v = *b++;
-      else {
-        v = *a++;
-        ++b;
-      }
-      if (out) out[c] = v;
-      ++c;
-    }
-    return c;
-  };
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t i = 0; i < n; ++i) w.nb_off[i + 1] = merge(i, nullptr);
-  for (std::size_t i = 0; i < n; ++i) w.nb_off[i + 1] += w.nb_off[i];
-  fit(w.nb, w.nb_off[n]);
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t i = 0; i < n; ++i) merge(i, w.nb.data() + w.nb_off[i]);
+  w.lists.build(nth, w.parts, w.goff, par);
   if (stored_) {
     // partner slot of every non-mirror entry (i -> j'): the slot of (j -> i') in j's list. An inbox per
     // particle collects, in increasing source order, the slots that point at it; the particle's own
     // list is sorted by source too, so the two align run by run (a source with several images is
     // matched by image code).
-    std::vector<std::uint32_t>& ioff = w.toff;
+    std::vector<std::uint32_t>& ioff = w.lists.toff;  // the list builder's scratch, free now
     ioff.assign(n + 1, 0);
-    for (NeighbourEntry e : w.nb)
+    for (NeighbourEntry e : w.lists.nb)
       if (!ParticleDomain::mirrored(neighbour_image(e))) ++ioff[neighbour_index(e) + 1];
     for (std::size_t i = 0; i < n; ++i) ioff[i + 1] += ioff[i];
     std::vector<std::uint32_t>& inbox = w.fill;
-    std::vector<std::uint32_t>& inbox_src = w.tr;  // the particle whose list holds that slot
+    std::vector<std::uint32_t>& inbox_src = w.lists.tr;  // the particle whose list holds that slot
     fit(inbox, ioff[n]);
     fit(inbox_src, ioff[n]);
     {
       std::vector<std::uint32_t>& at = w.goff;  // reuse as a cursor
       at.assign(ioff.begin(), ioff.end() - 1);
       for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-          const NeighbourEntry e = w.nb[k];
+        for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+          const NeighbourEntry e = w.lists.nb[k];
           if (ParticleDomain::mirrored(neighbour_image(e))) continue;
           const std::uint32_t slot = at[neighbour_index(e)]++;
           inbox[slot] = k;
           inbox_src[slot] = std::uint32_t(i);
         }
     }
-    fit(w.partner, w.nb.size());
+    fit(w.partner, w.lists.nb.size());
     std::fill(w.partner.begin(), w.partner.end(), 0xffffffffu);
     std::int64_t bad = 0;
 #pragma omp parallel for schedule(static) if (par) reduction(+ : bad)
     for (std::size_t j = 0; j < n; ++j) {
       std::uint32_t p = ioff[j];
       const std::uint32_t pe = ioff[j + 1];
-      std::uint32_t m = w.nb_off[j];
-      const std::uint32_t me = w.nb_off[j + 1];
+      std::uint32_t m = w.lists.off[j];
+      const std::uint32_t me = w.lists.off[j + 1];
       while (m < me) {
-        if (ParticleDomain::mirrored(neighbour_image(w.nb[m]))) {
+        if (ParticleDomain::mirrored(neighbour_image(w.lists.nb[m]))) {
           ++m;
           continue;
         }
-        const std::uint32_t src = neighbour_index(w.nb[m]);
+        const std::uint32_t src = neighbour_index(w.lists.nb[m]);
         // the run of entries from this source in j's list and in j's inbox
         std::uint32_t m1 = m;
-        while (m1 < me && neighbour_index(w.nb[m1]) == src) ++m1;
+        while (m1 < me && neighbour_index(w.lists.nb[m1]) == src) ++m1;
         std::uint32_t p1 = p;
         while (p1 < pe && inbox_src[p1] == src) ++p1;
         for (std::uint32_t a = m; a < m1; ++a) {
-          const std::uint8_t code = neighbour_image(w.nb[a]);
+          const std::uint8_t code = neighbour_image(w.lists.nb[a]);
           if (ParticleDomain::mirrored(code)) continue;
           const std::uint8_t want = ParticleDomain::inverse(code);
           for (std::uint32_t b = p; b < p1; ++b)
-            if (neighbour_image(w.nb[inbox[b]]) == want) {
+            if (neighbour_image(w.lists.nb[inbox[b]]) == want) {
               w.partner[a] = inbox[b];
               break;
             }

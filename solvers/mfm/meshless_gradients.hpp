@@ -60,9 +60,9 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
     Grad g{};
     Prim qmax = qi, qmin = qi;
     double vrel2 = 0;
-    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-      const std::uint32_t j = neighbour_index(w.nb[k]);
-      const std::uint8_t code = neighbour_image(w.nb[k]);
+    for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.lists.nb[k]);
+      const std::uint8_t code = neighbour_image(w.lists.nb[k]);
       const Pack& pj = w.pk[j];
       const Vec3 d = dom_.displacement(pos[i], pj.x, code);
       double r2 = 0;

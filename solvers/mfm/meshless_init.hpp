@@ -16,45 +16,14 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
   kernel_ = Kernel(set_.kernel, Dim);
   n_target_ = set_.neighbours > 0 ? set_.neighbours : default_neighbours(set_.kernel, Dim);
   da_eps_ = dehnen_aly_epsilon(set_.kernel, Dim, n_target_);
-  // 1D outflow walls get buffers of their state (problems/outflow_buffer.hpp): the domain evolved is
-  // the extended one, the one reported the scene's box.
-  BufferedParticles bp = build_particles_with_outflow_buffers(scene);
-  measured_ = bp;
-  measured_.e = {};
-  dom_ = ParticleDomain::from_scene(bp.scene);
   stored_ = set_.pair_storage == 1 || (set_.pair_storage == -1 && Dim < 3);
-  double Lmax = 0;
-  for (int a = 0; a < Dim; ++a) Lmax = std::max(Lmax, dom_.L[a]);
-  H_cap_ = 2 * Lmax;
-  dt_floor_ = 1e-10 * scene.t_end;
-  // image transforms
-  for (int c = 0; c < 125; ++c) {
-    ImageTransform& t = xf_[c];
-    for (int a = 0; a < Dim; ++a) {
-      const int d = ParticleDomain::image_digit(std::uint8_t(c), a);
-      if (d < 3) continue;
-      t.mirror = true;
-      const BoundarySide& side = d == 3 ? scene.boundary[a].lo : scene.boundary[a].hi;
-      t.sx[a] = -1;
-      if (side.kind == BoundaryKind::reflective) t.sv[a] = -1;
-      if (side.kind == BoundaryKind::inflow) {
-        t.inflow = true;
-        t.inflow_state = side.inflow;
-      }
-    }
-  }
-
-  ElementSet e = std::move(bp.e);
+  const ElementSet e = start_particles(scene, Dim);
   const std::size_t n = e.size();
-  if (n < 2) throw ConfigError(scene.file, "n", "at least 2 particles");
   x_ = e.x;
   m_ = e.mass;
   p_.assign(n, Vec3{0, 0, 0});
   E_.resize(n);
-  // First guess of H: the support that holds N neighbours at the particle's own IC density.
-  H_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    H_[i] = std::min(H_cap_, std::pow(n_target_ * e.volume[i] / unit_ball_volume(Dim), 1.0 / Dim));
+  first_supports(e, n_target_, Dim);
   compute_geometry(x_, H_, ws_);
   if (set_.masses == Masses::matched) {
     // m_i = rho_IC(x_i) V_i where rho_IC varies by less than 1% over the kernel (H15's particles carry
@@ -64,9 +33,9 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
     for (std::size_t i = 0; i < n; ++i) {
       const double ri = e.w[i].rho;
       bool smooth = true;
-      for (std::uint32_t k = ws_.nb_off[i]; k < ws_.nb_off[i + 1] && smooth; ++k) {
-        const std::uint32_t j = neighbour_index(ws_.nb[k]);
-        const Vec3 d = dom_.displacement(x_[i], x_[j], neighbour_image(ws_.nb[k]));
+      for (std::uint32_t k = ws_.lists.off[i]; k < ws_.lists.off[i + 1] && smooth; ++k) {
+        const std::uint32_t j = neighbour_index(ws_.lists.nb[k]);
+        const Vec3 d = dom_.displacement(x_[i], x_[j], neighbour_image(ws_.lists.nb[k]));
         if (dot(d, d) >= H_[i] * H_[i]) continue;
         smooth = std::abs(e.w[j].rho / ri - 1) <= 0.01;
       }
@@ -84,33 +53,12 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
     }
     E_[i] = m_[i] * (u + 0.5 * v2);
   }
-  gravity_ = scene.effect_params.gravity;
-  frozen_.clear();
-  sec_gravity_ = sec_scalar_ = 0;
-  if (gravity_) {
-    for (int a = 0; a < Dim; ++a) {
-      if (gravity_->g[a] == 0) continue;
-      const bool lo = scene.boundary[a].lo.kind == BoundaryKind::reflective;
-      const bool hi = scene.boundary[a].hi.kind == BoundaryKind::reflective;
-      for (std::size_t i = 0; i < n; ++i)
-        if ((lo && x_[i][a] - dom_.lo[a] < H_[i]) || (hi && dom_.hi[a] - x_[i][a] < H_[i]))
-          frozen_.push_back(std::uint32_t(i));
-    }
-    std::sort(frozen_.begin(), frozen_.end());
-    frozen_.erase(std::unique(frozen_.begin(), frozen_.end()), frozen_.end());
-  }
-  fx_ = scene.effect_params;
-  diffusion_ = fx_.viscosity || fx_.conduction;
+  start_effects(scene);
+  freeze_wall_layer(scene, Dim, 1.0);  // one support H (H15 §4.8; the class comment)
   nu_ = fx_.viscosity ? fx_.viscosity->nu : 0.0;
   chi_ = fx_.conduction ? fx_.conduction->chi : 0.0;
-  sec_diffusion_ = 0;
-  scalar_ = scene.effect_params.scalar.has_value();
   if (scalar_ && set_.motion == FaceMotion::mfv) stored_ = true;  // from the next geometry on
-  if (scalar_) {
-    c_.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      c_[i] = scene.effect_params.scalar->uniform ? *scene.effect_params.scalar->uniform : scene.initial->scalar(x_[i]);
-  }
+  start_scalar(scene);
   health_check();
   primitives(ws_);
   signal_speeds(x_, ws_);

@@ -17,9 +17,9 @@ void Meshless<Dim>::signal_speeds(const std::vector<Vec3>& pos, Workspace& w) co
     const Prim& qi = w.pk[i].w;
     const double ci = std::sqrt(gamma_ * qi[NQ - 1] / qi[0]);
     double vs = 2 * ci;
-    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-      const std::uint32_t j = neighbour_index(w.nb[k]);
-      const std::uint8_t code = neighbour_image(w.nb[k]);
+    for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.lists.nb[k]);
+      const std::uint8_t code = neighbour_image(w.lists.nb[k]);
       Prim qj;
       image_state(j, code, w, qj);
       const Vec3 d = dom_.displacement(pos[i], pos[j], code);
@@ -149,9 +149,9 @@ void Meshless<Dim>::step(double dt) {
 #pragma omp parallel for schedule(dynamic, 128) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       double d = 0;
-      for (std::uint32_t k = ws_.nb_off[i]; k < ws_.nb_off[i + 1]; ++k) {
-        const std::uint32_t j = neighbour_index(ws_.nb[k]);
-        const std::uint8_t code = neighbour_image(ws_.nb[k]);
+      for (std::uint32_t k = ws_.lists.off[i]; k < ws_.lists.off[i + 1]; ++k) {
+        const std::uint32_t j = neighbour_index(ws_.lists.nb[k]);
+        const std::uint8_t code = neighbour_image(ws_.lists.nb[k]);
         const bool own = ParticleDomain::mirrored(code) || std::uint32_t(i) < j ||
                          (std::uint32_t(i) == j && code < ParticleDomain::inverse(code));
         const PairFlux<Dim>& f = own ? ws_.pair[k] : ws_.pair[ws_.partner[k]];
@@ -231,21 +231,12 @@ void Meshless<Dim>::step(double dt) {
 template <int Dim>
 double Meshless<Dim>::advance(double t_stop) {
   if (!(t_ < t_stop)) return t_;
-  const StepClock clock = StepClock::plan(t_, dt_next_, t_stop);
-  step(clock.dt);
-  t_ = clock.end(t_, t_stop);
-  ++steps_;
-  updates_ += std::int64_t(x_.size());
-  health_check();
-  dt_next_ = next_dt(ws_);  // from this step's workspace, indexed by the particles before removal
-  if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
+  global_step(t_stop, [&](double dt) { step(dt); }, [&] {
+    health_check();
+    return next_dt(ws_);  // from this step's workspace, indexed by the particles before removal
+  });
   remove_outflowed();
   return t_;
-}
-
-template <int Dim>
-void Meshless<Dim>::fail(std::size_t i, const char* quantity, double value) const {
-  throw NumericalFailure({steps_, t_, std::int64_t(i), i < x_.size() ? x_[i] : Vec3{0, 0, 0}, quantity, value});
 }
 
 template <int Dim>

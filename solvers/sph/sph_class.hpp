@@ -17,6 +17,7 @@
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"
+#include "solvers/common/particle_base.hpp"
 #include "solvers/common/smoothing_length.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/sph/interactions.hpp"
@@ -32,20 +33,8 @@ double cpu_seconds() { return process_cpu_seconds(); }
 constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread
 constexpr double kSearchSlack = 1.08;       // gather radius / previous H (x1.6 when too small)
 
-template <class V>
-void fit(V& v, std::size_t n) {
-  if (n > v.capacity()) v.reserve(n + n / 8);
-  v.resize(n);
-}
-
-struct ImageTransform {
-  std::array<double, 3> sv{1, 1, 1};
-  bool mirror = false, inflow = false;
-  Primitive inflow_state;
-};
-
 template <int Dim>
-class Sph final : public Solver {
+class Sph final : public ParticleBase {
  public:
   explicit Sph(const Settings& s) : set_(s) {}
   std::string_view name() const override { return "sph"; }
@@ -56,7 +45,6 @@ class Sph final : public Solver {
     restarting_ = false;
   }
   double advance(double t_stop) override;
-  double time() const override { return t_; }
   Snapshot view() const override;
   StepStats stats() const override;
   void save(Checkpoint& c) const override;
@@ -69,8 +57,7 @@ class Sph final : public Solver {
     std::vector<double> divv, curl;
     std::vector<std::vector<NeighbourEntry>> parts;  // per-thread gather lists
     std::vector<std::uint32_t> goff;                 // gather list sizes, then offsets
-    std::vector<std::uint32_t> nb_off, fill;         // symmetric lists
-    std::vector<NeighbourEntry> gl, nb;
+    PairLists lists;                                 // symmetric lists (solvers/common/pair_lists.hpp)
     std::size_t bytes() const;
   };
 
@@ -90,7 +77,6 @@ class Sph final : public Solver {
   void step(double dt);
   double next_dt() const;
   void health_check() const;
-  [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
   // s after adding ds, kept positive (half of the old value where the update would cross zero)
   double positive(double s, double ds, std::int64_t& floors) const {
     const double t = s + ds;
@@ -101,19 +87,16 @@ class Sph final : public Solver {
 
   Settings set_;
   Kernel kernel_;
-  ParticleDomain dom_;
-  BufferedParticles measured_;  // the scene's box within the evolved domain (outflow buffers); e empty
-  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0, H_cap_ = 1;
-  std::array<ImageTransform, 125> xf_{};
+  double gamma_ = 5.0 / 3.0, n_target_ = 32, da_eps_ = 0;
 
-  std::vector<Vec3> x_, v_, acc_;
-  std::vector<double> m_, s_, ds_, H_, alpha_, divv_old_, vsig_;
+  // x_, m_, H_ and the effects' state are the particle base's (solvers/common/particle_base.hpp).
+  std::vector<Vec3> v_, acc_;
+  std::vector<double> s_, ds_, alpha_, divv_old_, vsig_;
   Workspace ws_;
   std::vector<Vec3> vp_;  // predicted velocities
   std::vector<double> sp_;
 
-  double t_ = 0, dt_next_ = 0, dt_floor_ = 0;
-  std::int64_t steps_ = 0, updates_ = 0, floors_ = 0, wall_reflections_ = 0, settle_sweeps_ = 0;
+  std::int64_t floors_ = 0, settle_sweeps_ = 0;
   double sec_density_ = 0, sec_forces_ = 0, sec_update_ = 0;
 
   // Effects (solvers/effects/effects.hpp), built only when the scene lists them; a hydro-only run
@@ -133,13 +116,6 @@ class Sph final : public Solver {
   //  scalar: a particle carries its concentration unchanged (Lagrangian, exact; no work at all).
   //  viscosity / conduction: interactions.hpp diffusion_pair, a pair pass of its own after the force
   //   pass with the same predicted state, added to acc and du/dt; time step joins the CFL step.
-  std::optional<GravityParams> gravity_;
-  std::vector<std::uint32_t> frozen_;
-  bool scalar_ = false;
-  std::vector<double> c_;
-  EffectParams fx_;
-  bool diffusion_ = false;
-  double sec_gravity_ = 0, sec_diffusion_ = 0;
   void effect_rates(const std::vector<Vec3>& pos, Workspace& w);
   struct Held {
     Vec3 x, v;

@@ -164,66 +164,10 @@ void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& ve
   build_lists(nth, w);
 }
 
-// Symmetric lists {j' : |x_j' - x_i| < max(H_i, H_j)}: the gather list of i united with the transpose of
-// all gather lists (i' lies in j's gather list under the inverse image), sorted, duplicates removed.
+// Symmetric lists {j' : |x_j' - x_i| < max(H_i, H_j)} (solvers/common/pair_lists.hpp).
 template <int Dim>
 void Sph<Dim>::build_lists(int nth, Workspace& w) const {
-  std::vector<std::uint32_t>& goff = w.goff;
-  const std::size_t n = goff.size() - 1;
-  for (std::size_t i = 0; i < n; ++i) goff[i + 1] += goff[i];
-  // the thread parts hold contiguous particle ranges in order: concatenated they are the gather lists
-  fit(w.gl, goff[n]);
-  {
-    std::size_t o = 0;
-    for (int t = 0; t < nth; ++t) {
-      std::copy(w.parts[t].begin(), w.parts[t].end(), w.gl.begin() + std::ptrdiff_t(o));
-      o += w.parts[t].size();
-    }
-  }
-  std::vector<std::uint32_t>& off = w.nb_off;
-  off.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) off[i + 1] = goff[i + 1] - goff[i];
-  for (NeighbourEntry e : w.gl) ++off[neighbour_index(e) + 1];
-  for (std::size_t i = 0; i < n; ++i) off[i + 1] += off[i];
-  fit(w.nb, off[n]);
-  // own (sorted) gather list first, then the transposed entries, which arrive in increasing source
-  // index and so are sorted too unless one pair holds several images (tiny periodic boxes)
-  w.fill.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::copy(w.gl.begin() + goff[i], w.gl.begin() + goff[i + 1], w.nb.begin() + off[i]);
-    w.fill[i] = off[i] + (goff[i + 1] - goff[i]);
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = goff[i]; k < goff[i + 1]; ++k) {
-      const NeighbourEntry e = w.gl[k];
-      w.nb[w.fill[neighbour_index(e)]++] = pack_neighbour(std::uint32_t(i), ParticleDomain::inverse(neighbour_image(e)));
-    }
-  // merge the two runs and drop the duplicates (pairs within both supports), then compact
-  std::vector<std::uint32_t>& len = w.fill;
-#pragma omp parallel num_threads(nth)
-  {
-    std::vector<NeighbourEntry> buf;
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      NeighbourEntry* b = w.nb.data() + off[i];
-      NeighbourEntry* m = b + (goff[i + 1] - goff[i]);
-      NeighbourEntry* e = w.nb.data() + off[i + 1];
-      if (!std::is_sorted(m, e)) std::sort(m, e);
-      buf.resize(std::size_t(e - b));
-      std::merge(b, m, m, e, buf.begin());
-      len[i] = std::uint32_t(std::unique(buf.begin(), buf.end()) - buf.begin());
-      std::copy(buf.begin(), buf.begin() + len[i], b);
-    }
-  }
-  std::size_t o = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t b = off[i];
-    for (std::uint32_t k = 0; k < len[i]; ++k) w.nb[o + k] = w.nb[b + k];
-    off[i] = std::uint32_t(o);
-    o += len[i];
-  }
-  off[n] = std::uint32_t(o);
-  w.nb.resize(o);
+  w.lists.build(nth, w.parts, w.goff, w.goff.size() - 1 >= kParallelMin);
 }
 
 }  // namespace

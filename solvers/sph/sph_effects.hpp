@@ -39,9 +39,9 @@ void Sph<Dim>::effect_rates(const std::vector<Vec3>& pos, Workspace& w) {
       std::array<double, Dim> F{};
       double e = 0;
       const DiffusionPart pi = part(std::uint32_t(i));
-      for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-        const std::uint32_t j = neighbour_index(w.nb[k]);
-        const std::uint8_t code = neighbour_image(w.nb[k]);
+      for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+        const std::uint32_t j = neighbour_index(w.lists.nb[k]);
+        const std::uint8_t code = neighbour_image(w.lists.nb[k]);
         if (xf_[code].mirror || j == i) continue;
         const Vec3 d = dom_.displacement(pos[i], pos[j], code);
         const double Hm = std::max(pi.H, w.pk[j].H);

@@ -68,9 +68,9 @@ void Sph<Dim>::forces(const std::vector<Vec3>& pos, Workspace& w) {
     std::array<double, Dim> F{};
     double e = 0, vs = 2 * w.pk[i].c;
     const double Hi = w.pk[i].H;
-    for (std::uint32_t k = w.nb_off[i]; k < w.nb_off[i + 1]; ++k) {
-      const std::uint32_t j = neighbour_index(w.nb[k]);
-      const std::uint8_t code = neighbour_image(w.nb[k]);
+    for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
+      const std::uint32_t j = neighbour_index(w.lists.nb[k]);
+      const std::uint8_t code = neighbour_image(w.lists.nb[k]);
       const Vec3 d = dom_.displacement(pos[i], pos[j], code);
       const double r2 = dot(d, d), Hm = std::max(Hi, w.pk[j].H);
       if (!(r2 < Hm * Hm)) continue;

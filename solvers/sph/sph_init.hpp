@@ -16,45 +16,17 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
   kernel_ = Kernel(set_.kernel, Dim);
   n_target_ = set_.neighbours > 0 ? set_.neighbours : default_neighbours(set_.kernel, Dim);
   da_eps_ = dehnen_aly_epsilon(set_.kernel, Dim, n_target_);
-  // 1D outflow walls get buffers of their state (problems/outflow_buffer.hpp): the domain evolved is
-  // the extended one, the one reported the scene's box. The buffers are thick enough that what the
-  // buffers' far walls (mirror images, as any wall here) do never reaches the box before t_end.
-  BufferedParticles bp = build_particles_with_outflow_buffers(scene);
-  measured_ = bp;
-  measured_.e = {};
-  dom_ = ParticleDomain::from_scene(bp.scene);
-  double Lmax = 0;
-  for (int a = 0; a < Dim; ++a) Lmax = std::max(Lmax, dom_.L[a]);
-  H_cap_ = 2 * Lmax;
-  dt_floor_ = 1e-10 * scene.t_end;
-  for (int c = 0; c < 125; ++c) {
-    ImageTransform& t = xf_[c];
-    for (int a = 0; a < Dim; ++a) {
-      const int d = ParticleDomain::image_digit(std::uint8_t(c), a);
-      if (d < 3) continue;
-      t.mirror = true;
-      const BoundarySide& side = d == 3 ? scene.boundary[a].lo : scene.boundary[a].hi;
-      if (side.kind == BoundaryKind::reflective) t.sv[a] = -1;
-      if (side.kind == BoundaryKind::inflow) {
-        t.inflow = true;
-        t.inflow_state = side.inflow;
-      }
-    }
-  }
-
-  ElementSet e = std::move(bp.e);
+  const ElementSet e = start_particles(scene, Dim);
   const std::size_t n = e.size();
-  if (n < 2) throw ConfigError(scene.file, "n", "at least 2 particles");
   x_ = e.x;
   m_ = e.mass;
   v_.assign(n, Vec3{0, 0, 0});
   s_.resize(n);
-  H_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < Dim; ++a) v_[i][a] = e.w[i].v[a];
     s_[i] = e.w[i].P / ((gamma_ - 1) * e.w[i].rho);  // u
-    H_[i] = std::min(H_cap_, std::pow(n_target_ * e.volume[i] / unit_ball_volume(Dim), 1.0 / Dim));
   }
+  first_supports(e, n_target_, Dim);
   // Settling needs uniform pressure: not under a non-zero gravity (a listed g = 0 changes nothing, so
   // that a zero-gravity run stays bit-identical to hydro only).
   const bool weighed = scene.effect_params.gravity && norm(scene.effect_params.gravity->g) > 0;
@@ -74,31 +46,10 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
   vsig_.assign(n, 0.0);
   health_check();
   density(x_, v_, s_, H_, ws_);
-  fx_ = scene.effect_params;
-  gravity_ = fx_.gravity;
-  diffusion_ = fx_.viscosity || fx_.conduction;
-  scalar_ = fx_.scalar.has_value();
-  sec_gravity_ = sec_diffusion_ = 0;
-  frozen_.clear();
-  if (gravity_) {
-    // the frozen wall layer (see the member comment), from the supports of the first density pass
-    for (int a = 0; a < Dim; ++a) {
-      if (gravity_->g[a] == 0) continue;
-      const bool lo = scene.boundary[a].lo.kind == BoundaryKind::reflective;
-      const bool hi = scene.boundary[a].hi.kind == BoundaryKind::reflective;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double layer = set_.wall_layer * H_[i];
-        if ((lo && x_[i][a] - dom_.lo[a] < layer) || (hi && dom_.hi[a] - x_[i][a] < layer))
-          frozen_.push_back(std::uint32_t(i));
-      }
-    }
-    std::sort(frozen_.begin(), frozen_.end());
-    frozen_.erase(std::unique(frozen_.begin(), frozen_.end()), frozen_.end());
-  }
-  if (scalar_) {
-    c_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) c_[i] = fx_.scalar->uniform ? *fx_.scalar->uniform : scene.initial->scalar(x_[i]);
-  }
+  start_effects(scene);
+  // the frozen wall layer (see the member comment), from the supports of the first density pass
+  freeze_wall_layer(scene, Dim, set_.wall_layer);
+  start_scalar(scene);
   divv_old_ = ws_.divv;
   update_alpha(0, ws_);
   forces(x_, ws_);

@@ -90,21 +90,10 @@ void Sph<Dim>::step(double dt) {
 
 template <int Dim>
 double Sph<Dim>::advance(double t_stop) {
-  if (!(t_ < t_stop)) return t_;
-  const StepClock clock = StepClock::plan(t_, dt_next_, t_stop);
-  step(clock.dt);
-  t_ = clock.end(t_, t_stop);
-  ++steps_;
-  updates_ += std::int64_t(x_.size());
-  health_check();
-  dt_next_ = next_dt();
-  if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
-  return t_;
-}
-
-template <int Dim>
-void Sph<Dim>::fail(std::size_t i, const char* quantity, double value) const {
-  throw NumericalFailure({steps_, t_, std::int64_t(i), i < x_.size() ? x_[i] : Vec3{0, 0, 0}, quantity, value});
+  return global_step(t_stop, [&](double dt) { step(dt); }, [&] {
+    health_check();
+    return next_dt();
+  });
 }
 
 template <int Dim>

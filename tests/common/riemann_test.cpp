@@ -141,7 +141,9 @@ TEST(Limiters, ValuesSymmetryAndTvd) {
       EXPECT_EQ(s, limited_slope(l, b, a));
       EXPECT_EQ(-s, limited_slope(l, -a, -b));
       EXPECT_LE(0.5 * std::fabs(s), std::fmin(std::fabs(a), std::fabs(b)) * (1 + 1e-15));
-      if (a * b <= 0) EXPECT_EQ(s, 0);
+      if (a * b <= 0) {
+        EXPECT_EQ(s, 0);
+      }
     }
   }
 }

@@ -15,6 +15,7 @@
 #include "build_info.hpp"
 #include "harness/metrics.hpp"
 #include "harness/paths.hpp"
+#include "harness/args.hpp"
 #include "harness/reference_cli.hpp"
 #include "harness/registry.hpp"
 #include "harness/runner.hpp"
@@ -56,83 +57,34 @@ Exit status: 0 done (or interrupted cleanly by --walltime / --max-steps), 1 chec
 --out, not enough memory), 5 interrupted by SIGTERM, SIGUSR1 or SIGINT (checkpoint written).
 )";
 
-double parse_walltime(const std::string& s) {
-  int h = 0, m = 0, sec = 0;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(s);
-  // every character is read: "00:00:05junk" and "1:2:3 " are not a wall time
-  const bool read = bool(in >> h >> c1 >> m >> c2 >> sec) && in.peek() == std::char_traits<char>::eof();
-  if (!read || c1 != ':' || c2 != ':' || h < 0 || m < 0 || m > 59 || sec < 0 || sec > 59 || h * 3600.0 + m * 60 + sec <= 0 ||
-      s.find_first_not_of("0123456789:") != std::string::npos)
-    throw ConfigError("command line", "walltime", "expected HH:MM:SS (a positive time), got '" + s + "'");
-  return h * 3600.0 + m * 60.0 + sec;
-}
-
-double parse_number(const std::string& flag, const std::string& v) {
-  try {
-    std::size_t pos = 0;
-    const double x = std::stod(v, &pos);
-    if (pos != v.size() || !std::isfinite(x)) throw 1;
-    return x;
-  } catch (...) {
-    throw ConfigError("command line", flag, "expected a finite number, got '" + v + "'");
-  }
-}
-
-long long parse_count(const std::string& flag, const std::string& v, long long lo, long long hi) {
-  const double x = parse_number(flag, v);
-  if (x < lo || x > hi || x != std::floor(x) || v.find_first_not_of("0123456789") != std::string::npos)
-    throw ConfigError("command line", flag,
-                      "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
-  return (long long)x;
-}
-
 int cmd_run(const std::vector<std::string>& a) {
-  RunRequest req;
-  req.progress = true;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    std::string f = a[i], v;
-    bool inline_value = false;  // --flag=value (an empty value is still this flag's value)
-    const auto eq = f.find('=');
-    if (f.rfind("--", 0) == 0 && eq != std::string::npos) {
-      v = f.substr(eq + 1);
-      f = f.substr(0, eq);
-      inline_value = true;
-    }
-    auto value = [&]() -> std::string {
-      if (inline_value) {
-        if (v.empty()) throw ConfigError("command line", f, "a value after " + f + "=");
-        return v;
-      }
-      if (i + 1 >= a.size()) throw ConfigError("command line", f, "expected a value after " + f);
-      return a[++i];
-    };
-    auto no_value = [&]() {
-      if (inline_value) throw ConfigError("command line", f, f + " takes no value");
-    };
-    if (f == "--solver") req.solver = value();
-    else if (f == "--tier") req.tier = value();
-    else if (f == "--n") req.n = (int)parse_count("n", value(), 1, 1 << 20);
-    else if (f == "--set") req.sets.push_back(value());
-    else if (f == "--opt") req.opts.push_back(value());
-    else if (f == "--out") req.out_dir = value();
-    else if (f == "--checkpoint-every") {
-      req.checkpoint_every = parse_number("checkpoint-every", value());
-      if (!(req.checkpoint_every > 0)) throw ConfigError("command line", "checkpoint-every", "expected a positive time");
-    }
-    else if (f == "--restart") req.restart = value();
-    else if (f == "--walltime") req.walltime = parse_walltime(value());
-    else if (f == "--no-snapshots") { no_value(); req.snapshots = false; }
-    else if (f == "--max-steps") req.max_steps = parse_count("max-steps", value(), 1, (1LL << 53));
-    else if (f == "--quiet") { no_value(); req.progress = false; }
-    else if (f == "--dry-run") { no_value(); req.dry_run = true; }
-    else if (f == "--replace") { no_value(); req.replace = true; }
-    else if (f.rfind("--", 0) == 0 || f.rfind("-", 0) == 0) throw ConfigError("command line", f, "unknown flag (see hydrobench --help)");
-    else if (req.scene.empty()) req.scene = f;
-    else throw ConfigError("command line", f, "unexpected argument");
-  }
   for (auto& x : a)
     if (!valid_utf8(x)) throw ConfigError("command line", "arguments", "UTF-8 text");
+  using K = FlagSpec::Kind;
+  const Args args(a,
+                  {{"--solver"}, {"--tier"}, {"--n"}, {"--set", K::repeated}, {"--opt", K::repeated}, {"--out"},
+                   {"--checkpoint-every"}, {"--restart"}, {"--walltime"}, {"--no-snapshots", K::boolean},
+                   {"--max-steps"}, {"--quiet", K::boolean}, {"--dry-run", K::boolean}, {"--replace", K::boolean}},
+                  1, "see hydrobench --help");
+  RunRequest req;
+  if (!args.positionals().empty()) req.scene = args.positionals()[0];
+  req.solver = args.get("--solver").value_or("");
+  req.tier = args.get("--tier").value_or("");
+  if (auto v = args.get("--n")) req.n = (int)parse_count("n", *v, 1, 1 << 20);
+  req.sets = args.all("--set");
+  req.opts = args.all("--opt");
+  req.out_dir = args.get("--out").value_or("");
+  if (auto v = args.get("--checkpoint-every")) {
+    req.checkpoint_every = parse_number("checkpoint-every", *v);
+    if (!(req.checkpoint_every > 0)) throw ConfigError("command line", "checkpoint-every", "expected a positive time");
+  }
+  req.restart = args.get("--restart").value_or("");
+  if (auto v = args.get("--walltime")) req.walltime = parse_walltime(*v);
+  req.snapshots = !args.has("--no-snapshots");
+  if (auto v = args.get("--max-steps")) req.max_steps = parse_count("max-steps", *v, 1, (1LL << 53));
+  req.progress = !args.has("--quiet");
+  req.dry_run = args.has("--dry-run");
+  req.replace = args.has("--replace");
   if (req.solver.empty() && req.restart.empty())
     throw ConfigError("command line", "solver", "--solver NAME (see hydrobench list solvers)");
   if (req.scene.empty() && req.restart.empty()) throw ConfigError("command line", "scene", "expected a scene name (see hydrobench list scenes)");

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "build_info.hpp"
+#include "harness/args.hpp"
 #include "harness/atomic_file.hpp"
 #include "problems/json_text.hpp"
 #include "harness/run_dir.hpp"
@@ -355,47 +356,35 @@ int parse_positive(const std::string& flag, const std::string& v) {
 }  // namespace
 
 int sweep_cli(const std::vector<std::string>& a) {
+  using K = FlagSpec::Kind;
+  const Args args(a,
+                  {{"--tier"}, {"--scenes"}, {"--solvers"}, {"--suite"}, {"--jobs", K::value, "-j"}, {"--out"},
+                   {"--resume", K::boolean}, {"--n"}, {"--ladder"}, {"--set", K::repeated}, {"--exe"}, {"--walltime"},
+                   {"--seeds"}, {"--checkpoints"}, {"--quiet", K::boolean}, {"--dry-run", K::boolean}},
+                  0, "see hydrobench --help");
   SweepOptions opt;
-  bool dry_run = false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    std::string f = a[i], v;
-    const auto eq = f.find('=');
-    if (f.rfind("--", 0) == 0 && eq != std::string::npos && f != "--set") {
-      v = f.substr(eq + 1);
-      f = f.substr(0, eq);
-    }
-    auto value = [&]() -> std::string {
-      if (!v.empty()) return v;
-      if (i + 1 >= a.size()) throw ConfigError("command line", f, "expected a value after " + f);
-      return a[++i];
-    };
-    if (f == "--tier") opt.tier = value();
-    else if (f == "--scenes") opt.scenes = split_labels(value());
-    else if (f == "--solvers") opt.solvers = split_labels(value());
-    else if (f == "--suite") opt.suite = value();
-    else if (f == "--jobs" || f == "-j") opt.jobs = parse_positive("jobs", value());
-    else if (f == "--out") opt.out = value();
-    else if (f == "--resume") opt.resume = true;
-    else if (f == "--n") opt.n = parse_positive("n", value());
-    else if (f == "--ladder") {
-      opt.ladder_override = true;
-      opt.ladder = parse_int_list("ladder", value());
-    }
-    else if (f == "--set") opt.sets.push_back(value());
-    else if (f == "--exe") opt.exe = value();
-    else if (f == "--walltime") opt.walltime = value();
-    else if (f == "--seeds") {
-      opt.seeds.clear();
-      for (int k : parse_int_list("seeds", value())) opt.seeds.push_back(k);
-    }
-    else if (f == "--checkpoints") {
-      const std::string v = value();
-      opt.checkpoints = v == "0" ? 0 : parse_positive("checkpoints", v);
-    }
-    else if (f == "--quiet") opt.quiet = true;
-    else if (f == "--dry-run") dry_run = true;
-    else throw ConfigError("command line", f, "unknown argument to sweep (see hydrobench --help)");
+  if (auto v = args.get("--tier")) opt.tier = *v;
+  if (auto v = args.get("--scenes")) opt.scenes = split_labels(*v);
+  if (auto v = args.get("--solvers")) opt.solvers = split_labels(*v);
+  if (auto v = args.get("--suite")) opt.suite = *v;
+  if (auto v = args.get("--jobs")) opt.jobs = parse_positive("jobs", *v);
+  if (auto v = args.get("--out")) opt.out = *v;
+  opt.resume = args.has("--resume");
+  if (auto v = args.get("--n")) opt.n = parse_positive("n", *v);
+  if (auto v = args.get("--ladder")) {
+    opt.ladder_override = true;
+    opt.ladder = parse_int_list("ladder", *v);
   }
+  opt.sets = args.all("--set");
+  if (auto v = args.get("--exe")) opt.exe = *v;
+  if (auto v = args.get("--walltime")) opt.walltime = *v;
+  if (auto v = args.get("--seeds")) {
+    opt.seeds.clear();
+    for (int k : parse_int_list("seeds", *v)) opt.seeds.push_back(k);
+  }
+  if (auto v = args.get("--checkpoints")) opt.checkpoints = *v == "0" ? 0 : parse_positive("checkpoints", *v);
+  opt.quiet = args.has("--quiet");
+  const bool dry_run = args.has("--dry-run");
   if (dry_run) {
     // The plan only: what would run (largest first, with its relative cost) and what is skipped.
     const SweepPlan plan = plan_sweep(opt, load_suites());

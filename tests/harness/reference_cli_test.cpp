@@ -1,4 +1,4 @@
-// `hydrobench reference` command line (reference/cli.hpp, forwarded by harness/reference_cli.cpp):
+// `hydrobench reference` command line (harness/reference_cli.hpp):
 // output formats of the foundation issue item 5, and exit status 2 with a message naming the flag.
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "reference/cli.hpp"
+#include "harness/reference_cli.hpp"
 
 namespace {
 
@@ -19,7 +19,7 @@ struct Run {
 
 Run run(std::vector<std::string> args) {
   std::ostringstream out, err;
-  const int rc = hb::ref::run_cli(args, out, err);
+  const int rc = hb::reference_cli(args, out, err);
   return {rc, out.str(), err.str()};
 }
 
@@ -141,7 +141,7 @@ TEST(ReferenceCli, BadArguments) {
       {{"sedov", "--dim", "3", "--gamma", "1.4", "--energy", "1", "--rho", "1", "--t", "0", "--r", "0:1:2"},
        {"--t", "> 0"}},
       {{"noh", "--dim", "2", "--gamma", "1.4", "--t", "1"}, {"--r", "missing"}},
-      {{"gresho", "0:1:3"}, {"expected a --flag"}},
+      {{"gresho", "0:1:3"}, {"0:1:3", "unexpected argument"}},
       {{"blast"}, {"unknown solution", "blast"}},
   };
   for (const auto& c : cases) {

@@ -70,8 +70,9 @@ double parse_number(const std::string& key, const std::string& v) {
 long long parse_count(const std::string& key, const std::string& v, long long lo, long long hi) {
   const double x = parse_number(key, v);
   if (x < lo || x > hi || x != std::floor(x) || v.find_first_not_of("0123456789") != std::string::npos)
-    throw ConfigError("command line", key,
-                      "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+    throw ConfigError(
+        "command line", key,
+        "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
   return (long long)x;
 }
 

@@ -60,19 +60,22 @@ bool glob_match(const std::string& p, const std::string& s) {
 }
 
 std::vector<ToleranceRule> parse_tolerances(const json& j, const std::string& file) {
-  if (!j.is_array()) throw ConfigError(file, "tolerances", "expected an array of {match, direction, relative, absolute}");
+  if (!j.is_array())
+    throw ConfigError(file, "tolerances", "expected an array of {match, direction, relative, absolute}");
   std::vector<ToleranceRule> v;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const json& r = j[i];
     const std::string p = "tolerances." + std::to_string(i);
-    if (!r.is_object() || !r.contains("match") || !r["match"].is_string()) throw ConfigError(file, p + ".match", "expected a glob string");
+    if (!r.is_object() || !r.contains("match") || !r["match"].is_string())
+      throw ConfigError(file, p + ".match", "expected a glob string");
     ToleranceRule t;
     t.match = r["match"].get<std::string>();
     t.direction = r.value("direction", "none");
     if (t.direction != "lower" && t.direction != "higher" && t.direction != "abs_lower" && t.direction != "none")
       throw ConfigError(file, p + ".direction", "expected lower, higher, abs_lower or none");
     for (const char* k : {"relative", "absolute"})
-      if (r.contains(k) && (!r[k].is_number() || r[k].get<double>() < 0)) throw ConfigError(file, p + "." + k, "expected a number >= 0");
+      if (r.contains(k) && (!r[k].is_number() || r[k].get<double>() < 0))
+        throw ConfigError(file, p + "." + k, "expected a number >= 0");
     t.relative = r.value("relative", 0.0);
     t.absolute = r.value("absolute", 0.0);
     t.why = r.value("why", "");
@@ -110,7 +113,11 @@ std::string iso_now() {
 json rules_json(const std::vector<ToleranceRule>& rules) {
   json a = json::array();
   for (auto& r : rules)
-    a.push_back({{"match", r.match}, {"direction", r.direction}, {"relative", r.relative}, {"absolute", r.absolute}, {"why", r.why}});
+    a.push_back({{"match", r.match},
+                 {"direction", r.direction},
+                 {"relative", r.relative},
+                 {"absolute", r.absolute},
+                 {"why", r.why}});
   return a;
 }
 
@@ -129,7 +136,8 @@ CheckResult check_against_baseline(const std::string& results_path, const json& 
     const RunRef* r = d.find(scene, label, n, seed);
     const std::string was = e.value("status", "completed");
     if (!r || !r->results) {
-      res.worse.push_back({id, "", 0, 0, id + ": in the baseline but not in the results" + (r ? " (" + r->status + ")" : "")});
+      res.worse.push_back(
+          {id, "", 0, 0, id + ": in the baseline but not in the results" + (r ? " (" + r->status + ")" : "")});
       continue;
     }
     ++res.runs_compared;
@@ -139,7 +147,8 @@ CheckResult check_against_baseline(const std::string& results_path, const json& 
       res.worse.push_back({id, "", 0, 0, id + ": passed before, now " + now + (err.empty() ? "" : ": " + err)});
       continue;
     }
-    if (was != "completed" && now == "completed") res.better.push_back({id, "", 0, 0, id + ": " + was + " before, completed now"});
+    if (was != "completed" && now == "completed")
+      res.better.push_back({id, "", 0, 0, id + ": " + was + " before, completed now"});
     if (!e.contains("metrics")) continue;
     for (auto& [name, bv] : e["metrics"].items()) {
       if (!bv.is_number()) continue;
@@ -161,14 +170,18 @@ CheckResult check_against_baseline(const std::string& results_path, const json& 
       }
       // worsening > 0 means worse in the rule's direction.
       double worsening = 0;
-      if (rule->direction == "lower") worsening = c - b;
-      else if (rule->direction == "higher") worsening = b - c;
-      else worsening = std::abs(c) - std::abs(b);
-      const std::string change = b != 0 ? " (" + std::string(c >= b ? "+" : "") + num(100 * (c - b) / std::abs(b)) + "%)" : "";
+      if (rule->direction == "lower")
+        worsening = c - b;
+      else if (rule->direction == "higher")
+        worsening = b - c;
+      else
+        worsening = std::abs(c) - std::abs(b);
+      const std::string change =
+          b != 0 ? " (" + std::string(c >= b ? "+" : "") + num(100 * (c - b) / std::abs(b)) + "%)" : "";
       if (worsening > tol)
         res.worse.push_back({id, name, b, c,
-                             id + ": " + name + " " + num(b) + " -> " + num(c) + change + ", worse than the tolerance (" +
-                                 rule->direction + " is better, " + tol_text + ")"});
+                             id + ": " + name + " " + num(b) + " -> " + num(c) + change +
+                                 ", worse than the tolerance (" + rule->direction + " is better, " + tol_text + ")"});
       else if (-worsening > tol && tol > 0)
         res.better.push_back({id, name, b, c, id + ": " + name + " " + num(b) + " -> " + num(c) + change});
     }
@@ -186,10 +199,13 @@ json make_baseline(const std::string& results_path, const json& previous) {
       "|baseline|, absolute), in the rule's direction) and every run that completed here and fails now. Rewrite with "
       "`hydrobench baseline update RESULTS --out THIS` on purpose only.";
   std::vector<ToleranceRule> rules = default_tolerances();
-  if (previous.is_object() && previous.contains("tolerances")) rules = parse_tolerances(previous["tolerances"], "previous baseline");
+  if (previous.is_object() && previous.contains("tolerances"))
+    rules = parse_tolerances(previous["tolerances"], "previous baseline");
   b["tolerances"] = rules_json(rules);
   const json& M = d.merged;
-  b["made_from"] = {{"created", iso_now()}, {"results", results_path}, {"tier", d.tier},
+  b["made_from"] = {{"created", iso_now()},
+                    {"results", results_path},
+                    {"tier", d.tier},
                     {"build", M.contains("build") ? M["build"] : json(nullptr)},
                     {"machine", M.contains("machine") ? M["machine"] : json(nullptr)}};
   b["entries"] = json::array();
@@ -212,36 +228,52 @@ int check_cli(const std::vector<std::string>& a) {
   std::string results, baseline;
   bool quiet = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == "--baseline" && i + 1 < a.size()) baseline = a[++i];
-    else if (a[i].rfind("--baseline=", 0) == 0) baseline = a[i].substr(11);
-    else if (a[i] == "--quiet") quiet = true;
-    else if (a[i].rfind("--", 0) == 0) throw ConfigError("command line", a[i], "unknown argument to check; expected RESULTS --baseline FILE");
-    else if (results.empty()) results = a[i];
-    else throw ConfigError("command line", a[i], "unexpected argument");
+    if (a[i] == "--baseline" && i + 1 < a.size())
+      baseline = a[++i];
+    else if (a[i].rfind("--baseline=", 0) == 0)
+      baseline = a[i].substr(11);
+    else if (a[i] == "--quiet")
+      quiet = true;
+    else if (a[i].rfind("--", 0) == 0)
+      throw ConfigError("command line", a[i], "unknown argument to check; expected RESULTS --baseline FILE");
+    else if (results.empty())
+      results = a[i];
+    else
+      throw ConfigError("command line", a[i], "unexpected argument");
   }
-  if (results.empty() || baseline.empty()) throw ConfigError("command line", "check", "expected RESULTS --baseline FILE");
+  if (results.empty() || baseline.empty())
+    throw ConfigError("command line", "check", "expected RESULTS --baseline FILE");
   const json base = read_json_file_or_throw(baseline);
   const CheckResult r = check_against_baseline(results, base, baseline);
   for (auto& f : r.worse) std::cout << "WORSE  " << f.what << "\n";
   if (!quiet)
     for (auto& f : r.better) std::cout << "better " << f.what << "\n";
-  std::cout << "check: " << r.runs_compared << " runs, " << r.metrics_compared << " guarded metrics (" << r.metrics_unguarded
+  std::cout << "check: " << r.runs_compared << " runs, " << r.metrics_compared << " guarded metrics ("
+            << r.metrics_unguarded
             << " reported only): " << (r.ok() ? "no regressions" : std::to_string(r.worse.size()) + " regression(s)")
-            << (r.better.empty() ? "" : "; " + std::to_string(r.better.size()) + " improvement(s) beyond tolerance") << "\n";
+            << (r.better.empty() ? "" : "; " + std::to_string(r.better.size()) + " improvement(s) beyond tolerance")
+            << "\n";
   return r.ok() ? 0 : 1;
 }
 
 int baseline_cli(const std::vector<std::string>& a) {
-  if (a.empty() || a[0] != "update") throw ConfigError("command line", "baseline", "expected `baseline update RESULTS --out FILE`");
+  if (a.empty() || a[0] != "update")
+    throw ConfigError("command line", "baseline", "expected `baseline update RESULTS --out FILE`");
   std::string results, out;
   for (std::size_t i = 1; i < a.size(); ++i) {
-    if (a[i] == "--out" && i + 1 < a.size()) out = a[++i];
-    else if (a[i].rfind("--out=", 0) == 0) out = a[i].substr(6);
-    else if (a[i].rfind("--", 0) == 0) throw ConfigError("command line", a[i], "unknown argument to baseline update");
-    else if (results.empty()) results = a[i];
-    else throw ConfigError("command line", a[i], "unexpected argument");
+    if (a[i] == "--out" && i + 1 < a.size())
+      out = a[++i];
+    else if (a[i].rfind("--out=", 0) == 0)
+      out = a[i].substr(6);
+    else if (a[i].rfind("--", 0) == 0)
+      throw ConfigError("command line", a[i], "unknown argument to baseline update");
+    else if (results.empty())
+      results = a[i];
+    else
+      throw ConfigError("command line", a[i], "unexpected argument");
   }
-  if (results.empty() || out.empty()) throw ConfigError("command line", "baseline", "expected `baseline update RESULTS --out FILE`");
+  if (results.empty() || out.empty())
+    throw ConfigError("command line", "baseline", "expected `baseline update RESULTS --out FILE`");
   json previous = nullptr;
   if (std::filesystem::exists(out)) previous = read_json_file_or_throw(out);
   const json b = make_baseline(results, previous);

@@ -12,8 +12,8 @@
 namespace hb {
 
 struct ToleranceRule {
-  std::string match;            // glob on the metric name: '*' matches any run of characters
-  std::string direction;        // "lower", "higher", "abs_lower", "none"
+  std::string match;      // glob on the metric name: '*' matches any run of characters
+  std::string direction;  // "lower", "higher", "abs_lower", "none"
   double relative = 0, absolute = 0;
   std::string why;
 };
@@ -25,10 +25,10 @@ const ToleranceRule* find_rule(const std::vector<ToleranceRule>& rules, const st
 bool glob_match(const std::string& pattern, const std::string& name);
 
 struct Finding {
-  std::string run;              // "sod_toro1 · cartesian · N=128"
-  std::string metric;           // "" for a status change
+  std::string run;     // "sod_toro1 · cartesian · N=128"
+  std::string metric;  // "" for a status change
   double baseline = 0, current = 0;
-  std::string what;             // one line for the listing
+  std::string what;  // one line for the listing
 };
 
 struct CheckResult {

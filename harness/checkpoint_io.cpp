@@ -39,9 +39,12 @@ std::string escape_name(const std::string& key) {
   if (key.empty()) return "%";
   std::string r;
   for (char c : key) {
-    if (c == '%') r += "%25";
-    else if (c == '/') r += "%2F";
-    else r += c;
+    if (c == '%')
+      r += "%25";
+    else if (c == '/')
+      r += "%2F";
+    else
+      r += c;
   }
   if (r == "." || r == "..") r = r == "." ? "%2E" : "%2E%2E";
   return r;
@@ -112,8 +115,8 @@ H5::H5File open_file(const std::string& path) {
   try {
     return H5::H5File(path, H5F_ACC_RDONLY);
   } catch (const H5::Exception& e) {
-    throw ConfigError(path, "", "an HDF5 hydrobench checkpoint (the file cannot be opened as HDF5: " +
-                                    e.getDetailMsg() + ")");
+    throw ConfigError(path, "",
+                      "an HDF5 hydrobench checkpoint (the file cannot be opened as HDF5: " + e.getDetailMsg() + ")");
   }
 }
 
@@ -173,7 +176,8 @@ Checkpoint read_checkpoint_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw ConfigError(path, "", "an existing checkpoint file (file not found)");
   H5::H5File f = open_file(path);
   try {
-    if (!f.attrExists("format")) throw ConfigError(path, "format", "\"" + std::string(kFormat) + "\" (not a checkpoint)");
+    if (!f.attrExists("format"))
+      throw ConfigError(path, "format", "\"" + std::string(kFormat) + "\" (not a checkpoint)");
     std::string fmt;
     auto a = f.openAttribute("format");
     a.read(a.getStrType(), fmt);
@@ -193,10 +197,9 @@ Checkpoint read_checkpoint_file(const std::string& path) {
                        [&](const std::string& k, std::vector<double> v) { c.put(k, std::move(v)); });
   r.read_group<std::int64_t>(f, "ints", H5::PredType::NATIVE_INT64,
                              [&](const std::string& k, std::vector<std::int64_t> v) { c.put(k, std::move(v)); });
-  r.read_group<std::uint8_t>(f, "strings", H5::PredType::NATIVE_UINT8,
-                             [&](const std::string& k, std::vector<std::uint8_t> v) {
-                               c.put_string(k, std::string(v.begin(), v.end()));
-                             });
+  r.read_group<std::uint8_t>(
+      f, "strings", H5::PredType::NATIVE_UINT8,
+      [&](const std::string& k, std::vector<std::uint8_t> v) { c.put_string(k, std::string(v.begin(), v.end())); });
   return c;
 }
 

@@ -62,9 +62,20 @@ int cmd_run(const std::vector<std::string>& a) {
     if (!valid_utf8(x)) throw ConfigError("command line", "arguments", "UTF-8 text");
   using K = FlagSpec::Kind;
   const Args args(a,
-                  {{"--solver"}, {"--tier"}, {"--n"}, {"--set", K::repeated}, {"--opt", K::repeated}, {"--out"},
-                   {"--checkpoint-every"}, {"--restart"}, {"--walltime"}, {"--no-snapshots", K::boolean},
-                   {"--max-steps"}, {"--quiet", K::boolean}, {"--dry-run", K::boolean}, {"--replace", K::boolean}},
+                  {{"--solver"},
+                   {"--tier"},
+                   {"--n"},
+                   {"--set", K::repeated},
+                   {"--opt", K::repeated},
+                   {"--out"},
+                   {"--checkpoint-every"},
+                   {"--restart"},
+                   {"--walltime"},
+                   {"--no-snapshots", K::boolean},
+                   {"--max-steps"},
+                   {"--quiet", K::boolean},
+                   {"--dry-run", K::boolean},
+                   {"--replace", K::boolean}},
                   1, "see hydrobench --help");
   RunRequest req;
   if (!args.positionals().empty()) req.scene = args.positionals()[0];
@@ -87,7 +98,8 @@ int cmd_run(const std::vector<std::string>& a) {
   req.replace = args.has("--replace");
   if (req.solver.empty() && req.restart.empty())
     throw ConfigError("command line", "solver", "--solver NAME (see hydrobench list solvers)");
-  if (req.scene.empty() && req.restart.empty()) throw ConfigError("command line", "scene", "expected a scene name (see hydrobench list scenes)");
+  if (req.scene.empty() && req.restart.empty())
+    throw ConfigError("command line", "scene", "expected a scene name (see hydrobench list scenes)");
   // Batch schedulers send SIGTERM (Slurm, PBS) or SIGUSR1 (--signal=USR1@T) before the wall-clock
   // limit: the run stops after its step, writes its checkpoint and ends "interrupted" (exit 5).
   struct sigaction sa {};
@@ -105,7 +117,8 @@ int cmd_run(const std::vector<std::string>& a) {
             << R["updates_per_cpu_second"].get<double>() << " updates/CPU s\n";
   if (r.status == "failed") std::cerr << "error: " << R["error"].get<std::string>() << "\n";
   if (r.status == "interrupted")
-    std::cout << "  interrupted by " << R.value("interrupted_by", "") << " after " << R["outputs"].size() << " output(s)"
+    std::cout << "  interrupted by " << R.value("interrupted_by", "") << " after " << R["outputs"].size()
+              << " output(s)"
               << (req.out_dir.empty() ? "" : "; continue with --restart " + req.out_dir + "/checkpoint.h5") << "\n";
   if (!R["outputs_beyond_t_end"].empty())
     std::cout << "  outputs after t_end not written: " << R["outputs_beyond_t_end"].dump() << "\n";
@@ -120,7 +133,9 @@ int cmd_list(const std::vector<std::string>& a) {
     std::cout << "scenes (problems/):\n";
     for (auto& s : list_scenes(problems_dir())) {
       nlohmann::json j = load_scene_json(s, problems_dir());
-      std::cout << "  " << s << (j.contains("parent") && j["parent"].is_string() ? "  [from " + j["parent"].get<std::string>() + "]" : "")
+      std::cout << "  " << s
+                << (j.contains("parent") && j["parent"].is_string() ? "  [from " + j["parent"].get<std::string>() + "]"
+                                                                    : "")
                 << "\n      " << j.value("description", "") << "\n";
     }
     std::cout << "initial-condition types:\n";
@@ -131,7 +146,8 @@ int cmd_list(const std::vector<std::string>& a) {
     for (auto& s : solver_registry()) {
       std::cout << "  " << s.name << ": " << s.description << "\n";
       for (auto& o : s.options) {
-        std::cout << "      --opt " << o.key << "=" << (o.default_value.is_string() ? o.default_value.get<std::string>() : o.default_value.dump());
+        std::cout << "      --opt " << o.key << "="
+                  << (o.default_value.is_string() ? o.default_value.get<std::string>() : o.default_value.dump());
         if (!o.choices.empty()) {
           std::string c;
           for (auto& x : o.choices) c += (c.empty() ? "" : "|") + x;
@@ -191,7 +207,8 @@ int cli_main(int argc, char** argv) {
     if (cmd == "report") return report_cli(rest);
     if (cmd == "check") return check_cli(rest);
     if (cmd == "baseline") return baseline_cli(rest);
-    throw ConfigError("command line", cmd, "unknown command; expected run, list, reference, sweep, report, check or baseline (see --help)");
+    throw ConfigError("command line", cmd,
+                      "unknown command; expected run, list, reference, sweep, report, check or baseline (see --help)");
   } catch (const ConfigError& e) {
     std::cerr << "hydrobench: error: " << e.what() << "\n";
     return kExitBadInput;

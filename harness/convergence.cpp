@@ -70,13 +70,16 @@ DocSection accuracy_cost_section(ReportContext& c) {
   s.title = "What accuracy costs";
   s.paragraph(
       "For each accuracy scene: its error metric (problems/suites/suites.json `accuracy_metrics`) at every N of the "
-      "resolution ladder, against N and against the solver's CPU seconds (one thread). Order p from a least-squares fit "
-      "error ∝ N^-p (N along x, so p is per dimension); q from error ∝ CPU^-q (what an extra CPU second buys); the last "
-      "column the CPU seconds to reach the target error (interpolated log-log on the ladder; ~ extrapolated with the fit; "
+      "resolution ladder, against N and against the solver's CPU seconds (one thread). Order p from a least-squares "
+      "fit "
+      "error ∝ N^-p (N along x, so p is per dimension); q from error ∝ CPU^-q (what an extra CPU second buys); the "
+      "last "
+      "column the CPU seconds to reach the target error (interpolated log-log on the ladder; ~ extrapolated with the "
+      "fit; "
       "≤ already below target at the cheapest N; > more than 1000 times the largest run's CPU, i.e. out of reach).");
   DocTable t;
-  t.header = {"scene", "error metric", "target", "configuration", "N", "errors", "order p", "q (vs CPU)", "CPU s at max N",
-              "CPU s to target"};
+  t.header = {"scene",  "error metric", "target",     "configuration",  "N",
+              "errors", "order p",      "q (vs CPU)", "CPU s at max N", "CPU s to target"};
   std::vector<DocFigure> figs;
   for (const std::string& scene : c.data.scene_names()) {
     auto mit = c.suites.accuracy_metrics.find(scene);
@@ -116,12 +119,15 @@ DocSection accuracy_cost_section(ReportContext& c) {
       bool extra = false;
       const double reach = cpu_to_reach(pts, m.target, &extra);
       std::string reach_s = std::isnan(reach) ? "—" : (extra ? "~" : "") + fmt_num(reach, 3);
-      if (!pts.empty() && !std::isnan(reach) && !extra && pts.front().error <= m.target) reach_s = "≤ " + fmt_num(reach, 3);
+      if (!pts.empty() && !std::isnan(reach) && !extra && pts.front().error <= m.target)
+        reach_s = "≤ " + fmt_num(reach, 3);
       // Far beyond the ladder an extrapolation says only "out of reach"; keep it to that.
-      if (extra && !pts.empty() && reach > 1000 * vc.back()) reach_s = "> " + fmt_num(1000 * vc.back(), 2) + " (1000x max N)";
+      if (extra && !pts.empty() && reach > 1000 * vc.back())
+        reach_s = "> " + fmt_num(1000 * vc.back(), 2) + " (1000x max N)";
       if (all_zero) reach_s = "0 (exact)";
       t.rows.push_back({scene, m.metric + (m.absolute ? " (|.|)" : ""), fmt_num(m.target), cfg.label, ns, errs,
-                        fn.ok && pts.size() >= 2 ? fmt_num(-fn.slope, 3) : "—", fc.ok && pts.size() >= 2 ? fmt_num(-fc.slope, 3) : "—",
+                        fn.ok && pts.size() >= 2 ? fmt_num(-fn.slope, 3) : "—",
+                        fc.ok && pts.size() >= 2 ? fmt_num(-fc.slope, 3) : "—",
                         pts.empty() ? "—" : fmt_num(vc.back(), 3), reach_s});
       // The exact solver's zero error has no place on log axes; it is in the table.
       std::vector<double> pn, pe, pc;
@@ -139,20 +145,26 @@ DocSection accuracy_cost_section(ReportContext& c) {
       ++lines;
     }
     // One row for every configuration that is not built, so the gap stays visible without a row each.
-    if (!unavailable.empty()) t.rows.push_back({scene, m.metric, fmt_num(m.target), unavailable, "", "not available (not built yet)", "", "", "", ""});
+    if (!unavailable.empty())
+      t.rows.push_back(
+          {scene, m.metric, fmt_num(m.target), unavailable, "", "not available (not built yet)", "", "", "", ""});
     if (lines == 0) continue;
     std::string body = "set title " + gp_quote(scene + ": " + m.metric + " against CPU seconds through the ladder") +
                        "\nset logscale xy\nset xlabel 'CPU seconds (one thread)'\nset ylabel " + gp_quote(m.metric) +
                        "\nset key top right\nset format y '%.0e'\n";
-    if (m.target > 0) body += "set arrow from graph 0, first " + fmt_num(m.target) + " to graph 1, first " + fmt_num(m.target) +
-                              " nohead dt 2 lc rgb 'gray'\n";
+    if (m.target > 0)
+      body += "set arrow from graph 0, first " + fmt_num(m.target) + " to graph 1, first " + fmt_num(m.target) +
+              " nohead dt 2 lc rgb 'gray'\n";
     body += "plot " + plots;
-    figs.push_back(c.draw("cost_" + scene, scene + ": " + m.metric + " against CPU seconds (labels: N; dashed: the target " +
-                                               fmt_num(m.target) + ")",
-                          body, 800, 600));
+    figs.push_back(c.draw(
+        "cost_" + scene,
+        scene + ": " + m.metric + " against CPU seconds (labels: N; dashed: the target " + fmt_num(m.target) + ")",
+        body, 800, 600));
   }
-  if (t.rows.empty()) s.paragraph("No accuracy scene with a ladder in this sweep.");
-  else s.table(t);
+  if (t.rows.empty())
+    s.paragraph("No accuracy scene with a ladder in this sweep.");
+  else
+    s.table(t);
   s.figures(figs);
   return s;
 }

@@ -24,9 +24,9 @@ struct Raster {
 };
 
 struct Plane {
-  int h = 0, v = 1;     // axes drawn horizontally and vertically
-  int normal = -1;      // 3D: the slab's normal axis; -1 in 2D
-  double at = 0;        // slab centre along the normal
+  int h = 0, v = 1;  // axes drawn horizontally and vertically
+  int normal = -1;   // 3D: the slab's normal axis; -1 in 2D
+  double at = 0;     // slab centre along the normal
 };
 
 Raster slice(const Scene& sc, const Snapshot& s, const Plane& p, const std::function<double(std::size_t)>& q) {
@@ -75,8 +75,10 @@ Raster slice(const Scene& sc, const Snapshot& s, const Plane& p, const std::func
               ++n;
             }
           }
-        if (n) next[std::size_t(iy) * R.nx + ix] = acc / n;
-        else left = true;
+        if (n)
+          next[std::size_t(iy) * R.nx + ix] = acc / n;
+        else
+          left = true;
       }
     R.v = std::move(next);
     if (!left) break;
@@ -106,7 +108,8 @@ struct Frame {
 };
 
 // Snapshots of a run at the wanted times that exist (within 1%); the last output if none does.
-std::vector<Frame> frames_at(const ReportContext& c, const RunRef& r, const std::vector<double>& times, std::string* why) {
+std::vector<Frame> frames_at(const ReportContext& c, const RunRef& r, const std::vector<double>& times,
+                             std::string* why) {
   std::vector<Frame> f;
   if (r.status != "completed" && r.status != "interrupted") {
     *why = "the run " + r.status;
@@ -132,7 +135,9 @@ std::vector<Frame> frames_at(const ReportContext& c, const RunRef& r, const std:
   return f;
 }
 
-std::string palette() { return "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', 5 '#fcfdbf')\n"; }
+std::string palette() {
+  return "set palette defined (0 '#000004', 1 '#3b0f70', 2 '#8c2981', 3 '#de4968', 4 '#fe9f6d', 5 '#fcfdbf')\n";
+}
 
 }  // namespace
 
@@ -156,11 +161,12 @@ void sedov_slice_figures(ReportContext& c, DocSection& s) {
       const Raster img = slice(*sc, snap, p, [&](std::size_t i) { return std::log10(std::max(snap.u[i], 1e-300)); });
       const std::string base = file_safe(scene) + "_logu_" + file_safe(r->label);
       write_raster(c.fig_path(base + ".dat"), img, "x y log10(u) (" + r->label + ", t = " + fmt_num(fr[0].t) + ")");
-      const std::string body = palette() + "set title " + gp_quote(scene + " · " + r->label + " · N=" + std::to_string(r->n) +
-                                                                 " · log10 u · t=" + fmt_num(fr[0].t, 3)) +
-                               "\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\nset xrange [" + fmt_num(img.x0) + ":" +
-                               fmt_num(img.x1) + "]\nset yrange [" + fmt_num(img.y0) + ":" + fmt_num(img.y1) + "]\nplot " +
-                               gp_quote(base + ".dat") + " u 1:2:3 with image notitle";
+      const std::string body = palette() + "set title " +
+                               gp_quote(scene + " · " + r->label + " · N=" + std::to_string(r->n) +
+                                        " · log10 u · t=" + fmt_num(fr[0].t, 3)) +
+                               "\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\nset xrange [" + fmt_num(img.x0) +
+                               ":" + fmt_num(img.x1) + "]\nset yrange [" + fmt_num(img.y0) + ":" + fmt_num(img.y1) +
+                               "]\nplot " + gp_quote(base + ".dat") + " u 1:2:3 with image notitle";
       figs.push_back(c.draw(base, caption + ", t=" + fmt_num(fr[0].t, 3), body, 800, 700));
     }
   }
@@ -171,7 +177,8 @@ void sedov_slice_figures(ReportContext& c, DocSection& s) {
 void khi_image_figures(ReportContext& c, DocSection& s) {
   std::vector<DocFigure> figs;
   for (const RunRef* r : c.image_runs("kelvin_helmholtz")) {
-    const std::string caption = "KHI density (thesis Figs. 5.5-5.6): " + r->label + ", N=" + std::to_string(r->n) + "^2";
+    const std::string caption =
+        "KHI density (thesis Figs. 5.5-5.6): " + r->label + ", N=" + std::to_string(r->n) + "^2";
     std::string why;
     auto fr = frames_at(c, *r, {2.1, 4.2, 8.4}, &why);
     auto sc = scene_of(full_results(c, *r));
@@ -189,12 +196,14 @@ void khi_image_figures(ReportContext& c, DocSection& s) {
       const Raster img = slice(*sc, snap, Plane{0, 1, -1, 0}, [&](std::size_t i) { return snap.rho[i]; });
       const std::string dat = base + "_t" + fmt_num(fr[k].t, 3) + ".dat";
       write_raster(c.fig_path(dat), img, "x y rho (" + r->label + ", t = " + fmt_num(fr[k].t) + ")");
-      body += "set title " + gp_quote("t = " + fmt_num(fr[k].t, 3)) + "\nplot " + gp_quote(dat) + " u 1:2:3 with image\n";
+      body +=
+          "set title " + gp_quote("t = " + fmt_num(fr[k].t, 3)) + "\nplot " + gp_quote(dat) + " u 1:2:3 with image\n";
       times += (times.empty() ? "" : ", ") + fmt_num(fr[k].t, 3);
     }
     body += "unset multiplot";
-    figs.push_back(c.draw(base, caption + " at t = " + times + " (the thesis shows 2.1, 4.2, 8.4 where the tier runs that far)",
-                          body, std::max(800, 450 * int(fr.size()) + 100), 480));  // one panel: room for the title
+    figs.push_back(
+        c.draw(base, caption + " at t = " + times + " (the thesis shows 2.1, 4.2, 8.4 where the tier runs that far)",
+               body, std::max(800, 450 * int(fr.size()) + 100), 480));  // one panel: room for the title
   }
   if (figs.empty()) s.paragraph("KHI images (Figs. 5.5-5.6): no run of `kelvin_helmholtz` in this sweep.");
   s.figures(figs);
@@ -213,7 +222,8 @@ void blob_slice_figures(ReportContext& c, DocSection& s) {
   std::vector<DocFigure> figs;
   for (const std::string scene : {"blob", "blob_2d"}) {
     for (const RunRef* r : c.image_runs(scene)) {
-      const std::string caption = "Blob density slice (thesis Fig. 5.7): " + scene + ", " + r->label + ", N=" + std::to_string(r->n);
+      const std::string caption =
+          "Blob density slice (thesis Fig. 5.7): " + scene + ", " + r->label + ", N=" + std::to_string(r->n);
       const json R = full_results(c, *r);
       auto sc = scene_of(R);
       const double tau = tau_kh_of(R);
@@ -240,10 +250,11 @@ void blob_slice_figures(ReportContext& c, DocSection& s) {
         const Snapshot& snap = fr[k].snap;
         const Raster img = slice(*sc, snap, p, [&](std::size_t i) { return snap.rho[i]; });
         const std::string dat = base + "_t" + fmt_num(fr[k].t / tau, 3) + "tau.dat";
-        write_raster(c.fig_path(dat), img, "wind-axis transverse-axis rho (" + r->label + ", t = " + fmt_num(fr[k].t) + ")");
-        body += "set title " + gp_quote("t = " + fmt_num(fr[k].t / tau, 3) + " tau_KH") + "\nset xrange [" + fmt_num(img.x0) + ":" +
-                fmt_num(img.x1) + "]\nset yrange [" + fmt_num(img.y0) + ":" + fmt_num(img.y1) + "]\nplot " + gp_quote(dat) +
-                " u 1:2:3 with image\n";
+        write_raster(c.fig_path(dat), img,
+                     "wind-axis transverse-axis rho (" + r->label + ", t = " + fmt_num(fr[k].t) + ")");
+        body += "set title " + gp_quote("t = " + fmt_num(fr[k].t / tau, 3) + " tau_KH") + "\nset xrange [" +
+                fmt_num(img.x0) + ":" + fmt_num(img.x1) + "]\nset yrange [" + fmt_num(img.y0) + ":" + fmt_num(img.y1) +
+                "]\nplot " + gp_quote(dat) + " u 1:2:3 with image\n";
         times += (times.empty() ? "" : ", ") + fmt_num(fr[k].t / tau, 3);
       }
       body += "unset multiplot";

@@ -111,16 +111,19 @@ void sod_figures(ReportContext& c, DocSection& s) {
                     {ex_x, ex_rho, ex_P, ex_v, ex_A});
       exact_plot = gp_quote(base + "_exact.dat");
     }
-    std::string body = "set multiplot layout 2,2 title " + gp_quote(title_of(*r, L.t)) + "\nset key top right\nset xlabel 'x'\n";
+    std::string body =
+        "set multiplot layout 2,2 title " + gp_quote(title_of(*r, L.t)) + "\nset key top right\nset xlabel 'x'\n";
     const char* names[] = {"density", "pressure", "velocity v_x", "entropy P/rho^gamma"};
     for (int q = 0; q < 4; ++q) {
       body += "set ylabel " + gp_quote(names[q]) + "\nplot ";
       if (!exact_plot.empty())
         body += exact_plot + " u 1:" + std::to_string(q + 2) + " w l lw 2 lc rgb '#d62728' t 'exact', ";
-      body += gp_quote(base + ".dat") + " u 1:" + std::to_string(q + 2) + " w p pt 7 ps 0.4 lc rgb 'black' t " + gp_quote(r->label) + "\n";
+      body += gp_quote(base + ".dat") + " u 1:" + std::to_string(q + 2) + " w p pt 7 ps 0.4 lc rgb 'black' t " +
+              gp_quote(r->label) + "\n";
     }
     body += "unset multiplot";
-    figs.push_back(c.draw(base, caption + ", t=" + fmt_num(L.t, 3) + ": dots are elements, red the exact solution", body, 1000, 750));
+    figs.push_back(c.draw(base, caption + ", t=" + fmt_num(L.t, 3) + ": dots are elements, red the exact solution",
+                          body, 1000, 750));
   }
   if (figs.empty()) s.paragraph("Sod (Fig. 5.2): no run of `sod` in this sweep.");
   s.figures(figs);
@@ -147,7 +150,8 @@ void gresho_figures(ReportContext& c, DocSection& s) {
     }
     const std::string base = "gresho_" + file_safe(r->label);
     write_columns(c.fig_path(base + ".dat"), "r v_phi (" + r->label + ")", {rr, vphi});
-    std::string body = "set title " + gp_quote(title_of(*r, L.t)) + "\nset xlabel 'r'\nset ylabel 'v_phi'\nset xrange [0:0.5]\n"
+    std::string body = "set title " + gp_quote(title_of(*r, L.t)) +
+                       "\nset xlabel 'r'\nset ylabel 'v_phi'\nset xrange [0:0.5]\n"
                        "set yrange [-0.1:1.1]\nset key top right\nplot ";
     if (auto ex = L.scene->initial->exact(*L.scene)) {
       std::vector<double> er, ev;
@@ -172,7 +176,8 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
   std::vector<DocFigure> figs;
   for (const std::string scene : {"sedov_thesis", "sedov", "sedov_2d"}) {
     for (const RunRef* r : c.tier_runs(scene)) {
-      const std::string caption = "Sedov rho(r) (thesis Fig. 5.3): " + scene + ", " + r->label + ", N=" + std::to_string(r->n);
+      const std::string caption =
+          "Sedov rho(r) (thesis Fig. 5.3): " + scene + ", " + r->label + ", N=" + std::to_string(r->n);
       Loaded L = load_run(c, *r, -1);
       if (!L.why.empty()) {
         figs.push_back(c.skip(caption, L.why));
@@ -186,11 +191,13 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
         rho.push_back(L.snap.rho[i]);
       }
       const std::string base = file_safe(scene) + "_rho_" + file_safe(r->label);
-      write_columns(c.fig_path(base + ".dat"), "r rho (" + r->label + (k > 1 ? ", every " + std::to_string(k) + "th element" : "") + ")",
+      write_columns(c.fig_path(base + ".dat"),
+                    "r rho (" + r->label + (k > 1 ? ", every " + std::to_string(k) + "th element" : "") + ")",
                     {rr, rho});
       const double rmax = 0.5 * L.scene->box.length(0);
-      std::string body = "set title " + gp_quote(title_of(*r, L.t)) + "\nset xlabel 'r'\nset ylabel 'density'\nset xrange [0:" +
-                         fmt_num(rmax) + "]\nset key top left\nplot ";
+      std::string body = "set title " + gp_quote(title_of(*r, L.t)) +
+                         "\nset xlabel 'r'\nset ylabel 'density'\nset xrange [0:" + fmt_num(rmax) +
+                         "]\nset key top left\nplot ";
       if (auto ex = L.scene->initial->exact(*L.scene)) {
         std::vector<double> er, erho;
         for (int j = 0; j <= 800; ++j) {
@@ -202,7 +209,9 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
         body += gp_quote(base + "_exact.dat") + " w l lw 2 lc rgb '#d62728' t 'exact', ";
       }
       body += gp_quote(base + ".dat") + " w p pt 7 ps 0.25 lc rgb 'black' t " + gp_quote(r->label);
-      figs.push_back(c.draw(base, caption + ", t=" + fmt_num(L.t, 3) + (k > 1 ? " (every " + std::to_string(k) + "th element)" : ""), body));
+      figs.push_back(c.draw(
+          base, caption + ", t=" + fmt_num(L.t, 3) + (k > 1 ? " (every " + std::to_string(k) + "th element)" : ""),
+          body));
     }
   }
   if (figs.empty()) s.paragraph("Sedov (Fig. 5.3): no run of `sedov_thesis`, `sedov` or `sedov_2d` in this sweep.");
@@ -227,17 +236,20 @@ void sedov_shock_radius_note(ReportContext& c, DocSection& s) {
     // (sedov.json: the box is [0, 1]^3)
     const double raw = run_metric(*r->results, "shock_radius_rel_err_raw");
     const double r_exact = std::isfinite(raw) ? rs / (1 + raw) : rs;
-    items.push_back(r->label + " N=" + std::to_string(r->n) + ": " + fmt_num(100 * e, 3) + "% against the exact profile binned alike; " +
-                    (std::isfinite(raw) ? fmt_num(raw * r_exact * r->n, 2) + " spacings outside r_s" : std::string("raw offset not recorded")));
+    items.push_back(r->label + " N=" + std::to_string(r->n) + ": " + fmt_num(100 * e, 3) +
+                    "% against the exact profile binned alike; " +
+                    (std::isfinite(raw) ? fmt_num(raw * r_exact * r->n, 2) + " spacings outside r_s"
+                                        : std::string("raw offset not recorded")));
   }
   if (items.empty()) return;
-  s.paragraph("Sedov shock radius on the binned half-height measure (PROBLEMS.md `shock_radius_rel_err`, normalised by "
-              "the exact profile binned alike): the captured shock of the mass-exchanging schemes (cartesian, mfv) lies "
-              "most of an element spacing outside r_s at every resolution, so the relative error falls only as 1/N "
-              "(cartesian +6.7% / +3.6% / +1.3% at 32^3 / 64^3 / 128^3, docs/cartesian.md); mfm's lies about half a "
-              "spacing out, as the exact profile binned alike nearly does too, and its normalised error is small. The "
-              "issues' bounds of 5% at 32^3 and 3% at 64^3 are therefore not met by cartesian and mfv: a finding of "
-              "the comparison (docs/cartesian.md, docs/mfm.md). This sweep (raw offsets in spacings of 1/N):");
+  s.paragraph(
+      "Sedov shock radius on the binned half-height measure (PROBLEMS.md `shock_radius_rel_err`, normalised by "
+      "the exact profile binned alike): the captured shock of the mass-exchanging schemes (cartesian, mfv) lies "
+      "most of an element spacing outside r_s at every resolution, so the relative error falls only as 1/N "
+      "(cartesian +6.7% / +3.6% / +1.3% at 32^3 / 64^3 / 128^3, docs/cartesian.md); mfm's lies about half a "
+      "spacing out, as the exact profile binned alike nearly does too, and its normalised error is small. The "
+      "issues' bounds of 5% at 32^3 and 3% at 64^3 are therefore not met by cartesian and mfv: a finding of "
+      "the comparison (docs/cartesian.md, docs/mfm.md). This sweep (raw offsets in spacings of 1/N):");
   s.list(items);
 }
 

@@ -16,8 +16,8 @@ namespace hb {
 
 struct MetricContext {
   const Scene& scene;
-  const Snapshot& snap;      // state at time t
-  const Snapshot& initial;   // state at t = 0 (same solver)
+  const Snapshot& snap;        // state at time t
+  const Snapshot& initial;     // state at t = 0 (same solver)
   const ExactSolution* exact;  // nullptr if the scene has none
   double t;
 };

@@ -43,7 +43,8 @@ Gnuplot find_gnuplot() {
 std::string gp_text(const std::string& s) {
   std::string o;
   for (char c : s)
-    if ((unsigned char)c >= 0x20 && c != 0x7f && c != '`') o += c;  // no backquote either: inert in '', but never needed
+    if ((unsigned char)c >= 0x20 && c != 0x7f && c != '`')
+      o += c;  // no backquote either: inert in '', but never needed
   return o;
 }
 
@@ -56,10 +57,14 @@ std::string gp_quote(const std::string& s) {
 std::string file_safe(const std::string& label) {
   std::string o;
   for (char c : label) {
-    if (std::isalnum((unsigned char)c) || c == '_' || c == '-' || c == '.') o += c;
-    else if (c == '=') o += '-';
-    else if (c == ']') continue;
-    else o += '_';
+    if (std::isalnum((unsigned char)c) || c == '_' || c == '-' || c == '.')
+      o += c;
+    else if (c == '=')
+      o += '-';
+    else if (c == ']')
+      continue;
+    else
+      o += '_';
   }
   return o;
 }
@@ -82,9 +87,12 @@ PlotOutcome render_plot(const Gnuplot& g, const std::string& dir, const std::str
                         int width, int height) {
   const std::string terminal = g.available ? g.terminal : "pngcairo";
   std::ostringstream gp;
-  gp << "# " << gp_text(name) << ".png: written by hydrobench report; to redraw it, run gnuplot " << gp_text(name) << ".gp in this folder\n";
-  if (terminal == "pngcairo") gp << "set terminal pngcairo size " << width << "," << height << " noenhanced font ',10'\n";
-  else gp << "set terminal png size " << width << "," << height << " noenhanced\n";
+  gp << "# " << gp_text(name) << ".png: written by hydrobench report; to redraw it, run gnuplot " << gp_text(name)
+     << ".gp in this folder\n";
+  if (terminal == "pngcairo")
+    gp << "set terminal pngcairo size " << width << "," << height << " noenhanced font ',10'\n";
+  else
+    gp << "set terminal png size " << width << "," << height << " noenhanced\n";
   gp << "set output " << gp_quote(name + ".png") << "\n" << body << "\nunset output\n";
   write_file_atomic((fs::path(dir) / (name + ".gp")).string(), gp.str());
   PlotOutcome r;
@@ -97,7 +105,8 @@ PlotOutcome render_plot(const Gnuplot& g, const std::string& dir, const std::str
   fs::remove(png, ec);
   std::string out;
   const std::string abs_dir = fs::absolute(dir).string();
-  const int rc = run_capture({g.exe, "-e", "cd " + gp_quote(abs_dir), (fs::path(abs_dir) / (name + ".gp")).string()}, &out);
+  const int rc =
+      run_capture({g.exe, "-e", "cd " + gp_quote(abs_dir), (fs::path(abs_dir) / (name + ".gp")).string()}, &out);
   if (rc != 0 || !fs::exists(png) || fs::file_size(png, ec) == 0) {
     r.why = "gnuplot failed (exit " + std::to_string(rc) + ")" + (out.empty() ? "" : ": " + out.substr(0, 300));
     return r;

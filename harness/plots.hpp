@@ -30,9 +30,9 @@ PlotOutcome render_plot(const Gnuplot& g, const std::string& dir, const std::str
                         int width = 900, int height = 650);
 
 // Helpers for scripts and data.
-std::string gp_quote(const std::string& s);          // a gnuplot single-quoted string (control characters dropped)
-std::string gp_text(const std::string& s);           // `s` without control characters (one script line)
-std::string file_safe(const std::string& label);     // "cartesian[order=1]" -> "cartesian_order-1"
+std::string gp_quote(const std::string& s);       // a gnuplot single-quoted string (control characters dropped)
+std::string gp_text(const std::string& s);        // `s` without control characters (one script line)
+std::string file_safe(const std::string& label);  // "cartesian[order=1]" -> "cartesian_order-1"
 void write_columns(const std::string& path, const std::string& header, const std::vector<std::vector<double>>& columns);
 
 }  // namespace hb

@@ -70,9 +70,8 @@ double number(const Flags& f, const std::string& name, Bound b) {
   static const char* what[] = {"a number", "a number > 0", "a number >= 0", "a number > 1"};
   const std::string s = require(f, name, what[static_cast<int>(b)]);
   double v;
-  const bool ok =
-      parse_double(s, v) && (b == Bound::any || (b == Bound::positive && v > 0) ||
-                             (b == Bound::nonnegative && v >= 0) || (b == Bound::above_one && v > 1));
+  const bool ok = parse_double(s, v) && (b == Bound::any || (b == Bound::positive && v > 0) ||
+                                         (b == Bound::nonnegative && v >= 0) || (b == Bound::above_one && v > 1));
   if (!ok) bad("--" + name, std::string("expected ") + what[static_cast<int>(b)], s);
   return v;
 }
@@ -146,7 +145,8 @@ int riemann(const std::vector<std::string>& args, std::ostream& out) {
   const RiemannState l = state(f, "left"), r = state(f, "right");
   if (f.has("--star")) {
     for (const char* n : {"x0", "t", "x"})
-      if (f.has(std::string("--") + n)) bad("--" + std::string(n), "not used with --star", *f.get(std::string("--") + n));
+      if (f.has(std::string("--") + n))
+        bad("--" + std::string(n), "not used with --star", *f.get(std::string("--") + n));
     const RiemannExact rs(g, l, r);
     out << "p_star,u_star,rho_star_left,rho_star_right\n";
     row(out, {rs.p_star(), rs.u_star(), rs.rho_star_left(), rs.rho_star_right()});

@@ -13,12 +13,7 @@ namespace hb {
 const std::vector<SolverInfo>& solver_registry() {
   // One line per solver, in the order `list solvers` prints them.
   static const std::vector<SolverInfo> r = {
-      cartesian_info(),
-      exact_info(),
-      mfm_info(),
-      mfv_info(),
-      voronoi_info(),
-      sph_info(),
+      cartesian_info(), exact_info(), mfm_info(), mfv_info(), voronoi_info(), sph_info(),
   };
   return r;
 }
@@ -48,10 +43,11 @@ void check_effects_supported(const Scene& scene, const SolverInfo& solver) {
     if (std::find(solver.effects.begin(), solver.effects.end(), name) != solver.effects.end()) continue;
     std::string who;
     for (auto& s : solver_registry())
-      if (std::find(s.effects.begin(), s.effects.end(), name) != s.effects.end()) who += (who.empty() ? "" : ", ") + s.name;
+      if (std::find(s.effects.begin(), s.effects.end(), name) != s.effects.end())
+        who += (who.empty() ? "" : ", ") + s.name;
     throw ConfigError(scene.file, key,
-                      "effect '" + name + "' is not implemented by solver '" + solver.name + "' (implemented by: " +
-                          (who.empty() ? "none" : who) + ")");
+                      "effect '" + name + "' is not implemented by solver '" + solver.name +
+                          "' (implemented by: " + (who.empty() ? "none" : who) + ")");
   }
 }
 

@@ -26,16 +26,20 @@ std::vector<std::string> header_lines(const SweepData& d) {
              sweep = M.value("sweep", json::object());
   std::vector<std::string> h;
   h.push_back("machine: " + mach.value("cpu", std::string("unknown CPU")) + ", " +
-              std::to_string(mach.value("hardware_threads", 0L)) + " hardware threads, host " + mach.value("hostname", std::string("?")));
-  h.push_back("compiler: " + build.value("compiler", std::string("?")) + " · " + build.value("build_type", std::string("?")) +
-              " · flags `" + build.value("flags", std::string("")) + "`");
-  h.push_back("commit: " + build.value("git_commit", std::string("unknown")) + " (hydrobench " + build.value("version", std::string("?")) + ")");
+              std::to_string(mach.value("hardware_threads", 0L)) + " hardware threads, host " +
+              mach.value("hostname", std::string("?")));
+  h.push_back("compiler: " + build.value("compiler", std::string("?")) + " · " +
+              build.value("build_type", std::string("?")) + " · flags `" + build.value("flags", std::string("")) + "`");
+  h.push_back("commit: " + build.value("git_commit", std::string("unknown")) + " (hydrobench " +
+              build.value("version", std::string("?")) + ")");
   std::string counts;
   const json count_map = M.value("counts", json::object());  // items() of a temporary would dangle
-  for (auto& [k, v] : count_map.items()) counts += (counts.empty() ? "" : ", ") + std::to_string(v.get<int>()) + " " + k;
+  for (auto& [k, v] : count_map.items())
+    counts += (counts.empty() ? "" : ", ") + std::to_string(v.get<int>()) + " " + k;
   h.push_back("tier: " + d.tier + " · " + std::to_string(d.runs.size()) + " runs (" + counts + ") · sweep started " +
-              sweep.value("started", std::string("?")) + ", " + fmt_num(sweep.value("wall_seconds", 0.0), 3) + " s wall, " +
-              fmt_num(M.value("cpu_seconds", 0.0), 3) + " solver CPU s, " + std::to_string(sweep.value("jobs", 1)) + " job(s)");
+              sweep.value("started", std::string("?")) + ", " + fmt_num(sweep.value("wall_seconds", 0.0), 3) +
+              " s wall, " + fmt_num(M.value("cpu_seconds", 0.0), 3) + " solver CPU s, " +
+              std::to_string(sweep.value("jobs", 1)) + " job(s)");
   std::string avail, not_avail;
   for (auto& c : d.configs) {
     std::string label = c.label;
@@ -58,11 +62,13 @@ DocSection summary_section(const SweepData& d) {
     if (r.status != "completed" && r.results) {
       std::string e = r.results->value("error", "");
       if (e.size() > 160) e = e.substr(0, 157) + "...";
-      failed.push_back("`" + r.scene + "` · " + r.label + " · N=" + std::to_string(r.n) + ": " + r.status + (e.empty() ? "" : " — " + e));
+      failed.push_back("`" + r.scene + "` · " + r.label + " · N=" + std::to_string(r.n) + ": " + r.status +
+                       (e.empty() ? "" : " — " + e));
     } else if (!r.results) {
       failed.push_back("`" + r.scene + "` · " + r.label + " · N=" + std::to_string(r.n) + ": " + r.status);
     }
-  if (failed.empty()) s.paragraph("Every run completed.");
+  if (failed.empty())
+    s.paragraph("Every run completed.");
   else {
     s.paragraph(std::to_string(failed.size()) + " run(s) did not complete (recorded, the sweep went on):");
     s.list(failed);
@@ -72,7 +78,8 @@ DocSection summary_section(const SweepData& d) {
     if (!c.available) gaps.push_back("configuration " + c.label + ": " + c.reason);
   if (d.merged.contains("scenes"))
     for (auto& sc : d.merged["scenes"])
-      if (!sc.value("available", true)) gaps.push_back("scene " + sc.value("name", std::string()) + ": " + sc.value("reason", std::string()));
+      if (!sc.value("available", true))
+        gaps.push_back("scene " + sc.value("name", std::string()) + ": " + sc.value("reason", std::string()));
   if (!gaps.empty()) {
     s.paragraph("Not available in this build (shown as n/a columns and rows):");
     s.list(gaps);
@@ -84,7 +91,8 @@ DocSection summary_section(const SweepData& d) {
     std::vector<std::string> other;
     int no_exact = 0;
     for (auto& x : skipped) (x.find("no exact solution") != std::string::npos ? (void)++no_exact : other.push_back(x));
-    s.paragraph("Not run by design: " + std::to_string(no_exact) + " scene(s) without an exact solution for the `exact` pseudo-solver" +
+    s.paragraph("Not run by design: " + std::to_string(no_exact) +
+                " scene(s) without an exact solution for the `exact` pseudo-solver" +
                 (other.empty() ? "." : "; and these, over a tier budget (problems/suites/suites.json `budget`):"));
     if (other.size() > 60) {
       const std::size_t more = other.size() - 60;
@@ -100,7 +108,9 @@ DocSection runs_section(const SweepData& d) {
   DocSection s;
   s.title = "Every run";
   DocTable t;
-  t.header = {"scene", "configuration", "N", "roles", "status", "steps", "CPU s", "wall s", "updates / CPU s", "peak RSS MB", "solver bytes / element"};
+  t.header = {
+      "scene",       "configuration",         "N", "roles", "status", "steps", "CPU s", "wall s", "updates / CPU s",
+      "peak RSS MB", "solver bytes / element"};
   for (auto& r : d.runs) {
     std::string roles;
     for (auto& x : r.roles) roles += (roles.empty() ? "" : "+") + x;
@@ -109,24 +119,30 @@ DocSection runs_section(const SweepData& d) {
       continue;
     }
     const json& R = *r.results;
-    t.rows.push_back({r.scene, r.label, std::to_string(r.n) + (r.seed >= 0 ? " seed " + std::to_string(r.seed) : ""), roles, r.status,
-                      std::to_string(R.value("steps", 0LL)), fmt_num(R.value("cpu_seconds", 0.0), 3), fmt_num(R.value("wall_seconds", 0.0), 3),
-                      fmt_num(R.value("updates_per_cpu_second", 0.0), 3), fmt_num(R.value("peak_rss_bytes", 0.0) / 1048576.0, 3),
+    t.rows.push_back({r.scene, r.label, std::to_string(r.n) + (r.seed >= 0 ? " seed " + std::to_string(r.seed) : ""),
+                      roles, r.status, std::to_string(R.value("steps", 0LL)), fmt_num(R.value("cpu_seconds", 0.0), 3),
+                      fmt_num(R.value("wall_seconds", 0.0), 3), fmt_num(R.value("updates_per_cpu_second", 0.0), 3),
+                      fmt_num(R.value("peak_rss_bytes", 0.0) / 1048576.0, 3),
                       fmt_num(R.value("bytes_per_element", 0.0), 3)});
   }
-  t.caption = "CPU s: the solver's own CPU time (metrics and I/O excluded), one thread; wall time on a shared machine is noisy.";
+  t.caption =
+      "CPU s: the solver's own CPU time (metrics and I/O excluded), one thread; wall time on a shared machine is "
+      "noisy.";
   s.table(t);
   return s;
 }
 
 json doc_tables_json(const Doc& doc, const std::vector<std::string>& missing) {
-  json j = {{"title", doc.title}, {"header", doc.header_lines}, {"sections", json::array()}, {"missing_figures", missing}};
+  json j = {
+      {"title", doc.title}, {"header", doc.header_lines}, {"sections", json::array()}, {"missing_figures", missing}};
   for (auto& sec : doc.sections) {
     json s = {{"title", sec.title}, {"tables", json::array()}, {"figures", json::array()}};
     for (auto& b : sec.blocks) {
-      if (b.kind == DocBlock::Kind::table) s["tables"].push_back({{"caption", b.table.caption}, {"header", b.table.header}, {"rows", b.table.rows}});
+      if (b.kind == DocBlock::Kind::table)
+        s["tables"].push_back({{"caption", b.table.caption}, {"header", b.table.header}, {"rows", b.table.rows}});
       if (b.kind == DocBlock::Kind::figure)
-        for (auto& f : b.figures) s["figures"].push_back({{"png", f.png}, {"caption", f.caption}, {"missing", f.missing}, {"why", f.why}});
+        for (auto& f : b.figures)
+          s["figures"].push_back({{"png", f.png}, {"caption", f.caption}, {"missing", f.missing}, {"why", f.why}});
     }
     j["sections"].push_back(s);
   }
@@ -137,7 +153,8 @@ json doc_tables_json(const Doc& doc, const std::vector<std::string>& missing) {
 
 ReportOutcome write_report(const std::string& dir) {
   if (!fs::exists(fs::path(dir) / "results.json")) {
-    if (!fs::exists(fs::path(dir) / "plan.json")) throw ConfigError(dir, "results.json", "not a sweep directory (run `hydrobench sweep` first)");
+    if (!fs::exists(fs::path(dir) / "plan.json"))
+      throw ConfigError(dir, "results.json", "not a sweep directory (run `hydrobench sweep` first)");
     merge_sweep(dir);  // an interrupted sweep: report what there is
   }
   const SweepData data = load_sweep_data(dir);
@@ -153,8 +170,9 @@ ReportOutcome write_report(const std::string& dir) {
 
   DocSection figs;
   figs.title = "Thesis figures";
-  figs.paragraph("Kimmig 2018 Figs. 5.1-5.7 redrawn from each configuration's tier run, exact solution in red where one exists. "
-                 "Data (.dat) and gnuplot scripts (.gp) sit beside each PNG in figures/.");
+  figs.paragraph(
+      "Kimmig 2018 Figs. 5.1-5.7 redrawn from each configuration's tier run, exact solution in red where one exists. "
+      "Data (.dat) and gnuplot scripts (.gp) sit beside each PNG in figures/.");
   gresho_figures(c, figs);
   sod_figures(c, figs);
   sedov_profile_figures(c, figs);
@@ -170,10 +188,15 @@ ReportOutcome write_report(const std::string& dir) {
   // Missing figures go near the top, so nobody mistakes an absent plot for a good one.
   DocSection miss;
   miss.title = "Figures not drawn";
-  if (c.missing.empty()) miss.paragraph("None: every figure was drawn (gnuplot " + c.gnuplot.exe + ", terminal " + c.gnuplot.terminal + ").");
+  if (c.missing.empty())
+    miss.paragraph("None: every figure was drawn (gnuplot " + c.gnuplot.exe + ", terminal " + c.gnuplot.terminal +
+                   ").");
   else {
     miss.paragraph(std::to_string(c.missing.size()) + " figure(s) missing" +
-                   (c.gnuplot.available ? "" : " — " + c.gnuplot.why + "; the tables, data files and .gp scripts are written regardless") + ":");
+                   (c.gnuplot.available
+                        ? ""
+                        : " — " + c.gnuplot.why + "; the tables, data files and .gp scripts are written regardless") +
+                   ":");
     miss.list(c.missing);
   }
   doc.sections.insert(doc.sections.begin() + 1, miss);
@@ -193,7 +216,8 @@ ReportOutcome write_report(const std::string& dir) {
 }
 
 int report_cli(const std::vector<std::string>& a) {
-  if (a.size() != 1 || a[0].rfind("--", 0) == 0) throw ConfigError("command line", "report", "expected `report DIR` (a sweep directory)");
+  if (a.size() != 1 || a[0].rfind("--", 0) == 0)
+    throw ConfigError("command line", "report", "expected `report DIR` (a sweep directory)");
   const ReportOutcome o = write_report(a[0]);
   std::cout << "report: " << o.markdown << ", " << o.html << " (" << o.figures_drawn << " figures";
   if (!o.missing.empty()) std::cout << ", " << o.missing.size() << " not drawn: see the report";

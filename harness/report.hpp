@@ -12,9 +12,9 @@
 namespace hb {
 
 struct ReportOutcome {
-  std::string markdown, html, json;    // paths written
+  std::string markdown, html, json;  // paths written
   int figures_drawn = 0;
-  std::vector<std::string> missing;    // figures not drawn, with the reason
+  std::vector<std::string> missing;  // figures not drawn, with the reason
 };
 
 // Throws ConfigError when DIR holds no sweep.

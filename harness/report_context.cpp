@@ -21,7 +21,8 @@ ReportContext::ReportContext(const SweepData& d, const std::string& dir)
   }
 }
 
-DocFigure ReportContext::draw(const std::string& name, const std::string& caption, const std::string& body, int w, int h) {
+DocFigure ReportContext::draw(const std::string& name, const std::string& caption, const std::string& body, int w,
+                              int h) {
   const PlotOutcome o = render_plot(gnuplot, fig_dir, name, body, w, h);
   DocFigure f{"figures/" + name + ".png", caption, !o.drawn, o.why};
   if (!o.drawn) missing.push_back("figures/" + name + ".png (" + caption + "): " + o.why);
@@ -74,7 +75,8 @@ json full_results(const ReportContext& c, const RunRef& r) {
 std::unique_ptr<Scene> scene_of(const json& R) {
   if (!R.is_object() || !R.contains("scene_effective")) return nullptr;
   try {
-    return std::make_unique<Scene>(parse_scene(R["scene_effective"], "results.json", R.value("tier", "quick"), R.value("n", 0)));
+    return std::make_unique<Scene>(
+        parse_scene(R["scene_effective"], "results.json", R.value("tier", "quick"), R.value("n", 0)));
   } catch (const std::exception&) {
     return nullptr;
   }
@@ -104,8 +106,10 @@ std::string fmt_num(double x, int digits) {
   char buf[64];
   const double a = std::abs(x);
   if (x == 0) return "0";
-  if (a >= 1e-3 && a < 1e5) std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  else std::snprintf(buf, sizeof buf, "%.*e", digits - 1, x);
+  if (a >= 1e-3 && a < 1e5)
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  else
+    std::snprintf(buf, sizeof buf, "%.*e", digits - 1, x);
   return buf;
 }
 

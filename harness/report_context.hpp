@@ -28,7 +28,8 @@ struct ReportContext {
 
   // Draws figures/<name>.png from `body` (data files already written to fig_dir) and returns the
   // figure for the document; a figure not drawn is recorded in `missing`.
-  DocFigure draw(const std::string& name, const std::string& caption, const std::string& body, int w = 900, int h = 650);
+  DocFigure draw(const std::string& name, const std::string& caption, const std::string& body, int w = 900,
+                 int h = 650);
   // Records a figure that cannot be drawn at all (no snapshot, run failed...).
   DocFigure skip(const std::string& caption, const std::string& why);
   std::string fig_path(const std::string& file) const;  // fig_dir/file

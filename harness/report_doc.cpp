@@ -37,11 +37,20 @@ std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -57,10 +66,17 @@ std::string md_inline(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      default: o += (unsigned char)c < 0x20 || c == 0x7f ? ' ' : c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      default:
+        o += (unsigned char)c < 0x20 || c == 0x7f ? ' ' : c;
     }
   }
   return o;
@@ -69,8 +85,10 @@ std::string md_inline(const std::string& s) {
 std::string md_cell(const std::string& s) {
   std::string o;
   for (char c : md_inline(s)) {
-    if (c == '|') o += "\\|";
-    else o += c;
+    if (c == '|')
+      o += "\\|";
+    else
+      o += c;
   }
   return o.empty() ? " " : o;
 }
@@ -111,7 +129,9 @@ std::string render_markdown(const Doc& doc) {
     o << "## " << md_inline(sec.title) << "\n\n";
     for (auto& b : sec.blocks) {
       switch (b.kind) {
-        case DocBlock::Kind::paragraph: o << md_inline(b.text) << "\n\n"; break;
+        case DocBlock::Kind::paragraph:
+          o << md_inline(b.text) << "\n\n";
+          break;
         case DocBlock::Kind::list:
           for (auto& i : b.items) o << "- " << md_inline(i) << "\n";
           o << "\n";
@@ -135,8 +155,11 @@ std::string render_markdown(const Doc& doc) {
         }
         case DocBlock::Kind::figure:
           for (auto& f : b.figures) {
-            if (f.missing) o << "*Figure not drawn: " << md_inline(f.caption) << " — " << md_inline(f.why) << "*\n\n";
-            else o << "![" << md_inline(f.caption) << "](" << md_inline(f.png) << ")  \n*" << md_inline(f.caption) << "*\n\n";
+            if (f.missing)
+              o << "*Figure not drawn: " << md_inline(f.caption) << " — " << md_inline(f.why) << "*\n\n";
+            else
+              o << "![" << md_inline(f.caption) << "](" << md_inline(f.png) << ")  \n*" << md_inline(f.caption)
+                << "*\n\n";
           }
           break;
       }
@@ -147,7 +170,8 @@ std::string render_markdown(const Doc& doc) {
 
 std::string render_html(const Doc& doc, const std::string& base_dir) {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(doc.title) << "</title>\n"
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(doc.title)
+    << "</title>\n"
     << "<style>body{font-family:sans-serif;max-width:1400px;margin:1em auto;padding:0 1em;color:#222}"
        "table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:13px}"
        "th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}"
@@ -162,7 +186,9 @@ std::string render_html(const Doc& doc, const std::string& base_dir) {
     o << "<h2>" << html_escape(sec.title) << "</h2>\n";
     for (auto& b : sec.blocks) {
       switch (b.kind) {
-        case DocBlock::Kind::paragraph: o << "<p>" << html_inline(b.text) << "</p>\n"; break;
+        case DocBlock::Kind::paragraph:
+          o << "<p>" << html_inline(b.text) << "</p>\n";
+          break;
         case DocBlock::Kind::list:
           o << "<ul>\n";
           for (auto& i : b.items) o << "<li>" << html_inline(i) << "</li>\n";
@@ -177,7 +203,8 @@ std::string render_html(const Doc& doc, const std::string& base_dir) {
           o << "</tr>\n";
           for (auto& r : t.rows) {
             o << "<tr>";
-            for (std::size_t i = 0; i < t.header.size(); ++i) o << "<td>" << html_inline(i < r.size() ? r[i] : "") << "</td>";
+            for (std::size_t i = 0; i < t.header.size(); ++i)
+              o << "<td>" << html_inline(i < r.size() ? r[i] : "") << "</td>";
             o << "</tr>\n";
           }
           o << "</table>\n";
@@ -187,13 +214,16 @@ std::string render_html(const Doc& doc, const std::string& base_dir) {
           o << "<div>\n";
           for (auto& f : b.figures) {
             if (f.missing) {
-              o << "<p class=\"missing\">Figure not drawn: " << html_inline(f.caption) << " — " << html_inline(f.why) << "</p>\n";
+              o << "<p class=\"missing\">Figure not drawn: " << html_inline(f.caption) << " — " << html_inline(f.why)
+                << "</p>\n";
               continue;
             }
             const std::string bytes = slurp((std::filesystem::path(base_dir) / f.png).string());
             o << "<figure><img alt=\"" << html_escape(f.caption) << "\" src=\"";
-            if (bytes.empty()) o << html_escape(f.png);  // fall back to the relative file
-            else o << "data:image/png;base64," << base64_encode(bytes);
+            if (bytes.empty())
+              o << html_escape(f.png);  // fall back to the relative file
+            else
+              o << "data:image/png;base64," << base64_encode(bytes);
             o << "\"><figcaption>" << html_inline(f.caption) << "</figcaption></figure>\n";
           }
           o << "</div>\n";

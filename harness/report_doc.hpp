@@ -14,7 +14,7 @@ struct DocTable {
 };
 
 struct DocFigure {
-  std::string png;       // path relative to the report directory
+  std::string png;  // path relative to the report directory
   std::string caption;
   bool missing = false;  // not drawn; `why` says why (gnuplot absent, no snapshot, ...)
   std::string why;
@@ -23,10 +23,10 @@ struct DocFigure {
 struct DocBlock {
   enum class Kind { paragraph, table, figure, list };
   Kind kind = Kind::paragraph;
-  std::string text;                 // paragraph
-  std::vector<std::string> items;   // list
+  std::string text;                // paragraph
+  std::vector<std::string> items;  // list
   DocTable table;
-  std::vector<DocFigure> figures;   // a row of figures
+  std::vector<DocFigure> figures;  // a row of figures
 };
 
 struct DocSection {

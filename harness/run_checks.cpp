@@ -58,10 +58,12 @@ json checked_restart_scene(const RunRequest& req, const Checkpoint& cp, const js
                           "; a restart continues the checkpoint's run: start a new run to change it");
   };
   const std::string ckpt_name = ckpt_scene.value("name", "");
-  if (!req.scene.empty() && scene_name_of(req.scene) != ckpt_name) disagree("scene", ckpt_name, scene_name_of(req.scene));
+  if (!req.scene.empty() && scene_name_of(req.scene) != ckpt_name)
+    disagree("scene", ckpt_name, scene_name_of(req.scene));
   if (!req.solver.empty() && req.solver != ckpt_solver) disagree("solver", ckpt_solver, req.solver);
   if (!req.tier.empty() && req.tier != cp.string("harness/tier")) disagree("tier", cp.string("harness/tier"), req.tier);
-  if (req.n != 0 && req.n != cp.integer("harness/n")) disagree("n", std::to_string(cp.integer("harness/n")), std::to_string(req.n));
+  if (req.n != 0 && req.n != cp.integer("harness/n"))
+    disagree("n", std::to_string(cp.integer("harness/n")), std::to_string(req.n));
   if (!req.opts.empty()) {
     const SolverInfo& info = find_solver(ckpt_solver);
     const SolverOptions was = SolverOptions::resolve(info.options, ckpt_opts);
@@ -115,21 +117,22 @@ void check_memory(const Scene& scene) {
   const double avail = available_memory_bytes();
   if (avail > 0 && need > avail) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "N = %d gives %.3g elements, which need at least %.3g GiB (%.0f bytes an element "
+    std::snprintf(buf, sizeof buf,
+                  "N = %d gives %.3g elements, which need at least %.3g GiB (%.0f bytes an element "
                   "before any solver state); this machine has %.3g GiB available",
                   scene.n, elements, need / 1073741824.0, kHarnessBytesPerElement, avail / 1073741824.0);
     throw IoError(buf);
   }
 }
 
-
 // The outputs a restart has already written are those at or before the checkpoint's time; the
 // scene's output list may have grown (a later t_end, more outputs after that time), but an output
 // before the checkpoint's time that the run did not write cannot be made any more.
 std::size_t continued_outputs(const Scene& scene, const json& done, double t_ckpt, const std::string& file) {
   if (scene.t_end < t_ckpt * (1 - 1e-12))
-    throw ConfigError("command line", "set t_end",
-                      "an end time no earlier than the checkpoint's time " + std::to_string(t_ckpt) + " (" + file + ")");
+    throw ConfigError(
+        "command line", "set t_end",
+        "an end time no earlier than the checkpoint's time " + std::to_string(t_ckpt) + " (" + file + ")");
   std::size_t k = 0;
   for (; k < scene.outputs.size() && scene.outputs[k] <= t_ckpt; ++k) {
     const double t = scene.outputs[k];

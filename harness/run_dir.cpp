@@ -136,7 +136,8 @@ int remove_stale_temporaries(const std::string& dir) {
   std::vector<fs::path> victims;
   for (auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.size() > 1 && n[0] == '.' && n.find(".tmp.") != std::string::npos && n != kLockName) victims.push_back(e.path());
+    if (n.size() > 1 && n[0] == '.' && n.find(".tmp.") != std::string::npos && n != kLockName)
+      victims.push_back(e.path());
   }
   for (auto& p : victims) {
     // remove() unlinks a symlink itself, never what it points to

@@ -72,8 +72,6 @@ json machine_info() {
   return m;
 }
 
-
-
 void put_snapshot(Checkpoint& c, const std::string& p, const Snapshot& s) {
   std::vector<double> x, v;
   for (std::size_t i = 0; i < s.size(); ++i)
@@ -143,7 +141,8 @@ json parse_opts(const std::vector<std::string>& opts) {
   json j = json::object();
   for (auto& o : opts) {
     const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) throw ConfigError("command line", "opt", "expected key=value, got '" + o + "'");
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError("command line", "opt", "expected key=value, got '" + o + "'");
     const std::string k = o.substr(0, eq), v = o.substr(eq + 1);
     if (!valid_utf8(o)) throw ConfigError("command line", "opt", "a UTF-8 key=value");
     j[k] = parse_value_text(v, "command line", "opt " + k);
@@ -157,10 +156,14 @@ volatile std::sig_atomic_t g_interrupt = 0;
 
 const char* signal_name(int sig) {
   switch (sig) {
-    case SIGTERM: return "SIGTERM";
-    case SIGUSR1: return "SIGUSR1";
-    case SIGINT: return "SIGINT";
-    default: return "signal";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGUSR1:
+      return "SIGUSR1";
+    case SIGINT:
+      return "SIGINT";
+    default:
+      return "signal";
   }
 }
 
@@ -207,8 +210,13 @@ RunResult run(const RunRequest& req) {
   if (req.dry_run) {
     RunResult r;
     r.status = "validated";
-    r.results = {{"status", "validated"}, {"scene", scene.name}, {"solver", info.name}, {"label", opts.label(info.name)},
-                 {"n", scene.n}, {"options", opts.all()}, {"scene_effective", scene.effective}};
+    r.results = {{"status", "validated"},
+                 {"scene", scene.name},
+                 {"solver", info.name},
+                 {"label", opts.label(info.name)},
+                 {"n", scene.n},
+                 {"options", opts.all()},
+                 {"scene_effective", scene.effective}};
     return r;
   }
   check_memory(scene);
@@ -220,8 +228,9 @@ RunResult run(const RunRequest& req) {
     std::vector<std::string> theirs = run_files_in(req.out_dir);
     std::error_code ec;
     const bool continues_here =
-        !req.restart.empty() && fs::equivalent(fs::path(req.restart).parent_path().empty() ? "." : fs::path(req.restart).parent_path(),
-                                               req.out_dir, ec);
+        !req.restart.empty() &&
+        fs::equivalent(fs::path(req.restart).parent_path().empty() ? "." : fs::path(req.restart).parent_path(),
+                       req.out_dir, ec);
     if (!theirs.empty() && !continues_here) {
       if (!req.replace) {
         std::string list;
@@ -255,8 +264,11 @@ RunResult run(const RunRequest& req) {
   R["effects"] = json::array();
   R["scene_effective"] = scene.effective;
   R["started"] = iso_now();
-  R["build"] = {{"version", build::version}, {"git_commit", build::git_commit}, {"compiler", build::compiler},
-                {"flags", build::cxx_flags}, {"build_type", build::build_type}};
+  R["build"] = {{"version", build::version},
+                {"git_commit", build::git_commit},
+                {"compiler", build::compiler},
+                {"flags", build::cxx_flags},
+                {"build_type", build::build_type}};
   R["machine"] = machine_info();
   R["outputs"] = json::array();
   R["outputs_beyond_t_end"] = scene.outputs_beyond_t_end;
@@ -389,8 +401,8 @@ RunResult run(const RunRequest& req) {
     status = "failed";
     error = f.what();
     const auto& i = f.info();
-    failure = {{"step", i.step}, {"time", i.time}, {"element", i.element}, {"position", i.position},
-               {"quantity", i.quantity}, {"value", i.value}};
+    failure = {{"step", i.step},         {"time", i.time},         {"element", i.element},
+               {"position", i.position}, {"quantity", i.quantity}, {"value", i.value}};
   }
   progress.done();
 
@@ -419,8 +431,9 @@ RunResult run(const RunRequest& req) {
   for (auto& e : scene.effects)
     if (e != "hydro" && st.phase_seconds.count("effect:" + e)) cpu_effects += st.phase_seconds.at("effect:" + e);
   for (auto& e : scene.effects) {
-    const double sec = e == "hydro" ? std::max(0.0, cpu_solver - cpu_effects)
-                                    : (st.phase_seconds.count("effect:" + e) ? st.phase_seconds.at("effect:" + e) : 0.0);
+    const double sec = e == "hydro"
+                           ? std::max(0.0, cpu_solver - cpu_effects)
+                           : (st.phase_seconds.count("effect:" + e) ? st.phase_seconds.at("effect:" + e) : 0.0);
     R["effects"].push_back({{"name", e}, {"cpu_seconds", sec}});
   }
   json summary = R["outputs"].empty() ? json::object() : R["outputs"].back()["metrics"];

@@ -11,39 +11,39 @@
 namespace hb {
 
 struct RunRequest {
-  std::string scene;                 // name in problems/ or a path to a .json file
-  std::string solver;                // required for a new run; with `restart`, "" or the checkpoint's
-  std::string tier;                  // "" = quick (a new run) or the checkpoint's (a restart)
-  int n = 0;                         // > 0 overrides the tier's resolution
-  std::vector<std::string> sets;     // "key.path=value" scene overrides
-  std::vector<std::string> opts;     // "key=value" solver options
-  std::string out_dir;               // "" = write nothing to disk
-  bool snapshots = true;             // HDF5 snapshot at each output time (when out_dir is set)
-  double checkpoint_every = 0;       // simulated time between checkpoints; 0 = none
-  std::string restart;               // checkpoint file to continue from
-  bool replace = false;              // out_dir may hold another run's files: remove them first
-  double walltime = 0;               // seconds; before the limit: clean checkpoint, status "interrupted"
-  bool progress = false;             // one-line progress display
+  std::string scene;              // name in problems/ or a path to a .json file
+  std::string solver;             // required for a new run; with `restart`, "" or the checkpoint's
+  std::string tier;               // "" = quick (a new run) or the checkpoint's (a restart)
+  int n = 0;                      // > 0 overrides the tier's resolution
+  std::vector<std::string> sets;  // "key.path=value" scene overrides
+  std::vector<std::string> opts;  // "key=value" solver options
+  std::string out_dir;            // "" = write nothing to disk
+  bool snapshots = true;          // HDF5 snapshot at each output time (when out_dir is set)
+  double checkpoint_every = 0;    // simulated time between checkpoints; 0 = none
+  std::string restart;            // checkpoint file to continue from
+  bool replace = false;           // out_dir may hold another run's files: remove them first
+  double walltime = 0;            // seconds; before the limit: clean checkpoint, status "interrupted"
+  bool progress = false;          // one-line progress display
   bool keep_snapshots_in_memory = false;
-  std::int64_t max_steps = 0;        // > 0: stop after this many steps (tests: "500 steps")
-  bool dry_run = false;              // validate scene, solver and options, then stop (nothing written)
+  std::int64_t max_steps = 0;  // > 0: stop after this many steps (tests: "500 steps")
+  bool dry_run = false;        // validate scene, solver and options, then stop (nothing written)
 };
 
 // Exit status of `hydrobench` (README "Exit status").
 enum ExitCode : int {
-  kExitOk = 0,            // done, or interrupted by --walltime / --max-steps with a checkpoint
-  kExitCheckFailed = 1,   // `check`: a metric worse than its tolerance
-  kExitBadInput = 2,      // ConfigError: file, key path, what was expected; nothing written
-  kExitNumerical = 3,     // NumericalFailure: recorded in results.json as "failed"
-  kExitIo = 4,            // IoError: disk full, unwritable or locked directory, not enough memory
-  kExitSignal = 5,        // SIGTERM / SIGUSR1 / SIGINT: checkpoint written, status "interrupted"
+  kExitOk = 0,           // done, or interrupted by --walltime / --max-steps with a checkpoint
+  kExitCheckFailed = 1,  // `check`: a metric worse than its tolerance
+  kExitBadInput = 2,     // ConfigError: file, key path, what was expected; nothing written
+  kExitNumerical = 3,    // NumericalFailure: recorded in results.json as "failed"
+  kExitIo = 4,           // IoError: disk full, unwritable or locked directory, not enough memory
+  kExitSignal = 5,       // SIGTERM / SIGUSR1 / SIGINT: checkpoint written, status "interrupted"
 };
 
 struct RunResult {
-  nlohmann::json results;            // exactly what results.json holds
-  std::string status;                // "completed", "failed", "interrupted"
-  std::vector<Snapshot> snapshots;   // at output times, if keep_snapshots_in_memory
-  int signal = 0;                    // the signal that interrupted the run, 0 if none
+  nlohmann::json results;           // exactly what results.json holds
+  std::string status;               // "completed", "failed", "interrupted"
+  std::vector<Snapshot> snapshots;  // at output times, if keep_snapshots_in_memory
+  int signal = 0;                   // the signal that interrupted the run, 0 if none
   int exit_code() const { return status == "failed" ? kExitNumerical : signal ? kExitSignal : kExitOk; }
 };
 

@@ -28,7 +28,8 @@ void flatten_into(const json& j, const std::string& key, json& out) {
         out[k] = "{}";
         return;
       }
-      for (auto it = j.begin(); it != j.end(); ++it) flatten_into(it.value(), key.empty() ? it.key() : key + "." + it.key(), out);
+      for (auto it = j.begin(); it != j.end(); ++it)
+        flatten_into(it.value(), key.empty() ? it.key() : key + "." + it.key(), out);
       return;
     case json::value_t::array: {
       if (j.empty()) {
@@ -72,9 +73,12 @@ std::string escape_ascii(const std::string& s) {
     }
     std::uint32_t cp = 0;
     int len = 0;
-    if ((c & 0xE0) == 0xC0) cp = c & 0x1F, len = 2;
-    else if ((c & 0xF0) == 0xE0) cp = c & 0x0F, len = 3;
-    else if ((c & 0xF8) == 0xF0) cp = c & 0x07, len = 4;
+    if ((c & 0xE0) == 0xC0)
+      cp = c & 0x1F, len = 2;
+    else if ((c & 0xF0) == 0xE0)
+      cp = c & 0x0F, len = 3;
+    else if ((c & 0xF8) == 0xF0)
+      cp = c & 0x07, len = 4;
     if (len == 0 || i + len > s.size()) {  // not UTF-8: keep the byte value visible
       std::snprintf(buf, sizeof buf, "\\u%04x", unsigned(c));
       r += buf;
@@ -125,10 +129,14 @@ std::string unescape_ascii(const std::string& s) {
     for (std::size_t k = at; k < at + 4; ++k) {
       const char c = s[k];
       v <<= 4;
-      if (c >= '0' && c <= '9') v |= std::uint32_t(c - '0');
-      else if (c >= 'a' && c <= 'f') v |= std::uint32_t(c - 'a' + 10);
-      else if (c >= 'A' && c <= 'F') v |= std::uint32_t(c - 'A' + 10);
-      else return false;
+      if (c >= '0' && c <= '9')
+        v |= std::uint32_t(c - '0');
+      else if (c >= 'a' && c <= 'f')
+        v |= std::uint32_t(c - 'a' + 10);
+      else if (c >= 'A' && c <= 'F')
+        v |= std::uint32_t(c - 'A' + 10);
+      else
+        return false;
     }
     return true;
   };
@@ -185,8 +193,10 @@ void attr_string(H5::Group& g, const std::string& name, const std::string& raw) 
   H5::StrType t(H5::PredType::C_S1, s.size() + 1);
   t.setCset(H5T_CSET_ASCII);
   t.setStrpad(H5T_STR_NULLTERM);
-  if (s.size() > kMaxAttributeText) g.createDataSet(name, t, scalar_space()).write(s.c_str(), t);
-  else g.createAttribute(name, t, scalar_space()).write(t, s.c_str());
+  if (s.size() > kMaxAttributeText)
+    g.createDataSet(name, t, scalar_space()).write(s.c_str(), t);
+  else
+    g.createAttribute(name, t, scalar_space()).write(t, s.c_str());
 }
 H5::EnumType bool_type() {
   H5::EnumType t(H5::PredType::NATIVE_INT8);

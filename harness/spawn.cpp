@@ -75,8 +75,10 @@ ChildExit wait_any_child(const volatile int* stop) {
   } while (pid < 0 && errno == EINTR);
   if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
   e.pid = pid;
-  if (WIFEXITED(status)) e.exit_code = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
+  if (WIFEXITED(status))
+    e.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status))
+    e.signal = WTERMSIG(status);
   return e;
 }
 

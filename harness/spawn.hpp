@@ -20,8 +20,8 @@ pid_t spawn_process(const std::vector<std::string>& argv, const std::string& log
 
 struct ChildExit {
   pid_t pid = -1;
-  int exit_code = -1;    // exit status, or -1 if killed by a signal
-  int signal = 0;        // the signal that killed it, 0 if it exited
+  int exit_code = -1;  // exit status, or -1 if killed by a signal
+  int signal = 0;      // the signal that killed it, 0 if it exited
   std::string describe() const;
 };
 

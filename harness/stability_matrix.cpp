@@ -15,8 +15,8 @@ std::string short_failure(const RunRef& r) {
   const json& R = *r.results;
   if (R.contains("failure") && R["failure"].is_object()) {
     const json& f = R["failure"];
-    return "failed: " + f.value("quantity", std::string("?")) + " at t=" + fmt_num(f.value("time", 0.0), 3) + ", step " +
-           std::to_string(f.value("step", 0LL));
+    return "failed: " + f.value("quantity", std::string("?")) + " at t=" + fmt_num(f.value("time", 0.0), 3) +
+           ", step " + std::to_string(f.value("step", 0LL));
   }
   std::string e = R.value("error", "");
   if (e.size() > 80) e = e.substr(0, 77) + "...";
@@ -55,7 +55,8 @@ DocSection stability_section(ReportContext& c) {
     return s;
   }
   s.paragraph(
-      "Each hard case must run to its end time with finite, positive density and pressure, or stop with the clear error "
+      "Each hard case must run to its end time with finite, positive density and pressure, or stop with the clear "
+      "error "
       "of DESIGN.md (a finding, not a crash). \"passed\": completed; \"failed: quantity at t, step\": the recorded "
       "numerical failure; \"interrupted\": hit the per-run wall-time limit of the tier.");
   DocTable m;
@@ -63,8 +64,8 @@ DocSection stability_section(ReportContext& c) {
   const auto columns = c.data.columns_for(scenes);
   for (const ConfigColumn* cfg : columns) m.header.push_back(cfg->label);
   DocTable d;
-  d.header = {"scene", "configuration", "N", "status", "steps", "CPU s", "min rho", "min P", "mass err", "energy err", "momentum err",
-              "scene metrics", "counters"};
+  d.header = {"scene", "configuration", "N",          "status",       "steps",         "CPU s",   "min rho",
+              "min P", "mass err",      "energy err", "momentum err", "scene metrics", "counters"};
   for (auto& sc : scenes) {
     const json* info = c.data.scene_info(sc);
     std::vector<std::string> row = {sc, info ? std::to_string(info->value("n", 0)) : ""};
@@ -101,16 +102,18 @@ DocSection stability_section(ReportContext& c) {
         for (auto& [k, v] : R["counters"].items())
           if (!v.is_number() || v.get<double>() != 0) counters += (counters.empty() ? "" : ", ") + k + "=" + v.dump();
       d.rows.push_back({sc, cfg->label, std::to_string(r->n), r->status, std::to_string(R.value("steps", 0LL)),
-                        fmt_num(R.value("cpu_seconds", 0.0), 3), fmt_num(rmin), fmt_num(pmin), fmt_num(run_metric(R, "mass_rel_err"), 2),
-                        fmt_num(run_metric(R, "energy_rel_err"), 2), fmt_num(run_metric(R, "momentum_err"), 2),
-                        own.empty() ? "—" : own, counters.empty() ? "—" : counters});
+                        fmt_num(R.value("cpu_seconds", 0.0), 3), fmt_num(rmin), fmt_num(pmin),
+                        fmt_num(run_metric(R, "mass_rel_err"), 2), fmt_num(run_metric(R, "energy_rel_err"), 2),
+                        fmt_num(run_metric(R, "momentum_err"), 2), own.empty() ? "—" : own,
+                        counters.empty() ? "—" : counters});
     }
     m.rows.push_back(row);
   }
   s.table(m);
-  d.caption = "Per run: minimum density and pressure over the snapshots at the output times; conservation errors between "
-              "the first and last output (PROBLEMS.md); the scene's own metrics at the last output; counters the solver "
-              "reports (only non-zero ones).";
+  d.caption =
+      "Per run: minimum density and pressure over the snapshots at the output times; conservation errors between "
+      "the first and last output (PROBLEMS.md); the scene's own metrics at the last output; counters the solver "
+      "reports (only non-zero ones).";
   s.table(d);
   return s;
 }

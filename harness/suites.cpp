@@ -41,7 +41,8 @@ SolverConfig parse_solver_config(const std::string& label, const std::string& or
 
 std::vector<std::string> Suite::scenes_for(const std::string& tier) const {
   std::vector<std::string> s = scenes;
-  if (auto it = tier_scenes.find(tier); it != tier_scenes.end()) s.insert(s.end(), it->second.begin(), it->second.end());
+  if (auto it = tier_scenes.find(tier); it != tier_scenes.end())
+    s.insert(s.end(), it->second.begin(), it->second.end());
   for (auto& r : runs)
     if (std::find(s.begin(), s.end(), r.scene) == s.end()) s.push_back(r.scene);
   return s;
@@ -102,15 +103,18 @@ void each_tier(const json& j, const std::string& key, const std::string& file, c
 Suite parse_suite(const std::string& name, const json& j, const std::string& file) {
   const std::string p = "suites." + name;
   if (!j.is_object()) throw ConfigError(file, p, "expected an object");
-  static const std::set<std::string> known = {"description", "ladder", "default", "scenes", "tier_scenes", "runs", "solvers"};
+  static const std::set<std::string> known = {"description", "ladder", "default", "scenes",
+                                              "tier_scenes", "runs",   "solvers"};
   for (auto& [k, v] : j.items())
     if (!known.count(k)) throw ConfigError(file, p + "." + k, "unknown key");
   Suite s;
   s.name = name;
   s.description = j.value("description", "");
-  if (j.contains("ladder") && !j["ladder"].is_boolean()) throw ConfigError(file, p + ".ladder", "expected true or false");
+  if (j.contains("ladder") && !j["ladder"].is_boolean())
+    throw ConfigError(file, p + ".ladder", "expected true or false");
   s.ladder = j.value("ladder", false);
-  if (j.contains("default") && !j["default"].is_boolean()) throw ConfigError(file, p + ".default", "expected true or false");
+  if (j.contains("default") && !j["default"].is_boolean())
+    throw ConfigError(file, p + ".default", "expected true or false");
   s.in_default = j.value("default", true);
   if (j.contains("scenes")) s.scenes = strings(j["scenes"], file, p + ".scenes");
   if (j.contains("tier_scenes")) {
@@ -129,7 +133,8 @@ Suite parse_suite(const std::string& name, const json& j, const std::string& fil
         throw ConfigError(file, rp, "expected {\"scene\": NAME, \"n\": N}");
       SuiteRun run{r["scene"].get<std::string>(), 0};
       if (r.contains("n")) {
-        if (!r["n"].is_number_integer() || r["n"].get<int>() < 1) throw ConfigError(file, rp + ".n", "expected an integer N >= 1");
+        if (!r["n"].is_number_integer() || r["n"].get<int>() < 1)
+          throw ConfigError(file, rp + ".n", "expected an integer N >= 1");
         run.n = r["n"].get<int>();
       }
       s.runs.push_back(run);
@@ -147,9 +152,9 @@ SuitesFile load_suites(const std::string& path) {
   if (!j.is_object()) throw ConfigError(path, "", "expected a JSON object");
   SuitesFile f;
   f.path = path;
-  static const std::set<std::string> known = {"description", "source", "suites", "default_suites", "solvers",
-                                              "particle_solvers", "seeds", "run_walltime", "accuracy_metrics", "budget",
-                                              "scene_solvers", "checkpoints"};
+  static const std::set<std::string> known = {"description",      "source",           "suites",        "default_suites",
+                                              "solvers",          "particle_solvers", "seeds",         "run_walltime",
+                                              "accuracy_metrics", "budget",           "scene_solvers", "checkpoints"};
   for (auto& [k, v] : j.items())
     if (!known.count(k)) throw ConfigError(path, k, "unknown key");
   if (!j.contains("suites") || !j["suites"].is_object()) throw ConfigError(path, "suites", "expected {name: suite}");
@@ -157,33 +162,37 @@ SuitesFile load_suites(const std::string& path) {
   if (j.contains("default_suites")) f.default_suites = strings(j["default_suites"], path, "default_suites");
   for (auto& d : f.default_suites)
     if (!f.find(d)) throw ConfigError(path, "default_suites", "unknown suite '" + d + "'");
-  if (!j.contains("solvers") || !j["solvers"].is_object()) throw ConfigError(path, "solvers", "expected {tier: [labels]}");
+  if (!j.contains("solvers") || !j["solvers"].is_object())
+    throw ConfigError(path, "solvers", "expected {tier: [labels]}");
   for (auto& [tier, list] : j["solvers"].items()) {
     check_tier(tier, path, "solvers." + tier);
     f.tier_solvers[tier] = strings(list, path, "solvers." + tier);
     for (auto& l : f.tier_solvers[tier]) parse_solver_config(l, path);
   }
-  each_tier(j, "scene_solvers", path, "expected {tier: {scene: [labels]}}", [&](const std::string& tier, const json& scenes, const std::string& tp) {
-    if (!scenes.is_object()) throw ConfigError(path, tp, "expected {scene: [labels]}");
-    for (auto& [scene, list] : scenes.items()) {
-      const std::string p = tp + "." + scene;
-      f.scene_solvers[tier][scene] = strings(list, path, p);
-      for (auto& l : f.scene_solvers[tier][scene]) {
-        try {
-          parse_solver_config(l, path);
-        } catch (const ConfigError& e) {
-          throw ConfigError(path, p, e.expected());
-        }
-      }
-    }
-  });
+  each_tier(j, "scene_solvers", path, "expected {tier: {scene: [labels]}}",
+            [&](const std::string& tier, const json& scenes, const std::string& tp) {
+              if (!scenes.is_object()) throw ConfigError(path, tp, "expected {scene: [labels]}");
+              for (auto& [scene, list] : scenes.items()) {
+                const std::string p = tp + "." + scene;
+                f.scene_solvers[tier][scene] = strings(list, path, p);
+                for (auto& l : f.scene_solvers[tier][scene]) {
+                  try {
+                    parse_solver_config(l, path);
+                  } catch (const ConfigError& e) {
+                    throw ConfigError(path, p, e.expected());
+                  }
+                }
+              }
+            });
   if (j.contains("particle_solvers")) f.particle_solvers = strings(j["particle_solvers"], path, "particle_solvers");
   if (j.contains("seeds")) {
     for (auto& [tier, list] : j["seeds"].items()) {
       check_tier(tier, path, "seeds." + tier);
-      if (!list.is_array() || list.empty()) throw ConfigError(path, "seeds." + tier, "expected a non-empty array of integers");
+      if (!list.is_array() || list.empty())
+        throw ConfigError(path, "seeds." + tier, "expected a non-empty array of integers");
       for (auto& s : list) {
-        if (!s.is_number_integer() || s.get<long long>() < 0) throw ConfigError(path, "seeds." + tier, "expected integers >= 0");
+        if (!s.is_number_integer() || s.get<long long>() < 0)
+          throw ConfigError(path, "seeds." + tier, "expected integers >= 0");
         f.tier_seeds[tier].push_back(s.get<int>());
       }
     }
@@ -194,20 +203,23 @@ SuitesFile load_suites(const std::string& path) {
       if (!v.is_string()) throw ConfigError(path, "run_walltime." + tier, "expected \"HH:MM:SS\"");
       f.run_walltime[tier] = v.get<std::string>();
     }
-  each_tier(j, "checkpoints", path, "expected {tier: checkpoints per run}", [&](const std::string& tier, const json& v, const std::string& p) {
-    if (!v.is_number_integer() || v.get<int>() < 0) throw ConfigError(path, p, "expected an integer >= 0");
-    f.checkpoints[tier] = v.get<int>();
-  });
-  each_tier(j, "budget", path, "expected {tier: {solver: {\"max_elements\": N}}}", [&](const std::string& tier, const json& solvers, const std::string& tp) {
-    if (!solvers.is_object()) throw ConfigError(path, tp, "expected {solver: {\"max_elements\": N}}");
-    for (auto& [solver, b] : solvers.items()) {
-      if (solver == "why") continue;  // a comment
-      const std::string p = tp + "." + solver;
-      if (!b.is_object() || !b.contains("max_elements") || !b["max_elements"].is_number() || !(b["max_elements"].get<double>() > 0))
-        throw ConfigError(path, p, "expected {\"max_elements\": N > 0}");
-      f.max_elements[tier][solver] = b["max_elements"].get<double>();
-    }
-  });
+  each_tier(j, "checkpoints", path, "expected {tier: checkpoints per run}",
+            [&](const std::string& tier, const json& v, const std::string& p) {
+              if (!v.is_number_integer() || v.get<int>() < 0) throw ConfigError(path, p, "expected an integer >= 0");
+              f.checkpoints[tier] = v.get<int>();
+            });
+  each_tier(j, "budget", path, "expected {tier: {solver: {\"max_elements\": N}}}",
+            [&](const std::string& tier, const json& solvers, const std::string& tp) {
+              if (!solvers.is_object()) throw ConfigError(path, tp, "expected {solver: {\"max_elements\": N}}");
+              for (auto& [solver, b] : solvers.items()) {
+                if (solver == "why") continue;  // a comment
+                const std::string p = tp + "." + solver;
+                if (!b.is_object() || !b.contains("max_elements") || !b["max_elements"].is_number() ||
+                    !(b["max_elements"].get<double>() > 0))
+                  throw ConfigError(path, p, "expected {\"max_elements\": N > 0}");
+                f.max_elements[tier][solver] = b["max_elements"].get<double>();
+              }
+            });
   if (j.contains("accuracy_metrics"))
     for (auto& [scene, v] : j["accuracy_metrics"].items()) {
       const std::string p = "accuracy_metrics." + scene;

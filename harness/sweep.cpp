@@ -59,7 +59,8 @@ std::vector<std::string> child_args(const std::string& exe, const PlannedRun& r,
     a.insert(a.end(), {"--restart", (dir / "checkpoint.h5").string()});
   } else {
     // The run's directory is the sweep's: a fresh attempt replaces what an earlier one left.
-    a.insert(a.end(), {r.scene, "--solver", r.config.solver, "--tier", opt.tier, "--n", std::to_string(r.n), "--replace"});
+    a.insert(a.end(),
+             {r.scene, "--solver", r.config.solver, "--tier", opt.tier, "--n", std::to_string(r.n), "--replace"});
     for (auto& o : r.config.opts) a.insert(a.end(), {"--opt", o});
     for (auto& s : opt.sets) a.insert(a.end(), {"--set", s});
     if (r.seed >= 0) a.insert(a.end(), {"--set", "seed=" + std::to_string(r.seed)});
@@ -79,9 +80,18 @@ std::vector<std::string> child_args(const std::string& exe, const PlannedRun& r,
 // A run that left no results.json (bad input, crash, kill) still gets one, so every planned run is
 // accounted for in the merge, the report and the regression guard.
 json stub_results(const PlannedRun& r, const std::string& tier, const std::string& error) {
-  return {{"schema", "hydrobench.results/1"}, {"scene", r.scene}, {"solver", r.config.solver}, {"label", r.config.label},
-          {"tier", tier}, {"n", r.n}, {"status", "failed"}, {"error", error}, {"failure", nullptr},
-          {"harness_error", true}, {"outputs", json::array()}, {"summary", json::object()}};
+  return {{"schema", "hydrobench.results/1"},
+          {"scene", r.scene},
+          {"solver", r.config.solver},
+          {"label", r.config.label},
+          {"tier", tier},
+          {"n", r.n},
+          {"status", "failed"},
+          {"error", error},
+          {"failure", nullptr},
+          {"harness_error", true},
+          {"outputs", json::array()},
+          {"summary", json::object()}};
 }
 
 // reports/latest -> DIR when DIR sits directly in a folder named "reports" (the default place);
@@ -120,7 +130,8 @@ json union_plans(const json& old, const json& now) {
 }
 
 std::string describe(const PlannedRun& r) {
-  return r.scene + " · " + r.config.label + " · N=" + std::to_string(r.n) + (r.seed >= 0 ? " seed " + std::to_string(r.seed) : "");
+  return r.scene + " · " + r.config.label + " · N=" + std::to_string(r.n) +
+         (r.seed >= 0 ? " seed " + std::to_string(r.seed) : "");
 }
 
 }  // namespace
@@ -135,8 +146,11 @@ json merge_sweep(const std::string& dir_s) {
   m["tier"] = plan["tier"];
   m["merged"] = utc_stamp("%Y-%m-%dT%H:%M:%SZ");
   m["sweep"] = meta.is_null() ? json::object() : meta;
-  m["build"] = {{"version", build::version}, {"git_commit", build::git_commit}, {"compiler", build::compiler},
-                {"flags", build::cxx_flags}, {"build_type", build::build_type}};
+  m["build"] = {{"version", build::version},
+                {"git_commit", build::git_commit},
+                {"compiler", build::compiler},
+                {"flags", build::cxx_flags},
+                {"build_type", build::build_type}};
   m["machine"] = json::object();
   m["configs"] = plan["configs"];
   m["scenes"] = plan["scenes"];
@@ -193,9 +207,17 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
     if (old.is_object() && old.value("tier", "") == opt.tier) plan_json = union_plans(old, plan_json);
   }
   write_file_atomic((out / "plan.json").string(), plan_json.dump(1) + "\n");
-  json meta = {{"tier", opt.tier}, {"suite", opt.suite}, {"scenes", opt.scenes}, {"solvers", opt.solvers},
-               {"jobs", opt.jobs}, {"n", opt.n}, {"sets", opt.sets}, {"resume", opt.resume},
-               {"run_walltime", walltime}, {"suites_file", suites.path}, {"started", utc_stamp("%Y-%m-%dT%H:%M:%SZ")}};
+  json meta = {{"tier", opt.tier},
+               {"suite", opt.suite},
+               {"scenes", opt.scenes},
+               {"solvers", opt.solvers},
+               {"jobs", opt.jobs},
+               {"n", opt.n},
+               {"sets", opt.sets},
+               {"resume", opt.resume},
+               {"run_walltime", walltime},
+               {"suites_file", suites.path},
+               {"started", utc_stamp("%Y-%m-%dT%H:%M:%SZ")}};
   // A resumed sweep keeps its first start time and adds up the wall time of its sessions.
   double earlier_wall = 0;
   if (opt.resume) {
@@ -218,8 +240,8 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
     int unavailable = 0;
     for (auto& c : plan.configs) unavailable += !c.available;
     log << "sweep " << opt.tier << ": " << plan.runs.size() << " runs, " << plan.scenes.size() << " scenes x "
-        << plan.configs.size() - unavailable << " configurations (" << unavailable << " not available), "
-        << opt.jobs << " job(s) -> " << opt.out << "\n";
+        << plan.configs.size() - unavailable << " configurations (" << unavailable << " not available), " << opt.jobs
+        << " job(s) -> " << opt.out << "\n";
   }
 
   // OpenMP solvers get one thread each unless the user says otherwise: CPU seconds then compare
@@ -231,15 +253,19 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   std::size_t next = 0;
   auto account = [&](std::size_t i, const std::string& status, double cpu, bool calibrate) {
     const PlannedRun& r = plan.runs[i];
-    if (status == "completed") ++sum.completed;
-    else if (status == "interrupted") ++sum.interrupted;
-    else ++sum.failed;
+    if (status == "completed")
+      ++sum.completed;
+    else if (status == "interrupted")
+      ++sum.interrupted;
+    else
+      ++sum.failed;
     sum.cpu_seconds += cpu;
     progress.finished(r.config.solver, r.cost, cpu, calibrate);
     if (!opt.quiet) {
       char cpus[32];
       std::snprintf(cpus, sizeof cpus, "%.3g CPU s", cpu);
-      log << progress.line(describe(r) + ": " + status + (calibrate ? std::string(", ") + cpus : std::string(" (resumed)")))
+      log << progress.line(describe(r) + ": " + status +
+                           (calibrate ? std::string(", ") + cpus : std::string(" (resumed)")))
           << std::endl;
     }
   };
@@ -250,7 +276,8 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
     // A results.json from before this attempt (resume of an interrupted run) does not count unless
     // the child wrote it: exit codes 0, 3 and 5 (a signal: checkpoint written) are the runner's own.
     if (R.is_null() || (e.exit_code != 0 && e.exit_code != 3 && e.exit_code != 5)) {
-      const std::string why = e.describe() + (last_line(dir / "log.txt").empty() ? "" : ": " + last_line(dir / "log.txt"));
+      const std::string why =
+          e.describe() + (last_line(dir / "log.txt").empty() ? "" : ": " + last_line(dir / "log.txt"));
       R = stub_results(r, opt.tier, why);
       write_file_atomic((dir / "results.json").string(), R.dump(1) + "\n");
     }
@@ -261,7 +288,8 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   // the running ones, which checkpoint and end "interrupted"; the sweep then merges what it has
   // and ends with exit 5, for `--resume` to carry on.
   g_sweep_signal = 0;
-  struct sigaction sa {}, old_term {}, old_usr1 {}, old_int {};
+  struct sigaction sa {
+  }, old_term{}, old_usr1{}, old_int{};
   sa.sa_handler = [](int sig) { g_sweep_signal = sig; };
   sigemptyset(&sa.sa_mask);
   sigaction(SIGTERM, &sa, &old_term);
@@ -293,7 +321,8 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
       }
       fs::remove(dir / "log.txt", ec);
       try {
-        const pid_t pid = spawn_process(child_args(exe, r, opt, walltime, dir, restart), (dir / "log.txt").string(), env);
+        const pid_t pid =
+            spawn_process(child_args(exe, r, opt, walltime, dir, restart), (dir / "log.txt").string(), env);
         running[pid] = i;
       } catch (const std::exception& e) {
         const json R = stub_results(r, opt.tier, e.what());
@@ -358,9 +387,22 @@ int parse_positive(const std::string& flag, const std::string& v) {
 int sweep_cli(const std::vector<std::string>& a) {
   using K = FlagSpec::Kind;
   const Args args(a,
-                  {{"--tier"}, {"--scenes"}, {"--solvers"}, {"--suite"}, {"--jobs", K::value, "-j"}, {"--out"},
-                   {"--resume", K::boolean}, {"--n"}, {"--ladder"}, {"--set", K::repeated}, {"--exe"}, {"--walltime"},
-                   {"--seeds"}, {"--checkpoints"}, {"--quiet", K::boolean}, {"--dry-run", K::boolean}},
+                  {{"--tier"},
+                   {"--scenes"},
+                   {"--solvers"},
+                   {"--suite"},
+                   {"--jobs", K::value, "-j"},
+                   {"--out"},
+                   {"--resume", K::boolean},
+                   {"--n"},
+                   {"--ladder"},
+                   {"--set", K::repeated},
+                   {"--exe"},
+                   {"--walltime"},
+                   {"--seeds"},
+                   {"--checkpoints"},
+                   {"--quiet", K::boolean},
+                   {"--dry-run", K::boolean}},
                   0, "see hydrobench --help");
   SweepOptions opt;
   if (auto v = args.get("--tier")) opt.tier = *v;

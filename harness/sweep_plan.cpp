@@ -41,7 +41,8 @@ PlanConfig check_config(const SolverConfig& c) {
   if (it == reg.end()) {
     const auto& planned = planned_solvers();
     const bool is_planned = std::find(planned.begin(), planned.end(), c.solver) != planned.end();
-    if (!is_planned) throw ConfigError("command line", "solvers", "unknown solver '" + c.solver + "' in '" + c.label + "'");
+    if (!is_planned)
+      throw ConfigError("command line", "solvers", "unknown solver '" + c.solver + "' in '" + c.label + "'");
     p.available = false;
     p.reason = "solver '" + c.solver + "' is not built yet";
     return p;
@@ -77,13 +78,15 @@ struct SceneFacts {
   Scene scene;  // for the effects check: a solver without one of the scene's effects is skipped
 };
 
-SceneFacts scene_facts(const std::string& name, const std::string& tier, int n_override, const std::vector<std::string>& sets) {
+SceneFacts scene_facts(const std::string& name, const std::string& tier, int n_override,
+                       const std::vector<std::string>& sets) {
   SceneFacts f;
   const auto all = list_scenes(problems_dir());
   if (std::find(all.begin(), all.end(), name) == all.end()) return f;
   f.exists = true;
   const json raw = load_scene_json(name, problems_dir());
-  if (raw.contains("tiers") && raw["tiers"].contains(tier)) f.ladder = ints_of(raw["tiers"][tier].value("ladder", json::array()));
+  if (raw.contains("tiers") && raw["tiers"].contains(tier))
+    f.ladder = ints_of(raw["tiers"][tier].value("ladder", json::array()));
   const Scene s = load_scene(SceneRequest{name, problems_dir(), tier, n_override, sets});
   f.dim = s.dim;
   f.n = s.n;
@@ -107,16 +110,33 @@ json SweepPlan::to_json() const {
   j["tier"] = tier;
   j["configs"] = json::array();
   for (auto& c : configs)
-    j["configs"].push_back({{"label", c.config.label}, {"solver", c.config.solver}, {"opts", c.config.opts},
-                            {"available", c.available}, {"reason", c.reason}, {"only_scenes", c.only_scenes}});
+    j["configs"].push_back({{"label", c.config.label},
+                            {"solver", c.config.solver},
+                            {"opts", c.config.opts},
+                            {"available", c.available},
+                            {"reason", c.reason},
+                            {"only_scenes", c.only_scenes}});
   j["scenes"] = json::array();
   for (auto& s : scenes)
-    j["scenes"].push_back({{"name", s.name}, {"suite", s.suite}, {"available", s.available}, {"reason", s.reason},
-                           {"dimension", s.dim}, {"n", s.n}, {"ladder", s.ladder}, {"has_exact", s.has_exact}});
+    j["scenes"].push_back({{"name", s.name},
+                           {"suite", s.suite},
+                           {"available", s.available},
+                           {"reason", s.reason},
+                           {"dimension", s.dim},
+                           {"n", s.n},
+                           {"ladder", s.ladder},
+                           {"has_exact", s.has_exact}});
   j["runs"] = json::array();
   for (auto& r : runs)
-    j["runs"].push_back({{"scene", r.scene}, {"suite", r.suite}, {"label", r.config.label}, {"solver", r.config.solver},
-                         {"n", r.n}, {"seed", r.seed}, {"roles", r.roles}, {"dir", r.dir}, {"cost", r.cost},
+    j["runs"].push_back({{"scene", r.scene},
+                         {"suite", r.suite},
+                         {"label", r.config.label},
+                         {"solver", r.config.solver},
+                         {"n", r.n},
+                         {"seed", r.seed},
+                         {"roles", r.roles},
+                         {"dir", r.dir},
+                         {"cost", r.cost},
                          {"checkpoint_every", r.checkpoint_every}});
   j["skipped"] = skipped;
   return j;
@@ -180,9 +200,12 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
 
   // ---- configurations ----
   std::vector<std::string> labels;
-  if (!opt.solvers.empty()) labels = opt.solvers;
-  else if (chosen.size() == 1 && !chosen[0]->solvers.empty()) labels = chosen[0]->solvers;
-  else if (auto it = suites.tier_solvers.find(opt.tier); it != suites.tier_solvers.end()) labels = it->second;
+  if (!opt.solvers.empty())
+    labels = opt.solvers;
+  else if (chosen.size() == 1 && !chosen[0]->solvers.empty())
+    labels = chosen[0]->solvers;
+  else if (auto it = suites.tier_solvers.find(opt.tier); it != suites.tier_solvers.end())
+    labels = it->second;
   if (labels.empty()) throw ConfigError(suites.path, "solvers." + opt.tier, "no solver configurations for this tier");
   std::set<std::string> seen;
   for (auto& l : labels) {
@@ -197,7 +220,8 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
     const auto all = list_scenes(problems_dir());
     for (auto& [scene, list] : it->second) {
       if (std::find(all.begin(), all.end(), scene) == all.end())
-        throw ConfigError(suites.path, "scene_solvers." + opt.tier + "." + scene, "a scene of problems/ (see hydrobench list scenes)");
+        throw ConfigError(suites.path, "scene_solvers." + opt.tier + "." + scene,
+                          "a scene of problems/ (see hydrobench list scenes)");
       if (!listed(scene)) continue;
       for (auto& l : list) {
         PlanConfig c = check_config(parse_solver_config(l, suites.path));
@@ -221,8 +245,10 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
     checkpoints = it == suites.checkpoints.end() ? 0 : it->second;
   }
   std::vector<int> seeds = {-1};
-  if (!opt.seeds.empty()) seeds = opt.seeds;  // named: each run says its seed, even a single one
-  else if (auto it = suites.tier_seeds.find(opt.tier); it != suites.tier_seeds.end() && it->second.size() > 1) seeds = it->second;
+  if (!opt.seeds.empty())
+    seeds = opt.seeds;  // named: each run says its seed, even a single one
+  else if (auto it = suites.tier_seeds.find(opt.tier); it != suites.tier_seeds.end() && it->second.size() > 1)
+    seeds = it->second;
   for (auto& w : wants) {
     PlanScene ps;
     ps.name = w.scene;
@@ -247,7 +273,8 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
       if (std::find(ns.begin(), ns.end(), n) == ns.end()) ns.push_back(n);
     for (auto& c : plan.configs) {
       if (!c.available) continue;
-      if (!c.only_scenes.empty() && std::find(c.only_scenes.begin(), c.only_scenes.end(), w.scene) == c.only_scenes.end())
+      if (!c.only_scenes.empty() &&
+          std::find(c.only_scenes.begin(), c.only_scenes.end(), w.scene) == c.only_scenes.end())
         continue;  // by design, not a skip: the column belongs to other scenes
       if (c.config.solver == "exact" && !f.has_exact) {
         plan.skipped.push_back(w.scene + " / " + c.config.label + ": the scene has no exact solution");
@@ -259,7 +286,8 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
         plan.skipped.push_back(w.scene + " / " + c.config.label + ": " + e.expected());
         continue;
       }
-      const bool particles = std::count(suites.particle_solvers.begin(), suites.particle_solvers.end(), c.config.solver) > 0;
+      const bool particles =
+          std::count(suites.particle_solvers.begin(), suites.particle_solvers.end(), c.config.solver) > 0;
       double cap = 0;
       if (auto t = suites.max_elements.find(opt.tier); t != suites.max_elements.end())
         if (auto b = t->second.find(c.config.solver); b != t->second.end()) cap = b->second;
@@ -306,7 +334,8 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
           }
     }
   }
-  std::stable_sort(plan.runs.begin(), plan.runs.end(), [](const PlannedRun& a, const PlannedRun& b) { return a.cost > b.cost; });
+  std::stable_sort(plan.runs.begin(), plan.runs.end(),
+                   [](const PlannedRun& a, const PlannedRun& b) { return a.cost > b.cost; });
   return plan;
 }
 

@@ -38,8 +38,8 @@ class SweepProgress {
     double s = 0;
     for (auto& [solver, cost] : remaining_) {
       auto it = rate_.find(solver);
-      const double rate = it != rate_.end() && it->second.second > 0 ? it->second.first / it->second.second
-                                                                      : all_.first / all_.second;
+      const double rate =
+          it != rate_.end() && it->second.second > 0 ? it->second.first / it->second.second : all_.first / all_.second;
       s += rate * std::max(0.0, cost);
     }
     return s / std::max(1, jobs_);
@@ -57,8 +57,10 @@ class SweepProgress {
   static std::string clock(double s) {
     char buf[32];
     const long t = long(s + 0.5);
-    if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-    else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+    if (t >= 3600)
+      std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+    else
+      std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
     return buf;
   }
 

@@ -35,7 +35,8 @@ double run_metric(const json& R, const std::string& name, double t) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!R.is_object()) return nan;
   if (t < 0) {
-    if (R.contains("summary") && R["summary"].is_object() && R["summary"].contains(name) && R["summary"][name].is_number())
+    if (R.contains("summary") && R["summary"].is_object() && R["summary"].contains(name) &&
+        R["summary"][name].is_number())
       return R["summary"][name].get<double>();
     return nan;
   }
@@ -104,8 +105,8 @@ std::string text_field(const json& j, const char* key, const std::string& file, 
   return j[key].get<std::string>();
 }
 
-long long int_field(const json& j, const char* key, const std::string& file, const std::string& where, long long fallback,
-                    long long lo, long long hi) {
+long long int_field(const json& j, const char* key, const std::string& file, const std::string& where,
+                    long long fallback, long long lo, long long hi) {
   if (!j.contains(key)) return fallback;
   const json& v = j[key];
   if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
@@ -125,7 +126,8 @@ bool plain_file_name(const std::string& n) {
 bool plain_label(const std::string& l) {
   if (l.empty() || l.size() > 400) return false;
   for (char c : l)
-    if (!(std::isalnum((unsigned char)c) || std::string_view("_.,=+-[]:/").find(c) != std::string_view::npos)) return false;
+    if (!(std::isalnum((unsigned char)c) || std::string_view("_.,=+-[]:/").find(c) != std::string_view::npos))
+      return false;
   return true;
 }
 
@@ -173,16 +175,19 @@ RunRef ref_of(const json& run, const json* results, const std::string& file, con
   RunRef r;
   r.scene = text_field(run, "scene", file, where, "");
   if (!plain_file_name(r.scene))
-    throw ConfigError(file, where + "scene", "a plain scene name (letters, digits, '_', '-', '.', '+'), got \"" + r.scene + "\"");
+    throw ConfigError(file, where + "scene",
+                      "a plain scene name (letters, digits, '_', '-', '.', '+'), got \"" + r.scene + "\"");
   r.label = text_field(run, "label", file, where, "");
   if (!plain_label(r.label))
-    throw ConfigError(file, where + "label", "a solver label such as sph[kernel=quintic,cfl=0.3] (letters, digits and _ . , = + - [ ] : /)");
+    throw ConfigError(file, where + "label",
+                      "a solver label such as sph[kernel=quintic,cfl=0.3] (letters, digits and _ . , = + - [ ] : /)");
   r.solver = text_field(run, "solver", file, where, "");
   r.suite = text_field(run, "suite", file, where, "");
   r.n = (int)int_field(run, "n", file, where, 0, 0, 1 << 20);
   r.seed = (int)int_field(run, "seed", file, where, -1, -1, 1LL << 31);
   r.dir = text_field(run, "dir", file, where, "");
-  if (!safe_relative_dir(r.dir)) throw ConfigError(file, where + "dir", "a relative directory below the sweep's, got \"" + r.dir + "\"");
+  if (!safe_relative_dir(r.dir))
+    throw ConfigError(file, where + "dir", "a relative directory below the sweep's, got \"" + r.dir + "\"");
   const std::string fallback = results ? text_field(*results, "status", file, where, "failed") : "not_run";
   r.status = text_field(run, "status", file, where, fallback);
   if (run.contains("roles")) {
@@ -222,8 +227,11 @@ SweepData load_sweep_data(const std::string& path) {
           const json& c = d.merged["configs"][i];
           const std::string w = "configs." + std::to_string(i) + ".";
           if (!c.is_object()) throw ConfigError(f, w, "a configuration object");
-          ConfigColumn col{text_field(c, "label", f, w, ""), text_field(c, "solver", f, w, ""), true,
-                           text_field(c, "reason", f, w, ""), {}};
+          ConfigColumn col{text_field(c, "label", f, w, ""),
+                           text_field(c, "solver", f, w, ""),
+                           true,
+                           text_field(c, "reason", f, w, ""),
+                           {}};
           if (c.contains("available")) {
             if (!c["available"].is_boolean()) throw ConfigError(f, w + "available", "true or false");
             col.available = c["available"].get<bool>();
@@ -235,7 +243,8 @@ SweepData load_sweep_data(const std::string& path) {
               col.only_scenes.push_back(x.get<std::string>());
             }
           }
-          if (!plain_label(col.label)) throw ConfigError(f, w + "label", "a solver label (letters, digits and _ . , = + - [ ] : /)");
+          if (!plain_label(col.label))
+            throw ConfigError(f, w + "label", "a solver label (letters, digits and _ . , = + - [ ] : /)");
           for (auto& sc : col.only_scenes)
             if (!plain_file_name(sc)) throw ConfigError(f, w + "only_scenes", "plain scene names");
           d.configs.push_back(col);
@@ -253,8 +262,12 @@ SweepData load_sweep_data(const std::string& path) {
       }
     } else if (d.merged.contains("scene") && d.merged.contains("label")) {
       // One run's results.json: a sweep of one run, living in its own directory.
-      json run = {{"scene", d.merged["scene"]}, {"label", d.merged["label"]}, {"solver", d.merged.value("solver", json(""))},
-                  {"n", d.merged.value("n", json(0))}, {"roles", {"tier"}}, {"dir", "."}};
+      json run = {{"scene", d.merged["scene"]},
+                  {"label", d.merged["label"]},
+                  {"solver", d.merged.value("solver", json(""))},
+                  {"n", d.merged.value("n", json(0))},
+                  {"roles", {"tier"}},
+                  {"dir", "."}};
       d.tier = text_field(d.merged, "tier", f, "", "");
       d.runs.push_back(ref_of(run, &d.merged, f, ""));
       d.configs.push_back({d.runs[0].label, d.runs[0].solver, true, "", {}});

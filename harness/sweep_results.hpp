@@ -12,7 +12,7 @@ struct RunRef {
   std::string scene, label, solver, suite, status, dir;  // dir: relative to the sweep directory
   int n = 0, seed = -1;
   std::vector<std::string> roles;
-  const nlohmann::json* results = nullptr;                // nullptr for runs that never ran
+  const nlohmann::json* results = nullptr;  // nullptr for runs that never ran
   bool has_role(const std::string& r) const;
 };
 
@@ -20,7 +20,7 @@ struct ConfigColumn {
   std::string label, solver;
   bool available = true;
   std::string reason;
-  std::vector<std::string> only_scenes;  // non-empty: a scene-specific configuration (suites.json scene_solvers)
+  std::vector<std::string> only_scenes;         // non-empty: a scene-specific configuration (suites.json scene_solvers)
   bool covers(const std::string& scene) const;  // runs on this scene by the plan
 };
 
@@ -33,10 +33,10 @@ struct SweepData {
   SweepData(SweepData&&) = default;
   SweepData& operator=(SweepData&&) = default;
 
-  std::string dir;                   // directory holding results.json (and the run folders)
-  nlohmann::json merged;             // the whole merged document
+  std::string dir;        // directory holding results.json (and the run folders)
+  nlohmann::json merged;  // the whole merged document
   std::vector<RunRef> runs;
-  std::vector<ConfigColumn> configs; // the report's columns, in plan order
+  std::vector<ConfigColumn> configs;  // the report's columns, in plan order
   std::string tier;
 
   // The run at (scene, label, n, seed); n = 0 picks the "tier" run. nullptr if absent.

@@ -13,7 +13,9 @@ using json = nlohmann::json;
 std::string literature_path() { return problems_dir() + "/suites/literature.json"; }
 
 std::string metric_kind(const std::string& m) {
-  auto ends = [&](const std::string& suf) { return m.size() >= suf.size() && m.compare(m.size() - suf.size(), suf.size(), suf) == 0; };
+  auto ends = [&](const std::string& suf) {
+    return m.size() >= suf.size() && m.compare(m.size() - suf.size(), suf.size(), suf) == 0;
+  };
   if (ends("_raw") || m == "density_max") return "raw";
   if (m == "vphi_peak_retention" || m == "density_jump") return "normalised";
   if (m.rfind("l1_", 0) == 0 || ends("_err") || ends("_width")) return "error";
@@ -58,7 +60,8 @@ DocSection thesis_table_section(ReportContext& c) {
     return i ? i->value("n", 0) : 0;
   };
   auto ran_at = [&](const std::string& sc, int n) {
-    return std::any_of(c.data.runs.begin(), c.data.runs.end(), [&](const RunRef& r) { return r.scene == sc && r.n == n && r.results; });
+    return std::any_of(c.data.runs.begin(), c.data.runs.end(),
+                       [&](const RunRef& r) { return r.scene == sc && r.n == n && r.results; });
   };
 
   std::vector<Row> rows;
@@ -78,8 +81,9 @@ DocSection thesis_table_section(ReportContext& c) {
     const double t = e.value("t", -1.0);
     const int n = e.value("n", 0), dim = scene_dim(sc);
     if (!c.data.scene_info(sc)) continue;
-    const std::string text = e.value("code", "") + " " + (e.value("approx", false) ? "≈ " : "") + fmt_num(e.value("value", 0.0)) +
-                             " (" + e.value("kind", "") + ", N=" + n_text(n, dim) + ")";
+    const std::string text = e.value("code", "") + " " + (e.value("approx", false) ? "≈ " : "") +
+                             fmt_num(e.value("value", 0.0)) + " (" + e.value("kind", "") + ", N=" + n_text(n, dim) +
+                             ")";
     const int tn = tier_n(sc);
     int row_n = tn;
     if (n > 0 && n != tn && ran_at(sc, n)) row_n = n;
@@ -94,7 +98,8 @@ DocSection thesis_table_section(ReportContext& c) {
     }
     r->published.push_back(text);
   }
-  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.order != b.order ? a.order < b.order : a.n < b.n; });
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const Row& a, const Row& b) { return a.order != b.order ? a.order < b.order : a.n < b.n; });
 
   std::vector<std::string> row_scenes;
   for (auto& r : rows) row_scenes.push_back(r.scene);
@@ -104,16 +109,20 @@ DocSection thesis_table_section(ReportContext& c) {
   for (const ConfigColumn* cfg : columns) t.header.push_back(cfg->label);
   t.header.push_back("published (code, value, kind, N)");
   for (auto& r : rows) {
-    std::vector<std::string> cells = {r.scene, r.metric, metric_kind(r.metric), r.t < 0 ? "end" : fmt_num(r.t, 3), n_text(r.n, scene_dim(r.scene))};
+    std::vector<std::string> cells = {r.scene, r.metric, metric_kind(r.metric), r.t < 0 ? "end" : fmt_num(r.t, 3),
+                                      n_text(r.n, scene_dim(r.scene))};
     for (const ConfigColumn* cfg : columns) {
       if (!cfg->available) {
         cells.push_back("n/a");
         continue;
       }
       const RunRef* run = c.data.find(r.scene, cfg->label, r.n);
-      if (!run || !run->results) cells.push_back("·");
-      else if (run->status != "completed") cells.push_back(run->status);
-      else cells.push_back(fmt_num(run_metric(*run->results, r.metric, r.t)));
+      if (!run || !run->results)
+        cells.push_back("·");
+      else if (run->status != "completed")
+        cells.push_back(run->status);
+      else
+        cells.push_back(fmt_num(run_metric(*run->results, r.metric, r.t)));
     }
     std::string pub;
     for (auto& p : r.published) pub += (pub.empty() ? "" : "; ") + p;
@@ -121,9 +130,11 @@ DocSection thesis_table_section(ReportContext& c) {
     t.rows.push_back(cells);
   }
   t.caption =
-      "Ours at each scene's tier N (and at the N of a published value when the ladder ran it). \"raw\" values compare with "
+      "Ours at each scene's tier N (and at the N of a published value when the ladder ran it). \"raw\" values compare "
+      "with "
       "published numbers read off scatter plots (the thesis' 0.40 / 0.80 Gresho retention, 2.77 / 2.72 Sedov peak); "
-      "\"normalised\" ones are divided by the exact solution binned alike (exact = 1). Sedov: compare the thesis' peaks "
+      "\"normalised\" ones are divided by the exact solution binned alike (exact = 1). Sedov: compare the thesis' "
+      "peaks "
       "with `density_max` on `sedov_thesis` (the thesis ran 128³, only the thesis tier matches it). \"n/a\": solver "
       "not built yet; \"·\": not run at this N (or a scene-specific configuration, problems/suites/suites.json "
       "`scene_solvers`, that runs on other rows' scenes only); \"—\": metric absent. t = end: the last output.";

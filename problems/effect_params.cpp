@@ -12,7 +12,9 @@ const std::vector<EffectInfo>& effect_registry() {
   static const std::vector<EffectInfo> r = {
       {"hydro", "Euler hydrodynamics (always on)"},
       {"gravity.uniform", "constant acceleration g with the energy source rho v.g; parameters {\"g\": [..]}"},
-      {"scalar", "one passive scalar (concentration) advected with the mass flux (meshes, MFV) or carried by particles (MFM, SPH); the IC gives c"},
+      {"scalar",
+       "one passive scalar (concentration) advected with the mass flux (meshes, MFV) or carried by particles (MFM, "
+       "SPH); the IC gives c"},
       {"viscosity", "explicit Navier-Stokes shear viscosity; parameters {\"nu\": kinematic viscosity}"},
       {"conduction", "explicit thermal diffusion of the specific internal energy; parameters {\"chi\": diffusivity}"},
   };

@@ -24,7 +24,7 @@ struct GravityParams {
   Vec3 g{0, 0, 0};  // constant acceleration
 };
 struct ScalarParams {
-  int count = 1;  // passive scalars (concentrations) carried by the flow; only 1 is implemented
+  int count = 1;                  // passive scalars (concentrations) carried by the flow; only 1 is implemented
   std::optional<double> uniform;  // a constant c everywhere instead of the IC's tracer (consistency tests)
 };
 struct ViscosityParams {

@@ -35,8 +35,19 @@ class Stratified : public InitialCondition {
   enum class Layers { uniform_density, isothermal };
   Stratified(int axis, Layers layers, double rho1, double rho2, double y0, double delta, double P0, double g,
              bool hydrostatic, double seed, double x_lo)
-      : a_(axis), layers_(layers), rho1_(rho1), rho2_(rho2), y0_(y0), d_(delta), P0_(P0), g_(g), hydro_(hydrostatic),
-        seed_(seed), xlo_(x_lo), T1_(P0 / rho1), T2_(P0 / rho2) {}
+      : a_(axis),
+        layers_(layers),
+        rho1_(rho1),
+        rho2_(rho2),
+        y0_(y0),
+        d_(delta),
+        P0_(P0),
+        g_(g),
+        hydro_(hydrostatic),
+        seed_(seed),
+        xlo_(x_lo),
+        T1_(P0 / rho1),
+        T2_(P0 / rho2) {}
   double sigma(double y) const { return 1 / (1 + std::exp(-(y - y0_) / d_)); }
   double temperature(double y) const { return T1_ + (T2_ - T1_) * sigma(y); }  // P/rho, isothermal form
   // int_{y0}^{y} rho dy' = rho1 (y - y0) + (rho2 - rho1) Delta [ln(1 + e^s) - ln 2], s = (y - y0)/Delta.
@@ -190,8 +201,8 @@ std::shared_ptr<const InitialCondition> make_shear_wave_ic(JsonReader& r, const 
   if (s.dim < 2) r.fail("type", "shear_wave needs dimension 2 or 3 (v_y varies along x)");
   const double rho = r.real("rho", 0, 1e300, true), P = r.real("P", 0, 1e300, true), A = r.real("amplitude");
   const double nu = s.effect_params.viscosity ? s.effect_params.viscosity->nu : 0.0;
-  return std::make_shared<FieldIc>(
-      std::make_shared<ShearWave>(rho, P, A, s.box.length(0), s.box.lo[0], nu), /*smooth=*/true);
+  return std::make_shared<FieldIc>(std::make_shared<ShearWave>(rho, P, A, s.box.length(0), s.box.lo[0], nu),
+                                   /*smooth=*/true);
 }
 
 }  // namespace hb

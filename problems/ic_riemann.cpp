@@ -10,8 +10,7 @@ namespace {
 class RiemannExactSolution : public ExactSolution {
  public:
   RiemannExactSolution(int axis, double x0, double gamma, const Primitive& l, const Primitive& r)
-      : axis_(axis), x0_(x0), l_(l), r_(r),
-        rs_(gamma, {l.rho, l.v[axis], l.P}, {r.rho, r.v[axis], r.P}) {}
+      : axis_(axis), x0_(x0), l_(l), r_(r), rs_(gamma, {l.rho, l.v[axis], l.P}, {r.rho, r.v[axis], r.P}) {}
   Primitive at(const Vec3& x, double t) const override {
     if (t <= 0) return x[axis_] < x0_ ? l_ : r_;
     const auto s = rs_.sample((x[axis_] - x0_) / t);

@@ -71,8 +71,7 @@ class AdvectedField : public TimeField {
 
 std::shared_ptr<const InitialCondition> make_sound_wave_ic(JsonReader& r, const Scene& s) {
   for (int a = 0; a < s.dim; ++a)
-    if (!s.boundary[a].periodic() || s.box.length(a) != 1.0)
-      r.fail("type", "sound_wave needs the periodic unit box");
+    if (!s.boundary[a].periodic() || s.box.length(a) != 1.0) r.fail("type", "sound_wave needs the periodic unit box");
   const double rho0 = r.real("rho", 0, 1e300, true), P0 = r.real("P", 0, 1e300, true);
   const double A = r.real("amplitude", 0, 1e-2);
   const Vec3 bulk = r.vec_or("bulk_velocity", s.dim, {0, 0, 0});
@@ -89,7 +88,8 @@ std::shared_ptr<const InitialCondition> make_advected_ic(JsonReader& r, const Sc
   const Vec3 v = r.vec("velocity", s.dim);
   const auto p = pat == "sine" ? AdvectedField::Pattern::sine : AdvectedField::Pattern::square;
   if (p == AdvectedField::Pattern::sine && amp >= 1) r.fail("amplitude", "expected < 1 for a sine (positive density)");
-  return std::make_shared<FieldIc>(std::make_shared<AdvectedField>(s, p, rho0, amp, P, v), p == AdvectedField::Pattern::sine);
+  return std::make_shared<FieldIc>(std::make_shared<AdvectedField>(s, p, rho0, amp, P, v),
+                                   p == AdvectedField::Pattern::sine);
 }
 
 }  // namespace hb

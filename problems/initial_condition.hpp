@@ -14,10 +14,10 @@ struct Scene;
 
 // Elements as the IC builders hand them to a solver: one per cell or particle.
 struct ElementSet {
-  std::vector<Vec3> x;          // cell centre or particle position
-  std::vector<double> volume;   // cell volume or V = m/rho
+  std::vector<Vec3> x;         // cell centre or particle position
+  std::vector<double> volume;  // cell volume or V = m/rho
   std::vector<double> mass;
-  std::vector<Primitive> w;     // cell average (cells) or point value (particles)
+  std::vector<Primitive> w;  // cell average (cells) or point value (particles)
   std::size_t size() const { return x.size(); }
 };
 

@@ -74,7 +74,8 @@ std::string JsonReader::string(const std::string& key, const std::vector<std::st
   const auto& v = get(key);
   std::string all;
   for (auto& c : choices) all += (all.empty() ? "" : "|") + c;
-  if (!v.is_string()) fail(key, choices.empty() ? "expected a string, got " + v.dump() : "expected one of " + all + ", got " + v.dump());
+  if (!v.is_string())
+    fail(key, choices.empty() ? "expected a string, got " + v.dump() : "expected one of " + all + ", got " + v.dump());
   const auto s = v.get<std::string>();
   if (choices.empty()) return s;
   for (auto& c : choices)
@@ -82,7 +83,8 @@ std::string JsonReader::string(const std::string& key, const std::vector<std::st
   fail(key, "expected one of " + all + ", got \"" + s + "\"");
 }
 
-std::string JsonReader::string_or(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices) {
+std::string JsonReader::string_or(const std::string& key, const std::string& fallback,
+                                  const std::vector<std::string>& choices) {
   if (!has(key)) {
     used_.insert(key);
     return fallback;

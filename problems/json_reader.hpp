@@ -21,7 +21,8 @@ class JsonReader {
   long long integer(const std::string& key, long long lo, long long hi);
   long long integer_or(const std::string& key, long long fallback, long long lo, long long hi);
   std::string string(const std::string& key, const std::vector<std::string>& choices = {});
-  std::string string_or(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices = {});
+  std::string string_or(const std::string& key, const std::string& fallback,
+                        const std::vector<std::string>& choices = {});
   bool boolean_or(const std::string& key, bool fallback);
   // A vector of exactly `dim` numbers (shorter inputs are an error; extra components too).
   Vec3 vec(const std::string& key, int dim, double fallback_component = 0);

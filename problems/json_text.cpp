@@ -44,7 +44,8 @@ json parse_json_stream(std::istream& in, const std::string& origin, bool comment
 
 json parse_value_text(const std::string& text, const std::string& origin, const std::string& key) {
   const auto first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && (text[first] == '[' || text[first] == '{')) return parse_any(text, origin, key, false);
+  if (first != std::string::npos && (text[first] == '[' || text[first] == '{'))
+    return parse_any(text, origin, key, false);
   try {
     return parse_any(text, origin, key, false);
   } catch (const ConfigError&) {

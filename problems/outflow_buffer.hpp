@@ -19,14 +19,12 @@
 namespace hb {
 
 struct BufferedParticles {
-  Scene scene;     // the scene the solver evolves: the box extended by the buffers (== input if none)
-  Box measured;    // the scene's own box: the particles reported are those inside it
-  ElementSet e;    // box particles first (as build_particles makes them), then the buffers'
+  Scene scene;   // the scene the solver evolves: the box extended by the buffers (== input if none)
+  Box measured;  // the scene's own box: the particles reported are those inside it
+  ElementSet e;  // box particles first (as build_particles makes them), then the buffers'
   bool buffered = false;
   double buffer_lo = 0, buffer_hi = 0;  // thickness along x on each side
-  bool inside(const Vec3& x) const {
-    return !buffered || (x[0] >= measured.lo[0] && x[0] <= measured.hi[0]);
-  }
+  bool inside(const Vec3& x) const { return !buffered || (x[0] >= measured.lo[0] && x[0] <= measured.hi[0]); }
   // Indices of the positions inside the measured region, in order: what a solver's view() reports.
   std::vector<std::size_t> shown(const std::vector<Vec3>& x) const {
     std::vector<std::size_t> s;

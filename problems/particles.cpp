@@ -4,8 +4,8 @@
 // (DESIGN.md "cells = particles"). Every particle has m = M / N, M = integral of rho dV by quadrature
 // on a fine grid of 8^d (2D), 4^d (3D) or 64 (1D) cells per element (at most 2^21 cells): 2-point
 // Gauss-Legendre per axis for smooth() ICs; otherwise the midpoint rule, and a cell whose centre
-// density differs by > 1% from a neighbour's is sub-sampled (32 / 8^2 / 4^3 points). Carved sets (below) keep m = M / N for their spacing, and
-// their count differs from N by what the clipping at region boundaries gives (glass: < 1%); the
+// density differs by > 1% from a neighbour's is sub-sampled (32 / 8^2 / 4^3 points). Carved sets (below) keep m = M / N
+// for their spacing, and their count differs from N by what the clipping at region boundaries gives (glass: < 1%); the
 // particle mass is then M / N_actual, so the total is M exactly.
 //
 // 1D: x_i = F^-1((i + 1/2) / N), F the normalised cumulative mass (sod at n = 320: 256 left, 64 right);
@@ -185,8 +185,9 @@ class DensityModel {
         levels_.push_back(v);
     }
     if (!(rho_min_ > 0) || !std::isfinite(rho_max_))
-      throw ConfigError(s.file, "initial", "a positive, finite density everywhere in the box (found rho = " +
-                                               std::to_string(rho_min_ > 0 ? rho_max_ : rho_min_) + ")");
+      throw ConfigError(s.file, "initial",
+                        "a positive, finite density everywhere in the box (found rho = " +
+                            std::to_string(rho_min_ > 0 ? rho_max_ : rho_min_) + ")");
     std::sort(levels_.begin(), levels_.end());
     if (piecewise_constant()) {  // bounding box of each level's fine cells, grown by one fine cell
       const std::size_t nl = levels_.size();
@@ -225,7 +226,8 @@ class DensityModel {
         for (int kk = 0; kk < nz; ++kk)
           for (int jj = 0; jj < ny; ++jj)
             for (int ii = 0; ii < 2; ++ii)
-              sum += ic.at(point(ijk[0] + gl[ii], ijk[1] + (d > 1 ? gl[jj] : 0.5), ijk[2] + (d > 2 ? gl[kk] : 0.5))).rho;
+              sum +=
+                  ic.at(point(ijk[0] + gl[ii], ijk[1] + (d > 1 ? gl[jj] : 0.5), ijk[2] + (d > 2 ? gl[kk] : 0.5))).rho;
         mass_[idx] = sum / double(2 * ny * nz) * vcell;
         continue;
       }
@@ -363,10 +365,10 @@ class DensityModel {
 
 struct RelaxParams {
   int iterations = 30;
-  double n_ngb = 0;      // neighbours within the support (0: default of the dimension)
-  double alpha = 0.25;   // step, in units of (local mean spacing)^2
-  double max_step = 0.2; // cap, in local mean spacings
-  double background = 1; // b in (psi_i - 1) + (psi_j - 1) + 2 b: the uniform repulsion that makes a glass
+  double n_ngb = 0;       // neighbours within the support (0: default of the dimension)
+  double alpha = 0.25;    // step, in units of (local mean spacing)^2
+  double max_step = 0.2;  // cap, in local mean spacings
+  double background = 1;  // b in (psi_i - 1) + (psi_j - 1) + 2 b: the uniform repulsion that makes a glass
 };
 
 double default_ngb(int dim) { return dim == 1 ? 5 : dim == 2 ? 20 : 32; }
@@ -581,7 +583,7 @@ std::vector<Vec3> uniform_glass(const Geometry& g, std::size_t count, std::uint6
   auto x = stratified_random(g, count, seed, g.dim == 2 ? 4 : 8);
   RelaxParams prm;
   prm.iterations = g.dim == 2 ? 30 : 20;  // 3D: 20 keeps 64^3 within seconds
-  prm.alpha = g.dim == 2 ? 0.3 : 0.25;     // about half the step at which the iteration oscillates
+  prm.alpha = g.dim == 2 ? 0.3 : 0.25;    // about half the step at which the iteration oscillates
   relax(x, g, 1.0, nullptr, prm);
   return x;
 }
@@ -590,7 +592,8 @@ enum class LatticeKind { cubic, hex, fcc };
 
 // The points of a uniform lattice of mean spacing `spacing` fitted to the whole box g (per-axis
 // counts rounded so that periodic images match), restricted to the region [blo, bhi].
-std::vector<Vec3> lattice_points(const Geometry& g, LatticeKind kind, double spacing, const Vec3& blo, const Vec3& bhi) {
+std::vector<Vec3> lattice_points(const Geometry& g, LatticeKind kind, double spacing, const Vec3& blo,
+                                 const Vec3& bhi) {
   std::vector<Vec3> x;
   const int d = g.dim;
   auto inside = [&](const Vec3& p) {
@@ -719,8 +722,10 @@ ElementSet build_particles(const Scene& scene) {
     const std::string& opt = scene.particle_lattice;
     const bool glass = opt == "glass";
     LatticeKind kind = LatticeKind::cubic;
-    if (opt == "hex" || opt == "hexagonal") kind = LatticeKind::hex;
-    else if (opt == "fcc" || opt == "close_packed") kind = LatticeKind::fcc;
+    if (opt == "hex" || opt == "hexagonal")
+      kind = LatticeKind::hex;
+    else if (opt == "fcc" || opt == "close_packed")
+      kind = LatticeKind::fcc;
     else if (!glass && opt != "lattice" && opt != "square" && opt != "cubic")
       throw ConfigError(scene.file, "particles",
                         "glass, lattice (square/cubic), hex (2D) or fcc (3D), found \"" + opt + "\"");
@@ -734,8 +739,8 @@ ElementSet build_particles(const Scene& scene) {
     M = dm.total_mass();
     const double m = M / double(N);
     const bool uniform = dm.contrast() <= 1 + 1e-12;
-    const bool strong = dm.contrast() > 1.1;           // weaker variations: map only (sound waves)
-    const bool stretched = axis >= 0 && ic.smooth();   // smooth one-axis profiles: map only (KHI, RT)
+    const bool strong = dm.contrast() > 1.1;          // weaker variations: map only (sound waves)
+    const bool stretched = axis >= 0 && ic.smooth();  // smooth one-axis profiles: map only (KHI, RT)
     const bool carve = strong && !stretched && dm.piecewise_constant();
 
     if (carve) {

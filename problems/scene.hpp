@@ -49,10 +49,10 @@ struct Scene {
   std::vector<std::string> effects{"hydro"};
   EffectParams effect_params;  // parameters of the listed effects (problems/effect_params.hpp)
   double t_end = 1;
-  std::vector<double> outputs;  // output times, ascending, last == t_end
+  std::vector<double> outputs;               // output times, ascending, last == t_end
   std::vector<double> outputs_beyond_t_end;  // listed outputs this tier's t_end does not reach
   std::string tier = "quick";
-  int n = 0;                    // elements along x (cells: per axis scales with the box; particles: see ic)
+  int n = 0;  // elements along x (cells: per axis scales with the box; particles: see ic)
   std::uint64_t seed = 1;
   std::string particle_lattice = "glass";  // glass | lattice | equal_volume ... (problems/particles.cpp)
   std::string mesh_points = "lattice";     // moving-mesh generators: lattice | polar (problems/mesh_points.cpp)

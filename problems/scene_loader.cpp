@@ -53,14 +53,20 @@ BoundarySide parse_side(const nlohmann::json& j, const std::string& file, const 
     if (kind == "inflow") s.inflow = r.state("state", dim);
     r.finish();
   } else {
-    throw ConfigError(file, path, "expected \"periodic\", \"reflective\", \"outflow\" or {\"type\": \"inflow\", \"state\": {...}}");
+    throw ConfigError(file, path,
+                      "expected \"periodic\", \"reflective\", \"outflow\" or {\"type\": \"inflow\", \"state\": {...}}");
   }
-  if (kind == "periodic") s.kind = BoundaryKind::periodic;
-  else if (kind == "reflective") s.kind = BoundaryKind::reflective;
-  else if (kind == "outflow") s.kind = BoundaryKind::outflow;
+  if (kind == "periodic")
+    s.kind = BoundaryKind::periodic;
+  else if (kind == "reflective")
+    s.kind = BoundaryKind::reflective;
+  else if (kind == "outflow")
+    s.kind = BoundaryKind::outflow;
   else if (kind == "inflow") {
     s.kind = BoundaryKind::inflow;
-    if (j.is_string()) throw ConfigError(file, path, "an inflow boundary needs {\"type\": \"inflow\", \"state\": {\"rho\":..,\"v\":[..],\"P\":..}}");
+    if (j.is_string())
+      throw ConfigError(file, path,
+                        "an inflow boundary needs {\"type\": \"inflow\", \"state\": {\"rho\":..,\"v\":[..],\"P\":..}}");
   } else
     throw ConfigError(file, path, "expected one of periodic|reflective|outflow|inflow, got \"" + kind + "\"");
   return s;
@@ -91,17 +97,19 @@ nlohmann::json load_scene_chain(const std::string& name_or_path, const std::stri
     if (chain[i] == canon) {
       std::string cycle;
       for (std::size_t k = i; k < chain.size(); ++k) cycle += fs::path(chain[k]).stem().string() + " -> ";
-      throw ConfigError(chain.back(), "parent", "a chain of parent scenes without a cycle, found " + cycle +
-                                                    fs::path(canon).stem().string());
+      throw ConfigError(chain.back(), "parent",
+                        "a chain of parent scenes without a cycle, found " + cycle + fs::path(canon).stem().string());
     }
   if (chain.size() >= 32) throw ConfigError(path, "parent", "at most 32 levels of parent scenes");
   nlohmann::json j = read_scene_file(path, name_or_path, dir);
   if (!j.is_object()) throw ConfigError(path, "", "a scene file holds one JSON object");
   if (file_out) *file_out = path;
   if (j.contains("parent")) {
-    if (!j["parent"].is_string()) throw ConfigError(path, "parent", "expected the name of the scene this one derives from");
+    if (!j["parent"].is_string())
+      throw ConfigError(path, "parent", "expected the name of the scene this one derives from");
     const std::string parent = j["parent"].get<std::string>();
-    if (parent == fs::path(path).stem().string()) throw ConfigError(path, "parent", "a scene cannot derive from itself");
+    if (parent == fs::path(path).stem().string())
+      throw ConfigError(path, "parent", "a scene cannot derive from itself");
     chain.push_back(canon);
     nlohmann::json base = load_scene_chain(parent, dir, nullptr, chain);
     chain.pop_back();
@@ -125,8 +133,7 @@ nlohmann::json load_scene_json(const std::string& name_or_path, const std::strin
 
 void apply_override(nlohmann::json& j, const std::string& assignment, const std::string& origin) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError(origin, assignment, "expected key.path=value");
+  if (eq == std::string::npos || eq == 0) throw ConfigError(origin, assignment, "expected key.path=value");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
   if (!valid_utf8(text)) throw ConfigError(origin, path, "a UTF-8 value");
   nlohmann::json value;
@@ -186,8 +193,10 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
   s.effective = j;
   s.name = r.string("name");
   if (!plain_name(s.name))
-    r.fail("name", "a plain scene name (letters, digits, '_', '-', '.', '+'; at most 128 characters; the file's own "
-                   "name when absent), got \"" + s.name + "\"");
+    r.fail("name",
+           "a plain scene name (letters, digits, '_', '-', '.', '+'; at most 128 characters; the file's own "
+           "name when absent), got \"" +
+               s.name + "\"");
   s.parent = r.string_or("parent", "");
   s.description = r.string_or("description", "");
   s.source = r.string_or("source", "");
@@ -239,7 +248,8 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
   // Before the IC: a builder may need an effect's parameters (a hydrostatic profile needs g).
   parse_effect_parameters(r.has("effect_parameters") ? &r.raw("effect_parameters") : nullptr, file, s);
   s.seed = (std::uint64_t)r.integer_or("seed", 1, 0, (1LL << 62));
-  s.particle_lattice = r.string_or("particles", "glass", {"glass", "lattice", "square", "cubic", "hex", "fcc", "equal_volume"});
+  s.particle_lattice =
+      r.string_or("particles", "glass", {"glass", "lattice", "square", "cubic", "hex", "fcc", "equal_volume"});
   s.mesh_points = r.string_or("mesh_points", "lattice", {"lattice", "polar"});
 
   double t_end = r.real("t_end", 0, 1e300, true);
@@ -294,8 +304,10 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
   // lists it and `run` says so.
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const double t = outputs[i];
-    if (t < t_end * (1 - 1e-12)) s.outputs.push_back(t);
-    else if (t > t_end * (1 + 1e-12)) s.outputs_beyond_t_end.push_back(t);
+    if (t < t_end * (1 - 1e-12))
+      s.outputs.push_back(t);
+    else if (t > t_end * (1 + 1e-12))
+      s.outputs_beyond_t_end.push_back(t);
   }
   std::sort(s.outputs.begin(), s.outputs.end());
   s.outputs.push_back(t_end);
@@ -323,8 +335,9 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file, const std::s
   for (int a = 1; a < s.dim; ++a) {
     const double cells = s.n * s.box.length(a) / s.box.length(0);
     if (std::abs(cells - shape[a]) > 1e-9 * cells)
-      throw ConfigError(file, "tiers." + tier_name + ".n",
-                        "N = " + std::to_string(s.n) + " gives a non-integer cell count along axis " + std::to_string(a));
+      throw ConfigError(
+          file, "tiers." + tier_name + ".n",
+          "N = " + std::to_string(s.n) + " gives a non-integer cell count along axis " + std::to_string(a));
   }
   const double total = double(shape[0]) * shape[1] * shape[2];
   if (total > 2.0e9) throw ConfigError(file, "tiers." + tier_name + ".n", "N^dim above 2e9 elements");

@@ -79,12 +79,10 @@ double initial_guess(const Side& L, const Side& R, double g, bool& exact) {
 
 }  // namespace
 
-RiemannExact::RiemannExact(double gamma, RiemannState left, RiemannState right)
-    : g_(gamma), l_(left), r_(right) {
+RiemannExact::RiemannExact(double gamma, RiemannState left, RiemannState right) : g_(gamma), l_(left), r_(right) {
   if (!(gamma > 1) || !std::isfinite(gamma)) throw std::invalid_argument("RiemannExact: gamma must be > 1");
   for (const RiemannState* s : {&left, &right}) {
-    if (!(s->rho >= 0) || !(s->P >= 0) || !std::isfinite(s->rho) || !std::isfinite(s->P) ||
-        !std::isfinite(s->u))
+    if (!(s->rho >= 0) || !(s->P >= 0) || !std::isfinite(s->rho) || !std::isfinite(s->P) || !std::isfinite(s->u))
       throw std::invalid_argument("RiemannExact: need finite rho >= 0, P >= 0 and u on both sides");
   }
   const double g = g_;
@@ -189,8 +187,7 @@ RiemannExact::RiemannExact(double gamma, RiemannState left, RiemannState right)
           break;
         }
         // Bisect (in ln p) when Newton leaves the bracket, stalls or fails to halve |f|.
-        if (!(pn > lo && pn < hi) || pn == p || std::abs(f) > 0.5 * f_prev)
-          pn = std::sqrt(lo) * std::sqrt(hi);
+        if (!(pn > lo && pn < hi) || pn == p || std::abs(f) > 0.5 * f_prev) pn = std::sqrt(lo) * std::sqrt(hi);
         f_prev = std::abs(f);
         if (pn == p) break;  // the bracket is at round-off
         p = pn;
@@ -273,8 +270,7 @@ RiemannState RiemannExact::sample(double xi) const {
 }
 
 RiemannWaves RiemannExact::waves() const {
-  RiemannWaves w{sl_head_, sl_tail_,    u_star_,      sr_tail_,
-                 sr_head_, left_shock_, right_shock_, vacuum_ != Vacuum::none};
+  RiemannWaves w{sl_head_, sl_tail_, u_star_, sr_tail_, sr_head_, left_shock_, right_shock_, vacuum_ != Vacuum::none};
   return w;
 }
 

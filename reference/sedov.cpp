@@ -47,9 +47,7 @@ struct Rhs {
   }
 };
 
-double geometry_factor(int j) {
-  return j == 1 ? 1.0 : (j == 2 ? 2 * std::numbers::pi : 4 * std::numbers::pi);
-}
+double geometry_factor(int j) { return j == 1 ? 1.0 : (j == 2 ? 2 * std::numbers::pi : 4 * std::numbers::pi); }
 
 }  // namespace
 
@@ -89,9 +87,8 @@ Sedov::Sedov(int geometry, double gamma, double energy, double rho0)
   const Node& last = table_.back();
   const double lmin = std::exp(-n * ds_);
   const double q = last.dy[1];
-  const double tail =
-      std::pow(lmin, j_) * std::exp(last.y[2]) / ((g_ - 1) * j_) +
-      0.5 * last.y[0] * last.y[0] * std::exp(last.y[1]) * std::pow(lmin, j_ + 2) / (q + j_ + 2);
+  const double tail = std::pow(lmin, j_) * std::exp(last.y[2]) / ((g_ - 1) * j_) +
+                      0.5 * last.y[0] * last.y[0] * std::exp(last.y[1]) * std::pow(lmin, j_ + 2) / (q + j_ + 2);
   const double integral = -y[3] + tail;
   const double delta = 2.0 / (j_ + 2);
   alpha_ = delta * delta * geometry_factor(j_) * integral;
@@ -156,8 +153,8 @@ double Sedov::energy_integral(double t) const {
   // Composite 5-point Gauss-Legendre on equal panels in r; the integrand is smooth on [0, r_s].
   static constexpr double xg[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
                                    0.9061798459386640};
-  static constexpr double wg[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                                   0.4786286704993665, 0.2369268850561891};
+  static constexpr double wg[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                   0.2369268850561891};
   const double rs = shock_radius(t);
   const int panels = 4000;
   const double w = rs / panels;

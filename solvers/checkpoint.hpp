@@ -44,9 +44,7 @@ class Checkpoint {
       if (x < 0 || x > (std::int64_t(1) << 62)) throw ConfigError(file, key, "counts in [0, 2^62]");
     return v;
   }
-  bool has(const std::string& key) const {
-    return reals_.count(key) || ints_.count(key) || strings_.count(key);
-  }
+  bool has(const std::string& key) const { return reals_.count(key) || ints_.count(key) || strings_.count(key); }
 
   const std::map<std::string, std::vector<double>>& all_reals() const { return reals_; }
   const std::map<std::string, std::vector<std::int64_t>>& all_ints() const { return ints_; }

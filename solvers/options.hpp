@@ -35,9 +35,9 @@ class SolverOptions {
   int integer(const std::string& key) const;
   bool boolean(const std::string& key) const;
   std::string choice(const std::string& key) const;
-  const nlohmann::json& all() const { return values_; }        // every option, defaults included
-  const nlohmann::json& non_default() const { return given_; } // what the user changed
-  std::string label(const std::string& solver) const;         // "sph[formulation=tsph,kernel=quintic]"
+  const nlohmann::json& all() const { return values_; }         // every option, defaults included
+  const nlohmann::json& non_default() const { return given_; }  // what the user changed
+  std::string label(const std::string& solver) const;           // "sph[formulation=tsph,kernel=quintic]"
 
  private:
   nlohmann::json values_ = nlohmann::json::object();

@@ -19,11 +19,11 @@ namespace hb {
 
 struct StepStats {
   std::int64_t steps = 0;
-  std::int64_t element_updates = 0;             // elements advanced, summed over steps
-  std::map<std::string, double> phase_seconds;  // CPU seconds per phase ("reconstruct", "riemann"...)
-  std::map<std::string, std::int64_t> counters; // e.g. positivity fixes used ("hlle_fallbacks")
+  std::int64_t element_updates = 0;              // elements advanced, summed over steps
+  std::map<std::string, double> phase_seconds;   // CPU seconds per phase ("reconstruct", "riemann"...)
+  std::map<std::string, std::int64_t> counters;  // e.g. positivity fixes used ("hlle_fallbacks")
   double last_dt = 0;
-  std::size_t bytes = 0;                        // memory the solver holds for its state and scratch
+  std::size_t bytes = 0;  // memory the solver holds for its state and scratch
 };
 
 class Solver {

@@ -20,7 +20,8 @@ void velocity_over_cs(const MetricContext& c, json& out);
 void shear_wave_amplitude(const MetricContext& c, json& out);
 
 // shocks.cpp: wave positions and widths of Riemann problems, Sedov's and Noh's shocks.
-void wave_metrics(const MetricContext& c, const json& p, json& out, bool want_shock, bool want_contact, bool want_width);
+void wave_metrics(const MetricContext& c, const json& p, json& out, bool want_shock, bool want_contact,
+                  bool want_width);
 void sedov_metrics(const MetricContext& c, const json& p, json& out, const std::string& which);
 void noh_density(const MetricContext& c, json& out, bool central);
 

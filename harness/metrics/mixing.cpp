@@ -1,4 +1,5 @@
-// Mixing: the KHI mode amplitude, the Rayleigh-Taylor mixing layer, the mixed volume of a passive scalar, a cloud in a wind.
+// Mixing: the KHI mode amplitude, the Rayleigh-Taylor mixing layer, the mixed volume of a passive scalar, a cloud in a
+// wind.
 #include "harness/metrics/metric_kinds.hpp"
 
 #include <algorithm>
@@ -16,7 +17,8 @@ void mode_amplitude(const MetricContext& c, json& out) {
   double s = 0, co = 0, d = 0;
   for (std::size_t i = 0; i < c.snap.size(); ++i) {
     const double x = c.snap.x[i][0], y = c.snap.x[i][1] - std::floor(c.snap.x[i][1]);
-    const double E = y < 0.5 ? std::exp(-4 * M_PI * std::abs(y - 0.25)) : std::exp(-4 * M_PI * std::abs((1 - y) - 0.25));
+    const double E =
+        y < 0.5 ? std::exp(-4 * M_PI * std::abs(y - 0.25)) : std::exp(-4 * M_PI * std::abs((1 - y) - 0.25));
     const double vy = c.snap.v[i][1], V = c.snap.volume[i];
     s += vy * V * std::sin(4 * M_PI * x) * E;
     co += vy * V * std::cos(4 * M_PI * x) * E;
@@ -24,7 +26,6 @@ void mode_amplitude(const MetricContext& c, json& out) {
   }
   out["mode_amplitude"] = 2 * std::sqrt((s / d) * (s / d) + (co / d) * (co / d));
 }
-
 
 // --- cloud in a wind --------------------------------------------------------------------------------
 double cloud_mass(const Scene& sc, const Snapshot& s) {
@@ -36,7 +37,6 @@ double cloud_mass(const Scene& sc, const Snapshot& s) {
     if (s.rho[i] > 0.64 * chi * rho && s.P[i] / s.rho[i] < 0.9 * T_amb) m += s.mass[i];
   return m;
 }
-
 
 // Rayleigh-Taylor mixing layer: the horizontal (volume-weighted) mean of the heavy-fluid fraction
 // phi = (rho - rho_below)/(rho_above - rho_below), or of the passive scalar when the run carries one,

@@ -14,19 +14,27 @@ namespace hb::metrics {
 // --- L1 norms ---------------------------------------------------------------------------------
 double quantity(const Primitive& w, Q q, double gamma) {
   switch (q) {
-    case Q::rho: return w.rho;
-    case Q::P: return w.P;
-    case Q::u: return w.P / ((gamma - 1) * w.rho);
-    case Q::v: return 0;
+    case Q::rho:
+      return w.rho;
+    case Q::P:
+      return w.P;
+    case Q::u:
+      return w.P / ((gamma - 1) * w.rho);
+    case Q::v:
+      return 0;
   }
   return 0;
 }
 double snap_quantity(const Snapshot& s, std::size_t i, Q q) {
   switch (q) {
-    case Q::rho: return s.rho[i];
-    case Q::P: return s.P[i];
-    case Q::u: return s.u[i];
-    case Q::v: return 0;
+    case Q::rho:
+      return s.rho[i];
+    case Q::P:
+      return s.P[i];
+    case Q::u:
+      return s.u[i];
+    case Q::v:
+      return 0;
   }
   return 0;
 }
@@ -70,7 +78,6 @@ void l1_metric(const MetricContext& c, const json& p, json& out, const std::stri
   out[name] = count ? num / den : kNaN;
 }
 
-
 // --- cold flow ----------------------------------------------------------------------------------------
 void cold_flow(const MetricContext& c, json& out, bool pressure) {
   if (pressure) {
@@ -92,7 +99,6 @@ void cold_flow(const MetricContext& c, json& out, bool pressure) {
   }
 }
 
-
 // --- effects scenes -----------------------------------------------------------------------------------
 // max over elements of |v| / c_s (hydrostatic_box: a state in balance stays at rest).
 void velocity_over_cs(const MetricContext& c, json& out) {
@@ -101,7 +107,6 @@ void velocity_over_cs(const MetricContext& c, json& out) {
     m = std::max(m, norm(c.snap.v[i]) / std::sqrt(c.scene.gamma * c.snap.P[i] / c.snap.rho[i]));
   out["velocity_max_over_cs"] = m;
 }
-
 
 // Shear wave: the amplitude of v_y ~ sin(k (x - x0)) (projection) against A exp(-nu k^2 t).
 void shear_wave_amplitude(const MetricContext& c, json& out) {
@@ -120,7 +125,8 @@ void shear_wave_amplitude(const MetricContext& c, json& out) {
   // an exact solution: the initial projection times exp(-nu k^2 t).
   double exact = 0;
   if (c.exact) {
-    for (std::size_t i = 0; i < s.size(); ++i) exact += s.volume[i] * c.exact->at(s.x[i], c.t).v[1] * std::sin(k * (s.x[i][0] - x0));
+    for (std::size_t i = 0; i < s.size(); ++i)
+      exact += s.volume[i] * c.exact->at(s.x[i], c.t).v[1] * std::sin(k * (s.x[i][0] - x0));
     exact = 2 * exact / den;
   } else {
     for (std::size_t i = 0; i < c.initial.size(); ++i)

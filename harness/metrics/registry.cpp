@@ -20,8 +20,9 @@ Totals totals(const Snapshot& s, double gamma) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     m += s.mass[i];
     for (int a = 0; a < 3; ++a) p[a] += (long double)s.mass[i] * s.v[i][a];
-    e += (long double)s.mass[i] * (s.u[i] + 0.5L * ((long double)s.v[i][0] * s.v[i][0] + (long double)s.v[i][1] * s.v[i][1] +
-                                                     (long double)s.v[i][2] * s.v[i][2]));
+    e += (long double)s.mass[i] *
+         (s.u[i] + 0.5L * ((long double)s.v[i][0] * s.v[i][0] + (long double)s.v[i][1] * s.v[i][1] +
+                           (long double)s.v[i][2] * s.v[i][2]));
   }
   Totals t;
   t.mass = (double)m;
@@ -35,7 +36,8 @@ const std::vector<MetricInfo>& metric_registry() {
   static const std::vector<MetricInfo> m = {
       {"l1_density", "sum V|rho - rho_exact| / sum V (r_max: only r < r_max)", true,
        [](C c, const json& p, json& o) { l1_metric(c, p, o, "l1_density", Q::rho, false); }},
-      {"l1_pressure", "volume-weighted L1 of P", true, [](C c, const json& p, json& o) { l1_metric(c, p, o, "l1_pressure", Q::P, false); }},
+      {"l1_pressure", "volume-weighted L1 of P", true,
+       [](C c, const json& p, json& o) { l1_metric(c, p, o, "l1_pressure", Q::P, false); }},
       {"l1_velocity", "volume-weighted L1 of |v - v_exact|", true,
        [](C c, const json& p, json& o) { l1_metric(c, p, o, "l1_velocity", Q::v, false); }},
       {"l1_internal_energy", "volume-weighted L1 of u", true,
@@ -48,7 +50,8 @@ const std::vector<MetricInfo>& metric_registry() {
        [](C c, const json&, json& o) { l1_vphi(c, 0, o, "l1_vphi"); }},
       {"l1_vphi_r05", "the same over r < 0.5 (SWIFT's Gresho measure)", true,
        [](C c, const json&, json& o) { l1_vphi(c, 0.5, o, "l1_vphi_r05"); }},
-      {"vphi_peak_retention", "max over radial bins (0.02) of mean v_phi, normalised by the exact binned alike; _raw / analytic peak", true,
+      {"vphi_peak_retention",
+       "max over radial bins (0.02) of mean v_phi, normalised by the exact binned alike; _raw / analytic peak", true,
        [](C c, const json& p, json& o) { vphi_peak(c, p, o); }},
       {"angular_momentum_err", "|L_z(t) - L_z(0)| / |L_z(0)| about the advected centre", false,
        [](C c, const json&, json& o) { angular_momentum(c, o); }},
@@ -64,7 +67,8 @@ const std::vector<MetricInfo>& metric_registry() {
        [](C c, const json& p, json& o) { sedov_metrics(c, p, o, "density_jump"); }},
       {"density_max", "largest single element density / rho0", false,
        [](C c, const json& p, json& o) { sedov_metrics(c, p, o, "density_max"); }},
-      {"shock_radius_rel_err", "Sedov: half-height radius of the binned profile vs exact binned alike, / r_s; _raw vs r_s", true,
+      {"shock_radius_rel_err",
+       "Sedov: half-height radius of the binned profile vs exact binned alike, / r_s; _raw vs r_s", true,
        [](C c, const json& p, json& o) { sedov_metrics(c, p, o, "shock_radius_rel_err"); }},
       {"l1_density_profile", "Sedov: volume-weighted L1 of rho for r < 1.2 r_s", true,
        [](C c, const json& p, json& o) { sedov_metrics(c, p, o, "l1_density_profile"); }},
@@ -75,9 +79,13 @@ const std::vector<MetricInfo>& metric_registry() {
       {"mode_amplitude", "KHI mode amplitude, McNally et al. 2012 eqs. 6-9", false,
        [](C c, const json&, json& o) { mode_amplitude(c, o); }},
       {"surviving_fraction", "mass with rho > 0.64 rho_cloud and T < 0.9 T_ambient / initial cloud mass", false,
-       [](C c, const json&, json& o) { o["surviving_fraction"] = cloud_mass(c.scene, c.snap) / cloud_mass(c.scene, c.initial); }},
-      {"velocity_max_over_cs", "max over elements of |v| / c_s", false, [](C c, const json&, json& o) { velocity_over_cs(c, o); }},
-      {"mixing_layer", "Rayleigh-Taylor mixing layer: heights where the horizontal mean heavy fraction crosses 5% and 95%", false,
+       [](C c, const json&, json& o) {
+         o["surviving_fraction"] = cloud_mass(c.scene, c.snap) / cloud_mass(c.scene, c.initial);
+       }},
+      {"velocity_max_over_cs", "max over elements of |v| / c_s", false,
+       [](C c, const json&, json& o) { velocity_over_cs(c, o); }},
+      {"mixing_layer",
+       "Rayleigh-Taylor mixing layer: heights where the horizontal mean heavy fraction crosses 5% and 95%", false,
        [](C c, const json&, json& o) { mixing_layer(c, o); }},
       {"mixed_volume_fraction", "fraction of the volume with passive scalar 0.1 < c < 0.9 (KHI mixing)", false,
        [](C c, const json&, json& o) { mixed_volume(c, o); }},
@@ -98,9 +106,12 @@ const std::vector<std::string>& series_metric_names() {
 void validate_metrics(const Scene& scene) {
   for (std::size_t i = 0; i < scene.metrics.size(); ++i) {
     const auto& name = scene.metrics[i].name;
-    bool ok = std::any_of(metric_registry().begin(), metric_registry().end(), [&](auto& m) { return m.name == name; }) ||
-              std::count(series_metric_names().begin(), series_metric_names().end(), name);
-    if (!ok) throw ConfigError(scene.file, "metrics." + std::to_string(i), "unknown metric '" + name + "' (see `hydrobench list`)");
+    bool ok =
+        std::any_of(metric_registry().begin(), metric_registry().end(), [&](auto& m) { return m.name == name; }) ||
+        std::count(series_metric_names().begin(), series_metric_names().end(), name);
+    if (!ok)
+      throw ConfigError(scene.file, "metrics." + std::to_string(i),
+                        "unknown metric '" + name + "' (see `hydrobench list`)");
     // Parameters: positive numbers with known names only.
     static const std::vector<std::string> allowed = {"bin", "r_max", "tau_kh"};
     for (auto& [k, v] : scene.metrics[i].params.items()) {
@@ -112,7 +123,8 @@ void validate_metrics(const Scene& scene) {
     }
     for (auto& m : metric_registry())
       if (m.name == name && m.needs_exact && !scene.initial->exact(scene))
-        throw ConfigError(scene.file, "metrics." + std::to_string(i), "metric '" + name + "' needs an exact solution, which this scene has not");
+        throw ConfigError(scene.file, "metrics." + std::to_string(i),
+                          "metric '" + name + "' needs an exact solution, which this scene has not");
   }
 }
 
@@ -123,7 +135,8 @@ json evaluate_metrics(const MetricContext& ctx, json* errors) {
       if (m.name == req.name) {
         if (m.needs_exact && !ctx.exact) continue;
         try {
-          if (ctx.snap.size() == 0) throw std::runtime_error("no elements in the domain (all have left through its boundaries)");
+          if (ctx.snap.size() == 0)
+            throw std::runtime_error("no elements in the domain (all have left through its boundaries)");
           m.eval(ctx, req.params, out);
         } catch (const std::exception& e) {
           if (!out.contains(req.name)) out[req.name] = nullptr;

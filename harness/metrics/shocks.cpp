@@ -46,8 +46,8 @@ void wave_metrics(const MetricContext& c, const json& p, json& out, bool want_sh
   };
   std::vector<Wave> waves;
   if (want_contact)
-    waves.push_back({"contact", xc, rs.rho_star_left(), rs.rho_star_right(),
-                     x0 + 0.5 * (w.left_tail + w.contact) * t, right ? 0.5 * (xc + xs) : x0 + 0.5 * (w.contact + w.right_tail) * t});
+    waves.push_back({"contact", xc, rs.rho_star_left(), rs.rho_star_right(), x0 + 0.5 * (w.left_tail + w.contact) * t,
+                     right ? 0.5 * (xc + xs) : x0 + 0.5 * (w.contact + w.right_tail) * t});
   if (want_shock && (w.right_shock || w.left_shock)) {
     if (right)
       waves.push_back({"shock", xs, rs.rho_star_right(), R.rho, 0.5 * (xc + xs), xs + 0.5 * (xs - xc)});
@@ -58,8 +58,8 @@ void wave_metrics(const MetricContext& c, const json& p, json& out, bool want_sh
     const double mid = 0.5 * (wv.a + wv.b);
     const double xs_ = crossing(ps, mid, wv.lo, wv.hi, wv.x), xe_ = crossing(pe, mid, wv.lo, wv.hi, wv.x);
     const double h = local_spacing(ps, wv.x);
-    out[wv.name + "_position_err"] = std::abs(xs_ - xe_);          // against the exact sampled alike
-    out[wv.name + "_position_err_raw"] = xs_ - wv.x;               // against the analytic position
+    out[wv.name + "_position_err"] = std::abs(xs_ - xe_);  // against the exact sampled alike
+    out[wv.name + "_position_err_raw"] = xs_ - wv.x;       // against the analytic position
     out[wv.name + "_position_err_spacings"] = std::abs(xs_ - wv.x) / h;
     if (want_width) {
       const double l5 = wv.a + 0.05 * (wv.b - wv.a), l95 = wv.a + 0.95 * (wv.b - wv.a);
@@ -69,7 +69,6 @@ void wave_metrics(const MetricContext& c, const json& p, json& out, bool want_sh
   }
   (void)p;
 }
-
 
 // --- Sedov ----------------------------------------------------------------------------------------
 void sedov_metrics(const MetricContext& c, const json& p, json& out, const std::string& which) {
@@ -103,8 +102,7 @@ void sedov_metrics(const MetricContext& c, const json& p, json& out, const std::
       const double level = 0.5 * (rho0 + peak);
       for (int k = nb - 2; k >= 0; --k) {
         if (!std::isfinite(b[k]) || !std::isfinite(b[k + 1])) continue;
-        if (b[k] >= level && b[k + 1] < level)
-          return (k + 0.5) * dr + dr * (b[k] - level) / (b[k] - b[k + 1]);
+        if (b[k] >= level && b[k + 1] < level) return (k + 0.5) * dr + dr * (b[k] - level) / (b[k] - b[k + 1]);
       }
       return kNaN;
     };

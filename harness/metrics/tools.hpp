@@ -49,7 +49,6 @@ inline double nanmax(const std::vector<double>& v) {
   return m;
 }
 
-
 // --- 1D profiles along an axis (Riemann problems) ---
 struct Profile {
   std::vector<double> x, q, h;

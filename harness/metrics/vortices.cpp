@@ -35,7 +35,6 @@ void l1_vphi(const MetricContext& c, double rmax, json& out, const std::string& 
   out[name] = den > 0 ? num / den : kNaN;
 }
 
-
 void vphi_peak(const MetricContext& c, const json& p, json& out) {
   const double dr = param(p, "bin", 0.02);
   const auto e = exact_at_elements(c);

@@ -48,7 +48,8 @@ SolverInfo cartesian_info() {
   info.effects = {"hydro", "gravity.uniform", "scalar", "viscosity", "conduction"};
   info.make = [] {
     return std::make_unique<DimensionDispatch>(
-        "cartesian", [](const Scene& s, const SolverOptions&) -> std::unique_ptr<Solver> { return cartesian::make_solver(s.dim); });
+        "cartesian",
+        [](const Scene& s, const SolverOptions&) -> std::unique_ptr<Solver> { return cartesian::make_solver(s.dim); });
   };
   return info;
 }

@@ -130,7 +130,9 @@ void fill_gradient_ghosts(double* a, const GhostBlock<Dim>& b, int axis, const A
               src = side == 0 ? c0 + g * s : c0 + (n - 1 - g) * s;
               f = flip;
               break;
-            default: src = side == 0 ? c0 : c0 + (n - 1) * s; break;
+            default:
+              src = side == 0 ? c0 : c0 + (n - 1) * s;
+              break;
           }
           a[gh] = f * a[src];
         }

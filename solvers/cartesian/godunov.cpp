@@ -30,9 +30,12 @@ namespace hb::cartesian {
 
 std::unique_ptr<CartesianSolver> make_solver(int dim) {
   switch (dim) {
-    case 1: return std::make_unique<Godunov<1>>();
-    case 2: return std::make_unique<Godunov<2>>();
-    case 3: return std::make_unique<Godunov<3>>();
+    case 1:
+      return std::make_unique<Godunov<1>>();
+    case 2:
+      return std::make_unique<Godunov<2>>();
+    case 3:
+      return std::make_unique<Godunov<3>>();
   }
   throw ConfigError("scene", "dimension", "1, 2 or 3");
 }

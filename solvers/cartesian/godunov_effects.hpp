@@ -1,5 +1,5 @@
-// Effects on the mesh: the passive scalar (advected with the hydro mass fluxes), gravity sources, viscous and conductive fluxes.
-// Part of the one translation unit godunov.cpp, which includes it once, in its order: the rooms of
+// Effects on the mesh: the passive scalar (advected with the hydro mass fluxes), gravity sources, viscous and
+// conductive fluxes. Part of the one translation unit godunov.cpp, which includes it once, in its order: the rooms of
 // a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/cartesian/godunov_class.hpp"
@@ -103,7 +103,8 @@ void Godunov<Dim>::scalar_sweep(int d, const Arrays& wc_a, const Arrays& ws_a, c
 #pragma omp for schedule(dynamic, 1)
       for (int it = 0; it < items; ++it) {
         const int o = it / chunks, ch = it % chunks;
-        const int q0 = int(std::int64_t(blk_.n[d]) * ch / chunks), q1 = int(std::int64_t(blk_.n[d]) * (ch + 1) / chunks);
+        const int q0 = int(std::int64_t(blk_.n[d]) * ch / chunks),
+                  q1 = int(std::int64_t(blk_.n[d]) * (ch + 1) / chunks);
         auto base = [&](int q) {
           int ijk[3] = {0, 0, 0};
           ijk[d] = q;
@@ -131,11 +132,17 @@ void Godunov<Dim>::scalar_sweep_flux(int d, const Arrays& wc, const Arrays& ws, 
                                      std::vector<double>& sout, double a) {
   switch (set_.riemann) {
     case riemann::Kind::hllc:
-      if (set_.hlle_fallback) scalar_sweep<Lim, Flux::hllc_fallback>(d, wc, ws, cc, cs, sin, sout, a);
-      else scalar_sweep<Lim, Flux::hllc>(d, wc, ws, cc, cs, sin, sout, a);
+      if (set_.hlle_fallback)
+        scalar_sweep<Lim, Flux::hllc_fallback>(d, wc, ws, cc, cs, sin, sout, a);
+      else
+        scalar_sweep<Lim, Flux::hllc>(d, wc, ws, cc, cs, sin, sout, a);
       break;
-    case riemann::Kind::hlle: scalar_sweep<Lim, Flux::hlle>(d, wc, ws, cc, cs, sin, sout, a); break;
-    case riemann::Kind::exact: scalar_sweep<Lim, Flux::exact>(d, wc, ws, cc, cs, sin, sout, a); break;
+    case riemann::Kind::hlle:
+      scalar_sweep<Lim, Flux::hlle>(d, wc, ws, cc, cs, sin, sout, a);
+      break;
+    case riemann::Kind::exact:
+      scalar_sweep<Lim, Flux::exact>(d, wc, ws, cc, cs, sin, sout, a);
+      break;
   }
 }
 
@@ -149,10 +156,18 @@ void Godunov<Dim>::scalar_sweeps(const Arrays& wc, const Arrays& ws, const std::
     const std::vector<double>& in = d == 0 ? sin : sout;
     const double a = dt / dx_[d];
     switch (lim) {
-      case Limiter::none: scalar_sweep_flux<Limiter::none>(d, wc, ws, cc, cs, in, sout, a); break;
-      case Limiter::minmod: scalar_sweep_flux<Limiter::minmod>(d, wc, ws, cc, cs, in, sout, a); break;
-      case Limiter::van_leer: scalar_sweep_flux<Limiter::van_leer>(d, wc, ws, cc, cs, in, sout, a); break;
-      case Limiter::mc: scalar_sweep_flux<Limiter::mc>(d, wc, ws, cc, cs, in, sout, a); break;
+      case Limiter::none:
+        scalar_sweep_flux<Limiter::none>(d, wc, ws, cc, cs, in, sout, a);
+        break;
+      case Limiter::minmod:
+        scalar_sweep_flux<Limiter::minmod>(d, wc, ws, cc, cs, in, sout, a);
+        break;
+      case Limiter::van_leer:
+        scalar_sweep_flux<Limiter::van_leer>(d, wc, ws, cc, cs, in, sout, a);
+        break;
+      case Limiter::mc:
+        scalar_sweep_flux<Limiter::mc>(d, wc, ws, cc, cs, in, sout, a);
+        break;
     }
   }
   sec_scalar_ += effect_cpu_seconds() - t0;

@@ -1,6 +1,7 @@
-// Fluxes: the face-flux kernels of the Cartesian solver (a row of faces: PLM reconstruction, limiter, Riemann solver), the phase clocks and the health count of updated cells.
-// Part of the one translation unit godunov.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Fluxes: the face-flux kernels of the Cartesian solver (a row of faces: PLM reconstruction, limiter, Riemann solver),
+// the phase clocks and the health count of updated cells. Part of the one translation unit godunov.cpp, which includes
+// it once, in its order: the rooms of a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one
+// unit.
 #pragma once
 #include <algorithm>
 #include <iterator>
@@ -37,10 +38,14 @@ enum class Flux { hllc, hllc_fallback, hlle, exact };
 template <int NT, Flux F>
 inline riemann::FluxT<NT> face_flux(const riemann::FaceStateT<NT>& L, const riemann::FaceStateT<NT>& R, double gamma,
                                     std::int64_t& fallbacks) {
-  if constexpr (F == Flux::hllc) return riemann::hllc_flux(L, R, gamma);
-  else if constexpr (F == Flux::hllc_fallback) return riemann::hllc_flux_with_fallback(L, R, gamma, fallbacks);
-  else if constexpr (F == Flux::hlle) return riemann::hlle_flux(L, R, gamma);
-  else return riemann::exact_flux(L, R, gamma);
+  if constexpr (F == Flux::hllc)
+    return riemann::hllc_flux(L, R, gamma);
+  else if constexpr (F == Flux::hllc_fallback)
+    return riemann::hllc_flux_with_fallback(L, R, gamma, fallbacks);
+  else if constexpr (F == Flux::hlle)
+    return riemann::hlle_flux(L, R, gamma);
+  else
+    return riemann::exact_flux(L, R, gamma);
 }
 
 // Cells among c0 .. c0 + m - 1 of the conserved arrays u (rho, momenta, E in any order of the

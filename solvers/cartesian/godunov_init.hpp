@@ -29,8 +29,8 @@ void Godunov<Dim>::init_cells(const Scene& scene, const Settings& s, const Eleme
   ntot_ = std::size_t(sx * sy * sz);
   const std::size_t ncell = std::size_t(blk_.n[0]) * blk_.n[1] * blk_.n[2];
   if (cells.size() != ncell)
-    throw ConfigError(scene.file, "n", "IC builder gave " + std::to_string(cells.size()) + " cells, expected " +
-                                           std::to_string(ncell));
+    throw ConfigError(scene.file, "n",
+                      "IC builder gave " + std::to_string(cells.size()) + " cells, expected " + std::to_string(ncell));
   for (auto* a : {&u_, &u1_, &w_})
     for (auto& v : *a) v.assign(ntot_, 0.0);
   for (int k = 0; k < blk_.n[2]; ++k)

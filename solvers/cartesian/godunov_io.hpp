@@ -107,8 +107,7 @@ void Godunov<Dim>::load(const Checkpoint& c) {
   if (c.integer("cartesian.dim") != Dim) throw ConfigError(c.file, "cartesian.dim", "a checkpoint of this dimension");
   const auto& shape = c.ints("cartesian.shape");
   for (int d = 0; d < 3; ++d)
-    if (shape.at(d) != blk_.n[d])
-      throw ConfigError(c.file, "cartesian.shape", "the mesh of the scene being restarted");
+    if (shape.at(d) != blk_.n[d]) throw ConfigError(c.file, "cartesian.shape", "the mesh of the scene being restarted");
   t_ = c.scalar("cartesian.time");
   steps_ = c.counter("cartesian.steps");
   updates_ = c.counter("cartesian.element_updates");

@@ -1,6 +1,6 @@
-// Geometry and primitives: ghost cells (periodic, reflective, outflow, inflow), W = W(U) with the health check and the CFL rate.
-// Part of the one translation unit godunov.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Geometry and primitives: ghost cells (periodic, reflective, outflow, inflow), W = W(U) with the health check and the
+// CFL rate. Part of the one translation unit godunov.cpp, which includes it once, in its order: the rooms of a solver
+// are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/cartesian/godunov_class.hpp"
 

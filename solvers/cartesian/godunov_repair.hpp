@@ -31,8 +31,7 @@ std::vector<std::ptrdiff_t> Godunov<Dim>::bad_cells(const Arrays& u) const {
 // corrected once; faces are visited in index order (deterministic).
 template <int Dim>
 template <Limiter Lim, Flux F>
-void Godunov<Dim>::correct_faces(const Arrays& wc_a, const Arrays& ws_a, const Arrays& wlow_a, Arrays& u,
-                                 double dt) {
+void Godunov<Dim>::correct_faces(const Arrays& wc_a, const Arrays& ws_a, const Arrays& wlow_a, Arrays& u, double dt) {
   auto coords = [&](std::ptrdiff_t c) {
     std::array<int, 3> ijk{0, 0, 0};
     std::ptrdiff_t r = c;
@@ -86,8 +85,10 @@ void Godunov<Dim>::correct_faces(const Arrays& wc_a, const Arrays& ws_a, const A
       const int id = coords(c)[d];
       // The cell below the face: interior, or the periodic image of the ghost.
       std::ptrdiff_t lo = -1;
-      if (id > 0) lo = c - s;
-      else if (bc_[d].periodic()) lo = c + std::ptrdiff_t(blk_.n[d] - 1) * s;
+      if (id > 0)
+        lo = c - s;
+      else if (bc_[d].periodic())
+        lo = c + std::ptrdiff_t(blk_.n[d] - 1) * s;
       const std::ptrdiff_t hi = id < blk_.n[d] ? c : -1;
       for (int v = 0; v < NV; ++v) {
         const double delta = a * (fh[v] - fl[v]);
@@ -103,8 +104,8 @@ void Godunov<Dim>::correct_faces(const Arrays& wc_a, const Arrays& ws_a, const A
 }
 
 template <int Dim>
-void Godunov<Dim>::first_order_fix(Limiter lim, bool hllc_high, const Arrays& wc, const Arrays& ws,
-                                   const Arrays& wlow, Arrays& u, double dt) {
+void Godunov<Dim>::first_order_fix(Limiter lim, bool hllc_high, const Arrays& wc, const Arrays& ws, const Arrays& wlow,
+                                   Arrays& u, double dt) {
   const double t0 = phase_seconds();
   auto run = [&]<Limiter L>() {
     if (!hllc_high) {
@@ -113,18 +114,32 @@ void Godunov<Dim>::first_order_fix(Limiter lim, bool hllc_high, const Arrays& wc
     }
     switch (set_.riemann) {
       case riemann::Kind::hllc:
-        if (set_.hlle_fallback) correct_faces<L, Flux::hllc_fallback>(wc, ws, wlow, u, dt);
-        else correct_faces<L, Flux::hllc>(wc, ws, wlow, u, dt);
+        if (set_.hlle_fallback)
+          correct_faces<L, Flux::hllc_fallback>(wc, ws, wlow, u, dt);
+        else
+          correct_faces<L, Flux::hllc>(wc, ws, wlow, u, dt);
         break;
-      case riemann::Kind::hlle: correct_faces<L, Flux::hlle>(wc, ws, wlow, u, dt); break;
-      case riemann::Kind::exact: correct_faces<L, Flux::exact>(wc, ws, wlow, u, dt); break;
+      case riemann::Kind::hlle:
+        correct_faces<L, Flux::hlle>(wc, ws, wlow, u, dt);
+        break;
+      case riemann::Kind::exact:
+        correct_faces<L, Flux::exact>(wc, ws, wlow, u, dt);
+        break;
     }
   };
   switch (lim) {
-    case Limiter::none: run.template operator()<Limiter::none>(); break;
-    case Limiter::minmod: run.template operator()<Limiter::minmod>(); break;
-    case Limiter::van_leer: run.template operator()<Limiter::van_leer>(); break;
-    case Limiter::mc: run.template operator()<Limiter::mc>(); break;
+    case Limiter::none:
+      run.template operator()<Limiter::none>();
+      break;
+    case Limiter::minmod:
+      run.template operator()<Limiter::minmod>();
+      break;
+    case Limiter::van_leer:
+      run.template operator()<Limiter::van_leer>();
+      break;
+    case Limiter::mc:
+      run.template operator()<Limiter::mc>();
+      break;
   }
   sec_fixes_ += phase_seconds() - t0;
 }
@@ -150,7 +165,7 @@ void Godunov<Dim>::report_failure(const Arrays& u, const Arrays& w) const {
           q = "density";
           val = rho;
         }
-        if (q.empty() && !(P > 0) ) {
+        if (q.empty() && !(P > 0)) {
           q = "pressure";
           val = P;
         }

@@ -36,8 +36,7 @@ void Godunov<Dim>::predict_muscl_hancock(double dt) {
       for (int v = 0; v < NV; ++v) p[v] = w[v] = W[v][c];
       for (int d = 0; d < Dim; ++d) {
         double dw[NV];
-        for (int v = 0; v < NV; ++v)
-          dw[v] = limited_slope(lim, W[v][c] - W[v][c - st[d]], W[v][c + st[d]] - W[v][c]);
+        for (int v = 0; v < NV; ++v) dw[v] = limited_slope(lim, W[v][c] - W[v][c - st[d]], W[v][c + st[d]] - W[v][c]);
         const double vd = w[1 + d];
         p[0] -= h[d] * (vd * dw[0] + w[0] * dw[1 + d]);
         for (int e = 0; e < Dim; ++e) p[1 + e] -= h[d] * (vd * dw[1 + e]);

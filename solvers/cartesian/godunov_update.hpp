@@ -9,8 +9,8 @@ namespace {
 
 template <int Dim>
 template <Limiter Lim, Flux F>
-void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Arrays& uin_a, Arrays& uout_a,
-                         double a, bool count, std::int64_t& bad_total) {
+void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Arrays& uin_a, Arrays& uout_a, double a,
+                         bool count, std::int64_t& bad_total) {
   const auto role = roles(d);
   std::array<const double*, NV> wc, ws, uin;
   std::array<double*, NV> uout;
@@ -123,8 +123,8 @@ void Godunov<Dim>::sweep(int d, const Arrays& wc_a, const Arrays& ws_a, const Ar
 // the counters do not depend on the blocking either.
 template <int Dim>
 template <Limiter Lim, Flux F>
-void Godunov<Dim>::sweep_fused3(const Arrays& wc_a, const Arrays& ws_a, const Arrays& uin_a, Arrays& uout_a,
-                                double dt, bool count, std::int64_t& bad_total) {
+void Godunov<Dim>::sweep_fused3(const Arrays& wc_a, const Arrays& ws_a, const Arrays& uin_a, Arrays& uout_a, double dt,
+                                bool count, std::int64_t& bad_total) {
   static_assert(Dim == 3);
   std::array<std::array<const double*, NV>, 3> wc, ws;
   std::array<std::array<int, NV>, 3> slot;  // slot[d][q]: role index of variable q in axis d's fluxes
@@ -226,26 +226,38 @@ void Godunov<Dim>::sweep_fused3_flux(const Arrays& wc, const Arrays& ws, const A
   if constexpr (Dim == 3) {
     switch (set_.riemann) {
       case riemann::Kind::hllc:
-        if (set_.hlle_fallback) sweep_fused3<Lim, Flux::hllc_fallback>(wc, ws, uin, uout, dt, count, bad);
-        else sweep_fused3<Lim, Flux::hllc>(wc, ws, uin, uout, dt, count, bad);
+        if (set_.hlle_fallback)
+          sweep_fused3<Lim, Flux::hllc_fallback>(wc, ws, uin, uout, dt, count, bad);
+        else
+          sweep_fused3<Lim, Flux::hllc>(wc, ws, uin, uout, dt, count, bad);
         break;
-      case riemann::Kind::hlle: sweep_fused3<Lim, Flux::hlle>(wc, ws, uin, uout, dt, count, bad); break;
-      case riemann::Kind::exact: sweep_fused3<Lim, Flux::exact>(wc, ws, uin, uout, dt, count, bad); break;
+      case riemann::Kind::hlle:
+        sweep_fused3<Lim, Flux::hlle>(wc, ws, uin, uout, dt, count, bad);
+        break;
+      case riemann::Kind::exact:
+        sweep_fused3<Lim, Flux::exact>(wc, ws, uin, uout, dt, count, bad);
+        break;
     }
   }
 }
 
 template <int Dim>
 template <Limiter Lim>
-void Godunov<Dim>::sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout,
-                              double a, bool count, std::int64_t& bad) {
+void Godunov<Dim>::sweep_flux(int d, const Arrays& wc, const Arrays& ws, const Arrays& uin, Arrays& uout, double a,
+                              bool count, std::int64_t& bad) {
   switch (set_.riemann) {
     case riemann::Kind::hllc:
-      if (set_.hlle_fallback) sweep<Lim, Flux::hllc_fallback>(d, wc, ws, uin, uout, a, count, bad);
-      else sweep<Lim, Flux::hllc>(d, wc, ws, uin, uout, a, count, bad);
+      if (set_.hlle_fallback)
+        sweep<Lim, Flux::hllc_fallback>(d, wc, ws, uin, uout, a, count, bad);
+      else
+        sweep<Lim, Flux::hllc>(d, wc, ws, uin, uout, a, count, bad);
       break;
-    case riemann::Kind::hlle: sweep<Lim, Flux::hlle>(d, wc, ws, uin, uout, a, count, bad); break;
-    case riemann::Kind::exact: sweep<Lim, Flux::exact>(d, wc, ws, uin, uout, a, count, bad); break;
+    case riemann::Kind::hlle:
+      sweep<Lim, Flux::hlle>(d, wc, ws, uin, uout, a, count, bad);
+      break;
+    case riemann::Kind::exact:
+      sweep<Lim, Flux::exact>(d, wc, ws, uin, uout, a, count, bad);
+      break;
   }
 }
 
@@ -257,10 +269,18 @@ std::int64_t Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter li
   const double t0 = phase_seconds();
   if constexpr (Dim == 3) {
     switch (lim) {
-      case Limiter::none: sweep_fused3_flux<Limiter::none>(wc, ws, uin, uout, dt, true, bad); break;
-      case Limiter::minmod: sweep_fused3_flux<Limiter::minmod>(wc, ws, uin, uout, dt, true, bad); break;
-      case Limiter::van_leer: sweep_fused3_flux<Limiter::van_leer>(wc, ws, uin, uout, dt, true, bad); break;
-      case Limiter::mc: sweep_fused3_flux<Limiter::mc>(wc, ws, uin, uout, dt, true, bad); break;
+      case Limiter::none:
+        sweep_fused3_flux<Limiter::none>(wc, ws, uin, uout, dt, true, bad);
+        break;
+      case Limiter::minmod:
+        sweep_fused3_flux<Limiter::minmod>(wc, ws, uin, uout, dt, true, bad);
+        break;
+      case Limiter::van_leer:
+        sweep_fused3_flux<Limiter::van_leer>(wc, ws, uin, uout, dt, true, bad);
+        break;
+      case Limiter::mc:
+        sweep_fused3_flux<Limiter::mc>(wc, ws, uin, uout, dt, true, bad);
+        break;
     }
     sec_fluxes_ += phase_seconds() - t0;
     return bad;
@@ -269,10 +289,18 @@ std::int64_t Godunov<Dim>::sweeps(const Arrays& wc, const Arrays& ws, Limiter li
     const Arrays& in = d == 0 ? uin : uout;
     const double a = dt / dx_[d];
     switch (lim) {
-      case Limiter::none: sweep_flux<Limiter::none>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
-      case Limiter::minmod: sweep_flux<Limiter::minmod>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
-      case Limiter::van_leer: sweep_flux<Limiter::van_leer>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
-      case Limiter::mc: sweep_flux<Limiter::mc>(d, wc, ws, in, uout, a, d == Dim - 1, bad); break;
+      case Limiter::none:
+        sweep_flux<Limiter::none>(d, wc, ws, in, uout, a, d == Dim - 1, bad);
+        break;
+      case Limiter::minmod:
+        sweep_flux<Limiter::minmod>(d, wc, ws, in, uout, a, d == Dim - 1, bad);
+        break;
+      case Limiter::van_leer:
+        sweep_flux<Limiter::van_leer>(d, wc, ws, in, uout, a, d == Dim - 1, bad);
+        break;
+      case Limiter::mc:
+        sweep_flux<Limiter::mc>(d, wc, ws, in, uout, a, d == Dim - 1, bad);
+        break;
     }
   }
   sec_fluxes_ += phase_seconds() - t0;

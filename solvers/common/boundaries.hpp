@@ -66,9 +66,14 @@ void fill_ghosts(double* const* w, const GhostBlock<Dim>& b, int axis, const Axi
               src = c0 + (((p % n) + n) % n) * s;
               break;
             }
-            case BoundaryKind::reflective: src = side == 0 ? c0 + g * s : c0 + (n - 1 - g) * s; break;
-            case BoundaryKind::outflow: src = side == 0 ? c0 : c0 + (n - 1) * s; break;
-            case BoundaryKind::inflow: break;
+            case BoundaryKind::reflective:
+              src = side == 0 ? c0 + g * s : c0 + (n - 1 - g) * s;
+              break;
+            case BoundaryKind::outflow:
+              src = side == 0 ? c0 : c0 + (n - 1) * s;
+              break;
+            case BoundaryKind::inflow:
+              break;
           }
           if (bs.kind == BoundaryKind::inflow) {
             for (int v = 0; v < NV; ++v) w[v][ghost] = fixed[v];

@@ -53,10 +53,14 @@ inline std::vector<std::pair<std::string, KernelKind>> kernel_choices() {
 
 inline const char* kernel_name(KernelKind k) {
   switch (k) {
-    case KernelKind::cubic: return "cubic";
-    case KernelKind::quintic: return "quintic";
-    case KernelKind::wendland_c2: return "wendland_c2";
-    case KernelKind::wendland_c4: return "wendland_c4";
+    case KernelKind::cubic:
+      return "cubic";
+    case KernelKind::quintic:
+      return "quintic";
+    case KernelKind::wendland_c2:
+      return "wendland_c2";
+    case KernelKind::wendland_c4:
+      return "wendland_c4";
   }
   return "?";
 }
@@ -146,8 +150,8 @@ inline double wc4(double q, int dim) {
 inline double wc4_d(double q, int dim) {
   if (q >= 1) return 0;
   const double t = 1 - q;
-  if (dim == 1) return -14 * q * (1 + 4 * q) * p4(t);          // d/dq (1-q)^5 (1+5q+8q^2)
-  return -(56.0 / 3) * q * (1 + 5 * q) * p5(t);                // d/dq (1-q)^6 (1+6q+35/3 q^2)
+  if (dim == 1) return -14 * q * (1 + 4 * q) * p4(t);  // d/dq (1-q)^5 (1+5q+8q^2)
+  return -(56.0 / 3) * q * (1 + 5 * q) * p5(t);        // d/dq (1-q)^6 (1+6q+35/3 q^2)
 }
 
 }  // namespace kernel_shape
@@ -166,19 +170,27 @@ class Kernel {
   // over neighbours with a local copy of the kernel the compiler then hoists the switch (unswitching).
   [[gnu::always_inline]] double f(double q) const {
     switch (kind_) {
-      case KernelKind::cubic: return kernel_shape::cubic(q);
-      case KernelKind::quintic: return kernel_shape::quintic(q);
-      case KernelKind::wendland_c2: return kernel_shape::wc2(q, dim_);
-      case KernelKind::wendland_c4: return kernel_shape::wc4(q, dim_);
+      case KernelKind::cubic:
+        return kernel_shape::cubic(q);
+      case KernelKind::quintic:
+        return kernel_shape::quintic(q);
+      case KernelKind::wendland_c2:
+        return kernel_shape::wc2(q, dim_);
+      case KernelKind::wendland_c4:
+        return kernel_shape::wc4(q, dim_);
     }
     return 0;
   }
   [[gnu::always_inline]] double df(double q) const {
     switch (kind_) {
-      case KernelKind::cubic: return kernel_shape::cubic_d(q);
-      case KernelKind::quintic: return kernel_shape::quintic_d(q);
-      case KernelKind::wendland_c2: return kernel_shape::wc2_d(q, dim_);
-      case KernelKind::wendland_c4: return kernel_shape::wc4_d(q, dim_);
+      case KernelKind::cubic:
+        return kernel_shape::cubic_d(q);
+      case KernelKind::quintic:
+        return kernel_shape::quintic_d(q);
+      case KernelKind::wendland_c2:
+        return kernel_shape::wc2_d(q, dim_);
+      case KernelKind::wendland_c4:
+        return kernel_shape::wc4_d(q, dim_);
     }
     return 0;
   }
@@ -193,10 +205,14 @@ class Kernel {
   static double normalisation(KernelKind k, int dim) {
     constexpr double pi = 3.14159265358979323846;
     switch (k) {
-      case KernelKind::cubic: return dim == 1 ? 4.0 / 3.0 : dim == 2 ? 40.0 / (7.0 * pi) : 8.0 / pi;
-      case KernelKind::quintic: return dim == 1 ? 243.0 / 40.0 : dim == 2 ? 15309.0 / (478.0 * pi) : 2187.0 / (40.0 * pi);
-      case KernelKind::wendland_c2: return dim == 1 ? 5.0 / 4.0 : dim == 2 ? 7.0 / pi : 21.0 / (2.0 * pi);
-      case KernelKind::wendland_c4: return dim == 1 ? 3.0 / 2.0 : dim == 2 ? 9.0 / pi : 495.0 / (32.0 * pi);
+      case KernelKind::cubic:
+        return dim == 1 ? 4.0 / 3.0 : dim == 2 ? 40.0 / (7.0 * pi) : 8.0 / pi;
+      case KernelKind::quintic:
+        return dim == 1 ? 243.0 / 40.0 : dim == 2 ? 15309.0 / (478.0 * pi) : 2187.0 / (40.0 * pi);
+      case KernelKind::wendland_c2:
+        return dim == 1 ? 5.0 / 4.0 : dim == 2 ? 7.0 / pi : 21.0 / (2.0 * pi);
+      case KernelKind::wendland_c4:
+        return dim == 1 ? 3.0 / 2.0 : dim == 2 ? 9.0 / pi : 495.0 / (32.0 * pi);
     }
     return 0;
   }

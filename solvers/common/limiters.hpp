@@ -42,18 +42,26 @@ inline double monotonized_central(double a, double b) {
 
 template <Limiter L>
 inline double limited_slope(double a, double b) {
-  if constexpr (L == Limiter::minmod) return minmod(a, b);
-  else if constexpr (L == Limiter::van_leer) return van_leer(a, b);
-  else if constexpr (L == Limiter::mc) return monotonized_central(a, b);
-  else return 0.0;
+  if constexpr (L == Limiter::minmod)
+    return minmod(a, b);
+  else if constexpr (L == Limiter::van_leer)
+    return van_leer(a, b);
+  else if constexpr (L == Limiter::mc)
+    return monotonized_central(a, b);
+  else
+    return 0.0;
 }
 
 inline double limited_slope(Limiter l, double a, double b) {
   switch (l) {
-    case Limiter::minmod: return minmod(a, b);
-    case Limiter::van_leer: return van_leer(a, b);
-    case Limiter::mc: return monotonized_central(a, b);
-    case Limiter::none: break;
+    case Limiter::minmod:
+      return minmod(a, b);
+    case Limiter::van_leer:
+      return van_leer(a, b);
+    case Limiter::mc:
+      return monotonized_central(a, b);
+    case Limiter::none:
+      break;
   }
   return 0.0;
 }

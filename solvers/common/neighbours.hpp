@@ -48,11 +48,21 @@ struct ParticleDomain {
     }
     for (int a = 0; a < dim; ++a) {
       switch (image_digit(code, a)) {
-        case 0: d[a] = xj[a] - xi[a]; break;
-        case 1: d[a] = (xj[a] - xi[a]) + L[a]; break;
-        case 2: d[a] = (xj[a] - xi[a]) - L[a]; break;
-        case 3: d[a] = 2 * lo[a] - (xi[a] + xj[a]); break;
-        default: d[a] = 2 * hi[a] - (xi[a] + xj[a]); break;
+        case 0:
+          d[a] = xj[a] - xi[a];
+          break;
+        case 1:
+          d[a] = (xj[a] - xi[a]) + L[a];
+          break;
+        case 2:
+          d[a] = (xj[a] - xi[a]) - L[a];
+          break;
+        case 3:
+          d[a] = 2 * lo[a] - (xi[a] + xj[a]);
+          break;
+        default:
+          d[a] = 2 * hi[a] - (xi[a] + xj[a]);
+          break;
       }
     }
     return d;
@@ -62,11 +72,20 @@ struct ParticleDomain {
     Vec3 y = x;
     for (int a = 0; a < dim; ++a) {
       switch (image_digit(code, a)) {
-        case 0: break;
-        case 1: y[a] = x[a] + L[a]; break;
-        case 2: y[a] = x[a] - L[a]; break;
-        case 3: y[a] = 2 * lo[a] - x[a]; break;
-        default: y[a] = 2 * hi[a] - x[a]; break;
+        case 0:
+          break;
+        case 1:
+          y[a] = x[a] + L[a];
+          break;
+        case 2:
+          y[a] = x[a] - L[a];
+          break;
+        case 3:
+          y[a] = 2 * lo[a] - x[a];
+          break;
+        default:
+          y[a] = 2 * hi[a] - x[a];
+          break;
       }
     }
     return y;
@@ -90,8 +109,10 @@ struct ParticleDomain {
           int d = (c / p) % 5;
           digit[c][a] = std::uint8_t(d);
           m = m || d >= 3;
-          if (d == 1) d = 2;
-          else if (d == 2) d = 1;
+          if (d == 1)
+            d = 2;
+          else if (d == 2)
+            d = 1;
           inv += d * p;
         }
         inverse[c] = std::uint8_t(inv);
@@ -135,9 +156,15 @@ class CellGrid {
   template <class F>
   void gather(const Vec3& q, double R, F&& f) const {
     switch (dom_.dim) {
-      case 1: gather_dim<1, false>(q, R, f); break;
-      case 2: gather_dim<2, false>(q, R, f); break;
-      default: gather_dim<3, false>(q, R, f); break;
+      case 1:
+        gather_dim<1, false>(q, R, f);
+        break;
+      case 2:
+        gather_dim<2, false>(q, R, f);
+        break;
+      default:
+        gather_dim<3, false>(q, R, f);
+        break;
     }
   }
   // f(j, code, x_j, near) for every image of every particle in the cells gather() scans, in the same
@@ -147,9 +174,15 @@ class CellGrid {
   template <class F>
   void gather_each(const Vec3& q, double R, F&& f) const {
     switch (dom_.dim) {
-      case 1: gather_dim<1, true>(q, R, f); break;
-      case 2: gather_dim<2, true>(q, R, f); break;
-      default: gather_dim<3, true>(q, R, f); break;
+      case 1:
+        gather_dim<1, true>(q, R, f);
+        break;
+      case 2:
+        gather_dim<2, true>(q, R, f);
+        break;
+      default:
+        gather_dim<3, true>(q, R, f);
+        break;
     }
   }
 
@@ -183,10 +216,18 @@ void CellGrid::gather_dim(const Vec3& q, double R, F& f) const {
       const int c = base[k];
       double p;
       switch (c) {
-        case 1: p = q[a] - dom_.L[a]; break;
-        case 2: p = q[a] + dom_.L[a]; break;
-        case 3: p = 2 * dom_.lo[a] - q[a]; break;
-        default: p = 2 * dom_.hi[a] - q[a]; break;
+        case 1:
+          p = q[a] - dom_.L[a];
+          break;
+        case 2:
+          p = q[a] + dom_.L[a];
+          break;
+        case 3:
+          p = 2 * dom_.lo[a] - q[a];
+          break;
+        default:
+          p = 2 * dom_.hi[a] - q[a];
+          break;
       }
       const double t = p < lo_[a] ? lo_[a] - p : (p > hi_[a] ? p - hi_[a] : 0.0);
       if (t * t < R2) {
@@ -224,8 +265,10 @@ void CellGrid::gather_dim(const Vec3& q, double R, F& f) const {
                 const double t = xs_[s][a] - p[a];
                 r2 += t * t;
               }
-              if constexpr (Each) f(order_[s], code, xs_[s], r2 < R2);
-              else if (r2 < R2) f(order_[s], code);
+              if constexpr (Each)
+                f(order_[s], code, xs_[s], r2 < R2);
+              else if (r2 < R2)
+                f(order_[s], code);
             }
           }
       }

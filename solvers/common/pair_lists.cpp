@@ -69,8 +69,10 @@ void PairLists::build(int nth, const std::vector<std::vector<NeighbourEntry>>& p
     std::uint32_t c = 0;
     while (a < ae || b < t1) {
       NeighbourEntry v;
-      if (b >= t1 || (a < ae && *a < *b)) v = *a++;
-      else if (a >= ae || *b < *a) v = *b++;
+      if (b >= t1 || (a < ae && *a < *b))
+        v = *a++;
+      else if (a >= ae || *b < *a)
+        v = *b++;
       else {
         v = *a++;
         ++b;

@@ -73,7 +73,8 @@ void ParticleBase::freeze_wall_layer(const Scene& scene, int dim, double thickne
 void ParticleBase::start_scalar(const Scene& scene) {
   if (!scalar_) return;
   c_.resize(x_.size());
-  for (std::size_t i = 0; i < x_.size(); ++i) c_[i] = fx_.scalar->uniform ? *fx_.scalar->uniform : scene.initial->scalar(x_[i]);
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    c_[i] = fx_.scalar->uniform ? *fx_.scalar->uniform : scene.initial->scalar(x_[i]);
 }
 
 void ParticleBase::fail(std::size_t i, const char* quantity, double value) const {

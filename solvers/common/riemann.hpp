@@ -128,8 +128,7 @@ inline WaveSpeeds pvrs_speeds(const FaceStateT<NT>& L, const FaceStateT<NT>& R, 
 // HLLE (Toro eq. 10.21) with bm = min(S_L, 0), bp = max(S_R, 0) so one formula covers the supersonic
 // cases: F = (bp F_L - bm F_R + bp bm (U_R - U_L)) / (bp - bm).
 template <int NT>
-inline FluxT<NT> hlle_flux(const FaceStateT<NT>& L, const FaceStateT<NT>& R, double gamma,
-                           const WaveSpeeds& s) {
+inline FluxT<NT> hlle_flux(const FaceStateT<NT>& L, const FaceStateT<NT>& R, double gamma, const WaveSpeeds& s) {
   const double bm = min_of(s.left, 0.0), bp = max_of(s.right, 0.0);
   const double bpm = bp * bm, inv = 1.0 / (bp - bm);
   const FluxT<NT> fl = physical_flux(L, gamma), fr = physical_flux(R, gamma);
@@ -250,8 +249,10 @@ template <int NT>
 inline FluxT<NT> flux(Kind k, const FaceStateT<NT>& L, const FaceStateT<NT>& R, double gamma, bool hlle_fallback,
                       std::int64_t& fallbacks) {
   switch (k) {
-    case Kind::hlle: return hlle_flux(L, R, gamma);
-    case Kind::exact: return exact_flux(L, R, gamma);
+    case Kind::hlle:
+      return hlle_flux(L, R, gamma);
+    case Kind::exact:
+      return exact_flux(L, R, gamma);
     case Kind::hllc:
       if (hlle_fallback) return hllc_flux_with_fallback(L, R, gamma, fallbacks);
       return hllc_flux(L, R, gamma);

@@ -43,9 +43,15 @@ void neighbour_excess(const Kernel& k, const double* r, std::size_t count, doubl
                       double& dg) {
   const double c = unit_ball_volume(k.dim()) * k.sigma();
   switch (k.kind()) {
-    case KernelKind::cubic: excess(Cubic{}, c, r, count, H, n_target, g, dg); break;
-    case KernelKind::quintic: excess(Quintic{}, c, r, count, H, n_target, g, dg); break;
-    default: excess(Generic{k}, c, r, count, H, n_target, g, dg); break;
+    case KernelKind::cubic:
+      excess(Cubic{}, c, r, count, H, n_target, g, dg);
+      break;
+    case KernelKind::quintic:
+      excess(Quintic{}, c, r, count, H, n_target, g, dg);
+      break;
+    default:
+      excess(Generic{k}, c, r, count, H, n_target, g, dg);
+      break;
   }
 }
 

@@ -20,9 +20,9 @@
 namespace hb {
 
 struct SmoothingLengthResult {
-  double H = 0;             // support radius
-  double kernel_sum = 0;    // n(H) = sum_j W(r_j, H)
-  double dkernel_sum = 0;   // dn/dH (SPH's grad-h terms)
+  double H = 0;            // support radius
+  double kernel_sum = 0;   // n(H) = sum_j W(r_j, H)
+  double dkernel_sum = 0;  // dn/dH (SPH's grad-h terms)
   int iterations = 0;
   bool converged = false;
   bool beyond_radius = false;  // N(R_max) < N_target: query again with a larger radius
@@ -30,9 +30,9 @@ struct SmoothingLengthResult {
 
 // With final_sum = false, kernel_sum and dkernel_sum are left at zero (the caller sums them itself,
 // e.g. together with other moments of the same neighbours).
-SmoothingLengthResult solve_smoothing_length(const Kernel& kernel, const double* r, std::size_t count,
-                                             double n_target, double H_guess, double R_max, double tol = 1e-4,
-                                             int max_iterations = 100, bool final_sum = true);
+SmoothingLengthResult solve_smoothing_length(const Kernel& kernel, const double* r, std::size_t count, double n_target,
+                                             double H_guess, double R_max, double tol = 1e-4, int max_iterations = 100,
+                                             bool final_sum = true);
 
 // n(H) and dn/dH of a candidate set at a fixed H.
 void kernel_sum(const Kernel& kernel, const double* r, std::size_t count, double H, double& n, double& dn_dH);

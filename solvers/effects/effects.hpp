@@ -36,8 +36,8 @@ double diffusion_dt(const EffectParams& p, double dx, int dim, double safety = 0
 // Uniform gravity on one element's conserved state (per unit volume or per element alike):
 //   d(rho v)/dt = rho g,  dE/dt = rho v . g   (the energy source of the work done by gravity).
 // `mom` is the momentum the energy source uses (the stage's state, for second order in time).
-inline void uniform_gravity_kick(double mass, const Vec3& mom_stage, const Vec3& g, int dim, double dt,
-                                 double* mom_out, double& energy_out) {
+inline void uniform_gravity_kick(double mass, const Vec3& mom_stage, const Vec3& g, int dim, double dt, double* mom_out,
+                                 double& energy_out) {
   double work = 0;
   for (int d = 0; d < dim; ++d) {
     mom_out[d] += dt * mass * g[d];

@@ -15,7 +15,8 @@ struct Settings {
 const OptionTable<Settings>& option_table() {
   static const OptionTable<Settings> t = [] {
     OptionTable<Settings> o;
-    o.choice("layout", &Settings::particles, {{"cells", false}, {"particles", true}}, "where to sample: cells | particles");
+    o.choice("layout", &Settings::particles, {{"cells", false}, {"particles", true}},
+             "where to sample: cells | particles");
     return o;
   }();
   return t;
@@ -27,7 +28,9 @@ class ExactSolver : public Solver {
   void init(const Scene& scene, const SolverOptions& opt) override {
     scene_ = scene;
     exact_ = scene.initial->exact(scene);
-    if (!exact_) throw ConfigError(scene.file, "initial.type", "scene '" + scene.name + "' has no exact solution for the exact pseudo-solver");
+    if (!exact_)
+      throw ConfigError(scene.file, "initial.type",
+                        "scene '" + scene.name + "' has no exact solution for the exact pseudo-solver");
     elements_ = option_table().settings(opt).particles ? build_particles(scene) : build_cells(scene);
     // The initial state is the sampled IC itself (cell averages, the Sedov energy deposit), as for any
     // solver; later times are the exact solution at the element positions.

@@ -24,9 +24,12 @@ namespace hb::mfm {
 
 std::unique_ptr<Solver> make_meshless(int dim, const Settings& s) {
   switch (dim) {
-    case 1: return std::make_unique<Meshless<1>>(s);
-    case 2: return std::make_unique<Meshless<2>>(s);
-    case 3: return std::make_unique<Meshless<3>>(s);
+    case 1:
+      return std::make_unique<Meshless<1>>(s);
+    case 2:
+      return std::make_unique<Meshless<2>>(s);
+    case 3:
+      return std::make_unique<Meshless<3>>(s);
   }
   throw ConfigError("scene", "dimension", "1, 2 or 3");
 }

@@ -27,9 +27,9 @@
 //     from linearly reconstructed, pairwise-limited states (H15 appendix B), boosted to the frame of
 //     the face (velocity interpolated between the particles) and rotated to the face normal; HLLC
 //     (exact solver as fallback; first-order states where the reconstruction implies a star pressure
-//     above 1.1 max(P + rho v_approach^2), GIZMO's safeguard). MFM takes the solution in the frame of the contact wave (H15 §2.4:
-//     zero mass flux, momentum p* A, energy p* (S* + v_face . n) |A|); MFV the full HLLC flux,
-//     de-boosted to the lab frame (Pakmor et al. 2011).
+//     above 1.1 max(P + rho v_approach^2), GIZMO's safeguard). MFM takes the solution in the frame of the contact wave
+//     (H15 §2.4: zero mass flux, momentum p* A, energy p* (S* + v_face . n) |A|); MFV the full HLLC flux, de-boosted to
+//     the lab frame (Pakmor et al. 2011).
 //  6. Update Q^{n+1} = Q^n - dt sum_j F_ij . A_ij (mass, momentum, energy: each pair's flux enters both
 //     particles with opposite signs, computed once from the pair taken in a fixed order, so the sums
 //     are conserved to round-off and do not depend on the thread count); the energy-entropy switch

@@ -1,6 +1,6 @@
-// The meshless solver's class (MFM and MFV): its state (structure of arrays over particles), settings, workspace, small-matrix inverses and pair-flux records.
-// Part of the one translation unit meshless.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// The meshless solver's class (MFM and MFV): its state (structure of arrays over particles), settings, workspace,
+// small-matrix inverses and pair-flux records. Part of the one translation unit meshless.cpp, which includes it once,
+// in its order: the rooms of a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include <omp.h>
 
@@ -34,7 +34,7 @@ constexpr double kCondDanger = 1000;  // GIZMO's CONDITION_NUMBER_DANGER
 // resize with 1/8 headroom when growing: list sizes fluctuate from step to step, and the default
 // doubling would leave buffers twice as large as needed
 constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread (OpenMP overhead dominates)
-constexpr double kSearchSlack = 1.08;  // gather radius / previous H (repeated with 1.6x when too small)
+constexpr double kSearchSlack = 1.08;       // gather radius / previous H (repeated with 1.6x when too small)
 
 template <int Dim>
 using Mat = std::array<double, Dim * Dim>;
@@ -134,22 +134,22 @@ class Meshless final : public ParticleBase {
   // Per-step scratch: geometry, primitives, gradients, neighbour lists, accumulators.
   // What a face needs from one particle, packed so that a pair touches two contiguous records.
   struct Pack {
-    Vec3 x;          // evaluation position
+    Vec3 x;  // evaluation position
     double H = 1, inv_h = 1;
     double area_k = 0;  // V sigma / (omega H^d): A_ij's weight per unit kernel shape (H15 eq. 18)
     double sph_k = 0;   // V^2 sigma / H^(d+1): the SPH-like area's weight
     double c = 0;       // sound speed of w
     int ill = 0, smooth = 1;
     Mat<Dim> B{};
-    Prim w{};           // centre primitives (predicted to the half step at order 2)
-    Grad g{};           // limited gradients
+    Prim w{};  // centre primitives (predicted to the half step at order 2)
+    Grad g{};  // limited gradients
   };
 
   struct Workspace {
     CellGrid grid;
     std::vector<double> omega, vol, cond;
     std::vector<Pack> pk;
-    PairLists lists;  // symmetric neighbour lists (solvers/common/pair_lists.hpp)
+    PairLists lists;                     // symmetric neighbour lists (solvers/common/pair_lists.hpp)
     std::vector<std::uint32_t> partner;  // stored mode: slot of the same pair in the partner's list
     std::vector<PairFlux<Dim>> pair;     // stored mode: flux of each owned entry
     std::vector<double> divv, vrel2, vsig;
@@ -213,8 +213,8 @@ class Meshless final : public ParticleBase {
   //  gravity.uniform: the predictor's face states get the half-step kick g dt/2 (so that a
   //   hydrostatic -grad P/rho + g = 0 predicts no motion), and after the flux update every particle is
   //   kicked p += dt m g with the work g . (p^n + p^{n+1})/2 dt added to E (exact for a free fall; zero
-  //   in balance, where the kick of the pressure and of gravity cancel) and drifted the extra g dt^2/2. Reflective walls along g are
-  //   held in balance by a frozen layer of particles (H15 §4.8 holds the particles near the RT walls
+  //   in balance, where the kick of the pressure and of gravity cancel) and drifted the extra g dt^2/2. Reflective
+  //   walls along g are held in balance by a frozen layer of particles (H15 §4.8 holds the particles near the RT walls
   //   fixed): those within one kernel support H of the wall at t = 0 keep their position and state;
   //   they act only as neighbours. Frozen particles are restored after the update, so the hydro loop
   //   itself has no branch for them.

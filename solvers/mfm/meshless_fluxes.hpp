@@ -1,6 +1,6 @@
-// Fluxes: the pair Riemann problem on the effective face (HLLC / exact), in the face frame, for MFM (Lagrangian face) and MFV (face at rest).
-// Part of the one translation unit meshless.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Fluxes: the pair Riemann problem on the effective face (HLLC / exact), in the face frame, for MFM (Lagrangian face)
+// and MFV (face at rest). Part of the one translation unit meshless.cpp, which includes it once, in its order: the
+// rooms of a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/mfm/meshless_class.hpp"
 

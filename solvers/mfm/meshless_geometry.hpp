@@ -1,6 +1,6 @@
-// Geometry: the support H_i, the volume partition and effective faces (Hopkins 2015 eqs. 7-18), and the symmetric neighbour lists.
-// Part of the one translation unit meshless.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Geometry: the support H_i, the volume partition and effective faces (Hopkins 2015 eqs. 7-18), and the symmetric
+// neighbour lists. Part of the one translation unit meshless.cpp, which includes it once, in its order: the rooms of a
+// solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/mfm/meshless_class.hpp"
 
@@ -43,7 +43,7 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
     };
     std::vector<Cand> cand;  // the first nc are this query's candidates (the vector only grows)
     std::size_t nc = 0;
-    std::vector<double> rs;  // their distances
+    std::vector<double> rs;            // their distances
     std::vector<NeighbourEntry> kept;  // the gather list before sorting
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
@@ -75,8 +75,7 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
           });
           rs.resize(nc);
           for (std::size_t k = 0; k < nc; ++k) rs[k] = std::sqrt(cand[k].r2);
-          res = solve_smoothing_length(kernel, rs.data(), nc, target, std::min(Hn, R), R, set_.h_tolerance, 100,
-                                       false);
+          res = solve_smoothing_length(kernel, rs.data(), nc, target, std::min(Hn, R), R, set_.h_tolerance, 100, false);
           if (res.beyond_radius && R < H_cap_) {
             R = std::min(H_cap_, 1.6 * R);
             continue;
@@ -232,9 +231,8 @@ void Meshless<Dim>::build_lists(int nth, Workspace& w) const {
 
 // Inlined into both face loops, as the code it replaces was (one call per pair otherwise).
 template <int Dim>
-[[gnu::always_inline]] inline typename Meshless<Dim>::EffectiveFace Meshless<Dim>::effective_face(const Pack& pa, const Pack& pb,
-                                                                    const std::array<double, Dim>& d, double r,
-                                                                    double inv_r) const {
+[[gnu::always_inline]] inline typename Meshless<Dim>::EffectiveFace Meshless<Dim>::effective_face(
+    const Pack& pa, const Pack& pb, const std::array<double, Dim>& d, double r, double inv_r) const {
   const double qa = r * pa.inv_h, qb = r * pb.inv_h;
   const double ca = qa < 1 ? pa.area_k * kernel_.f(qa) : 0.0;
   const double cb = qb < 1 ? pb.area_k * kernel_.f(qb) : 0.0;

@@ -1,6 +1,6 @@
-// Reconstruction: primitives, images of particles at walls, least-squares gradients (Hopkins 2015 eq. 27) with slope limiting, the half-step prediction.
-// Part of the one translation unit meshless.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Reconstruction: primitives, images of particles at walls, least-squares gradients (Hopkins 2015 eq. 27) with slope
+// limiting, the half-step prediction. Part of the one translation unit meshless.cpp, which includes it once, in its
+// order: the rooms of a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/mfm/meshless_class.hpp"
 

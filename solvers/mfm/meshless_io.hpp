@@ -46,8 +46,8 @@ std::size_t Meshless<Dim>::Workspace::bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t pb = 0;
   for (const auto& p : parts) pb += cap(p);
-  return pb + grid.bytes() + lists.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(pk) + cap(partner) +
-         cap(pair) + cap(goff) + cap(fill) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) + cap(dp);
+  return pb + grid.bytes() + lists.bytes() + cap(omega) + cap(vol) + cap(cond) + cap(pk) + cap(partner) + cap(pair) +
+         cap(goff) + cap(fill) + cap(divv) + cap(vrel2) + cap(vsig) + cap(dm) + cap(dE) + cap(dp);
 }
 
 template <int Dim>

@@ -50,7 +50,8 @@ double Meshless<Dim>::next_dt(const Workspace& w) const {
   if (diffusion_) {
     // Delta t <= C Delta x^2 / D (effects.hpp), Delta x the smallest particle spacing V^{1/d}.
     double dmin = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i) dmin = std::min(dmin, std::pow(m_[i] / std::max(w.pk.empty() ? 1.0 : w.pk[i].w[0], 1e-300), 1.0 / Dim));
+    for (std::size_t i = 0; i < n; ++i)
+      dmin = std::min(dmin, std::pow(m_[i] / std::max(w.pk.empty() ? 1.0 : w.pk[i].w[0], 1e-300), 1.0 / Dim));
     dt = std::min(dt, diffusion_dt(fx_, dmin, Dim));
   }
   return dt;
@@ -231,10 +232,12 @@ void Meshless<Dim>::step(double dt) {
 template <int Dim>
 double Meshless<Dim>::advance(double t_stop) {
   if (!(t_ < t_stop)) return t_;
-  global_step(t_stop, [&](double dt) { step(dt); }, [&] {
-    health_check();
-    return next_dt(ws_);  // from this step's workspace, indexed by the particles before removal
-  });
+  global_step(
+      t_stop, [&](double dt) { step(dt); },
+      [&] {
+        health_check();
+        return next_dt(ws_);  // from this step's workspace, indexed by the particles before removal
+      });
   remove_outflowed();
   return t_;
 }

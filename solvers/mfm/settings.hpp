@@ -19,7 +19,7 @@ enum class Masses { matched, equal };
 struct Settings {
   FaceMotion motion = FaceMotion::mfm;
   KernelKind kernel = KernelKind::cubic;
-  double neighbours = 0;     // 0: default_neighbours(kernel, dim)
+  double neighbours = 0;  // 0: default_neighbours(kernel, dim)
   double cfl = 0.3;
   SlopeLimiter limiter = SlopeLimiter::pairwise;
   riemann::Kind riemann = riemann::Kind::hllc;
@@ -28,7 +28,7 @@ struct Settings {
   Quadrature quadrature = Quadrature::midpoint;
   Masses masses = Masses::matched;
   double h_tolerance = 1e-4;
-  int pair_storage = -1;     // -1 auto (1D/2D store pair fluxes, 3D recomputes), 0 off, 1 on
+  int pair_storage = -1;  // -1 auto (1D/2D store pair fluxes, 3D recomputes), 0 off, 1 on
 
   static Settings from(const SolverOptions& o, FaceMotion motion);
 };

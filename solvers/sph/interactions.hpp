@@ -40,7 +40,7 @@ namespace hb::sph {
 
 // What a pair needs from one particle (positions enter only through the displacement).
 struct Part {
-  Vec3 v{0, 0, 0};   // velocity (predicted to the force time)
+  Vec3 v{0, 0, 0};  // velocity (predicted to the force time)
   double m = 1;
   double H = 1;      // kernel support radius
   double xw = 1;     // weight x_i (H13): (gamma-1) m u (psph) or m (tsph)
@@ -104,7 +104,7 @@ PairResult<Dim> pair_interaction(const Part& A, const Part& B, const Vec3& d, co
     const double alpha = 0.5 * (A.alpha + B.alpha);
     const double Pi = -0.5 * alpha * vsig * w / rhobar;  // >= 0
     const double mm = A.m * B.m;
-    s += mm * Pi * Wbar * ir;                  // -m_A m_B Pi grad_A Wbar
+    s += mm * Pi * Wbar * ir;                            // -m_A m_B Pi grad_A Wbar
     const double e = 0.5 * mm * Pi * (-vd) * Wbar * ir;  // (1/2) m_A m_B Pi v_AB . grad_A Wbar
     out.eA += e;
     out.eB += e;

@@ -77,9 +77,8 @@ SolverInfo sph_info() {
   info.options = sph::option_table().specs();
   info.effects = {"hydro", "gravity.uniform", "scalar", "viscosity", "conduction"};
   info.make = [] {
-    return std::make_unique<DimensionDispatch>("sph", [](const Scene& s, const SolverOptions& o) {
-      return sph::make_sph(s.dim, sph::Settings::from(o));
-    });
+    return std::make_unique<DimensionDispatch>(
+        "sph", [](const Scene& s, const SolverOptions& o) { return sph::make_sph(s.dim, sph::Settings::from(o)); });
   };
   return info;
 }

@@ -62,9 +62,7 @@ class Sph final : public ParticleBase {
   };
 
   bool psph() const { return set_.formulation == Formulation::psph; }
-  double u_from(double s, double rho) const {
-    return psph() ? s : s * std::pow(rho, gamma_ - 1) / (gamma_ - 1);
-  }
+  double u_from(double s, double rho) const { return psph() ? s : s * std::pow(rho, gamma_ - 1) / (gamma_ - 1); }
   void density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
                std::vector<double>& H, Workspace& w) const;
   void build_lists(int nth, Workspace& w) const;

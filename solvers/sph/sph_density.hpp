@@ -1,6 +1,6 @@
-// The density pass (gather): smoothing lengths, the kernel sums, div v and curl v; and the symmetric neighbour lists (geometry).
-// Part of the one translation unit sph_solver.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// The density pass (gather): smoothing lengths, the kernel sums, div v and curl v; and the symmetric neighbour lists
+// (geometry). Part of the one translation unit sph_solver.cpp, which includes it once, in its order: the rooms of a
+// solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/sph/sph_class.hpp"
 

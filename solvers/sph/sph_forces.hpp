@@ -19,15 +19,19 @@ void Sph<Dim>::update_alpha(double dt, Workspace& w) {
     const double vs = std::max(vsig_[i], 2 * p.c);
     double a = alpha_[i];
     switch (set_.av_switch) {
-      case ViscositySwitch::none: a = set_.alpha_max; break;
+      case ViscositySwitch::none:
+        a = set_.alpha_max;
+        break;
       case ViscositySwitch::cullen_dehnen: {
         // Cullen & Dehnen (2010) §3: shock indicator from the rate of change of div v
         double S = 0;
         if (dt > 0 && divv < 0) S = std::max(0.0, -(divv - divv_old_[i]) / dt);
         const double hs = H * H * S;
         const double aloc = std::max(set_.alpha_min, set_.alpha_max * hs / (hs + vs * vs));
-        if (aloc >= a) a = aloc;
-        else if (dt > 0) a = aloc + (a - aloc) * std::exp(-dt * 2 * set_.av_length * vs / H);
+        if (aloc >= a)
+          a = aloc;
+        else if (dt > 0)
+          a = aloc + (a - aloc) * std::exp(-dt * 2 * set_.av_length * vs / H);
         break;
       }
       case ViscositySwitch::morris_monaghan: {

@@ -21,9 +21,12 @@ namespace hb::sph {
 
 std::unique_ptr<Solver> make_sph(int dim, const Settings& s) {
   switch (dim) {
-    case 1: return std::make_unique<Sph<1>>(s);
-    case 2: return std::make_unique<Sph<2>>(s);
-    case 3: return std::make_unique<Sph<3>>(s);
+    case 1:
+      return std::make_unique<Sph<1>>(s);
+    case 2:
+      return std::make_unique<Sph<2>>(s);
+    case 3:
+      return std::make_unique<Sph<3>>(s);
   }
   throw ConfigError("scene", "dimension", "1, 2 or 3");
 }

@@ -90,10 +90,12 @@ void Sph<Dim>::step(double dt) {
 
 template <int Dim>
 double Sph<Dim>::advance(double t_stop) {
-  return global_step(t_stop, [&](double dt) { step(dt); }, [&] {
-    health_check();
-    return next_dt();
-  });
+  return global_step(
+      t_stop, [&](double dt) { step(dt); },
+      [&] {
+        health_check();
+        return next_dt();
+      });
 }
 
 template <int Dim>

@@ -71,7 +71,7 @@ void make_ghosts(const Scene& scene, const std::vector<GhostTransform>& transfor
     for (int k = 0; k < dim; ++k) {
       const AxisBoundary& ab = scene.boundary[k];
       const double x = r[i][k];
-      const bool near_lo = x < lo[k] + width, near_hi = x > hi[k] - width;
+      const bool near_lo = x<lo[k] + width, near_hi = x> hi[k] - width;
       if (ab.periodic()) {
         if (near_hi) choices[k][nc[k]++] = -1;  // shifted by -L, lands below lo
         if (near_lo) choices[k][nc[k]++] = 1;
@@ -118,9 +118,12 @@ std::size_t Mesh::bytes() const {
 
 std::unique_ptr<Tessellator> make_tessellator(const Scene& scene) {
   switch (scene.dim) {
-    case 1: return make_tessellator_1d(scene);
-    case 2: return make_tessellator_2d(scene);
-    case 3: return make_tessellator_3d(scene);
+    case 1:
+      return make_tessellator_1d(scene);
+    case 2:
+      return make_tessellator_2d(scene);
+    case 3:
+      return make_tessellator_3d(scene);
   }
   throw ConfigError(scene.file, "dimension", "1, 2 or 3");
 }

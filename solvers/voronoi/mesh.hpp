@@ -27,10 +27,10 @@
 namespace hb::voronoi {
 
 struct GhostTransform {
-  unsigned reflect = 0;         // bit k: x_k -> -x_k before the shift
+  unsigned reflect = 0;  // bit k: x_k -> -x_k before the shift
   Vec3 shift{0, 0, 0};
-  unsigned flip = 0;            // bit k: velocity component k changes sign (reflective walls)
-  bool inflow = false;          // the ghost carries this fixed state instead of its source cell's
+  unsigned flip = 0;    // bit k: velocity component k changes sign (reflective walls)
+  bool inflow = false;  // the ghost carries this fixed state instead of its source cell's
   Primitive inflow_state;
   bool translation() const { return reflect == 0; }
   Vec3 apply(const Vec3& x) const {
@@ -51,10 +51,10 @@ struct GhostTransform {
 // 7.7 faces stored per cell, saves 60 bytes per cell.
 struct Face {
   static constexpr int kMaxCells = 1 << 26;
-  int a = 0;          // real cells; the far side is transforms[t] applied to b
+  int a = 0;  // real cells; the far side is transforms[t] applied to b
   int b : 27 = 0;
   unsigned t : 5 = 0;
-  double area = 0;    // length in 2D, 1 in 1D
+  double area = 0;  // length in 2D, 1 in 1D
   Vec3 centroid{0, 0, 0};
   Vec3 normal{0, 0, 0};  // unit, from generator a towards the image of generator b
 };

@@ -20,9 +20,12 @@ namespace hb::voronoi {
 
 std::unique_ptr<MovingMeshSolver> make_solver(int dim) {
   switch (dim) {
-    case 1: return std::make_unique<Voronoi<1>>();
-    case 2: return std::make_unique<Voronoi<2>>();
-    case 3: return std::make_unique<Voronoi<3>>();
+    case 1:
+      return std::make_unique<Voronoi<1>>();
+    case 2:
+      return std::make_unique<Voronoi<2>>();
+    case 3:
+      return std::make_unique<Voronoi<3>>();
   }
   throw ConfigError("scene", "dimension", "1, 2 or 3");
 }

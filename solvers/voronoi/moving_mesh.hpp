@@ -64,7 +64,7 @@ struct Settings {
   bool shaping_coldest = false;  // the drift scales with the coldest sound speed of the cell and its neighbours
   bool kick = true;
   Limiter limiter = Limiter::face;
-  double smooth_k = 1.0;         // K of Venkatakrishnan's eps^2 = (K h)^3
+  double smooth_k = 1.0;  // K of Venkatakrishnan's eps^2 = (K h)^3
   Positivity positivity = Positivity::cells;
   PredictFrame predict_frame = PredictFrame::cell;
   static Settings from(const SolverOptions& o);

@@ -1,6 +1,7 @@
-// The moving-mesh solver's class (AREPO-like): its state (conserved quantities per cell, generators, the mesh), settings and the images of cells across walls.
-// Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// The moving-mesh solver's class (AREPO-like): its state (conserved quantities per cell, generators, the mesh),
+// settings and the images of cells across walls. Part of the one translation unit moving_mesh.cpp, which includes it
+// once, in its order: the rooms of a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one
+// unit.
 #pragma once
 #include <algorithm>
 #include <bit>
@@ -87,9 +88,12 @@ inline float bound_float(double x) {
 
 template <int Dim>
 double cell_radius(double V) {
-  if constexpr (Dim == 1) return 0.5 * V;
-  else if constexpr (Dim == 2) return std::sqrt(V / M_PI);
-  else return std::cbrt(3 * V / (4 * M_PI));
+  if constexpr (Dim == 1)
+    return 0.5 * V;
+  else if constexpr (Dim == 2)
+    return std::sqrt(V / M_PI);
+  else
+    return std::cbrt(3 * V / (4 * M_PI));
 }
 
 struct Prim {
@@ -140,9 +144,10 @@ class Voronoi final : public MovingMeshSolver {
   [[gnu::always_inline]] inline Prim reconstruct(int c, const Vec3& x, const std::vector<double>& rho,
                                                  const std::vector<Vec3>& vel, const std::vector<double>& P,
                                                  bool extrapolate, bool lo, std::int64_t& recon) const;
-  [[gnu::always_inline]] inline FaceFlux face_flux(const Face& f, const std::vector<double>& rho0, const std::vector<Vec3>& v0,
-                     const std::vector<double>& P0, bool extrapolate, bool lo, std::int64_t& hlle,
-                     std::int64_t& recon) const;
+  [[gnu::always_inline]] inline FaceFlux face_flux(const Face& f, const std::vector<double>& rho0,
+                                                   const std::vector<Vec3>& v0, const std::vector<double>& P0,
+                                                   bool extrapolate, bool lo, std::int64_t& hlle,
+                                                   std::int64_t& recon) const;
   std::vector<int> failing_cells() const;
   bool repair_failed_update(const NumericalFailure& e);
   void repair_second_pass(const std::vector<int>& fresh);
@@ -172,10 +177,10 @@ class Voronoi final : public MovingMeshSolver {
   std::vector<Vec3> v1_;
   std::vector<double> dm_, de_;  // summed A F of the passes (per cell)
   std::vector<Vec3> dp_;
-  std::vector<double> fm_, fe_;  // per face of the block being summed (face_fluxes), times area
+  std::vector<double> fm_, fe_;            // per face of the block being summed (face_fluxes), times area
   std::vector<double> keep_qm_, keep_qe_;  // the state at t^n, for a first-order retry
   std::vector<Vec3> keep_qp_, keep_r_;
-  Mesh keep_mesh_;  // 1D, 2D: the mesh of t^n, for a retried step (valid while mesh_kept_)
+  Mesh keep_mesh_;          // 1D, 2D: the mesh of t^n, for a retried step (valid while mesh_kept_)
   bool mesh_kept_ = false;  // this step's rebuild swapped the t^n mesh into keep_mesh_
   std::vector<Vec3> fp_;
   double t_ = 0, dt_ = 0, dt_floor_ = 0;

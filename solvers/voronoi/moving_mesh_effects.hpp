@@ -79,8 +79,7 @@ void Voronoi<Dim>::diffuse(double dt) {
 
 // dp += weight m g, de += weight g . p, p = qp (use_p: the pass's own conserved momentum) or m v.
 template <int Dim>
-void Voronoi<Dim>::gravity_source(double weight, const std::vector<double>& m, const std::vector<Vec3>& v,
-                                  bool use_p) {
+void Voronoi<Dim>::gravity_source(double weight, const std::vector<double>& m, const std::vector<Vec3>& v, bool use_p) {
   const double t0 = cpu_seconds();
   const Vec3 g = gravity_->g;
 #pragma omp parallel for schedule(static)

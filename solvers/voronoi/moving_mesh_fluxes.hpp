@@ -1,6 +1,6 @@
-// Fluxes: states extrapolated to each face, the Riemann problem in the moving face frame (Springel 2010 §3.2), the face loop.
-// Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Fluxes: states extrapolated to each face, the Riemann problem in the moving face frame (Springel 2010 §3.2), the face
+// loop. Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of a solver
+// are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/voronoi/moving_mesh_class.hpp"
 
@@ -81,8 +81,10 @@ typename Voronoi<Dim>::FaceFlux Voronoi<Dim>::face_flux(const Face& f, const std
   Vec3 t1{0, 0, 0}, t2{0, 0, 0};
   if constexpr (Dim == 2) t1 = {-n[1], n[0], 0};
   if constexpr (Dim == 3) {
-    if (std::abs(n[0]) < 0.9) t1 = Vec3{0, -n[2], n[1]};
-    else t1 = Vec3{n[2], 0, -n[0]};
+    if (std::abs(n[0]) < 0.9)
+      t1 = Vec3{0, -n[2], n[1]};
+    else
+      t1 = Vec3{n[2], 0, -n[0]};
     t1 = (1.0 / norm(t1)) * t1;
     t2 = cross(n, t1);
   }
@@ -107,8 +109,12 @@ typename Voronoi<Dim>::FaceFlux Voronoi<Dim>::face_flux(const Face& f, const std
     case riemann::Kind::hllc:
       fx = fallback ? riemann::hllc_flux_with_fallback(sl, sr, gamma, hlle) : riemann::hllc_flux(sl, sr, gamma);
       break;
-    case riemann::Kind::hlle: fx = riemann::hlle_flux(sl, sr, gamma); break;
-    case riemann::Kind::exact: fx = riemann::exact_flux(sl, sr, gamma); break;
+    case riemann::Kind::hlle:
+      fx = riemann::hlle_flux(sl, sr, gamma);
+      break;
+    case riemann::Kind::exact:
+      fx = riemann::exact_flux(sl, sr, gamma);
+      break;
   }
   Vec3 mom = fx.mom_n * n;
   if constexpr (NT >= 1) mom = mom + fx.mom_t[0] * t1;
@@ -149,43 +155,43 @@ void Voronoi<Dim>::face_fluxes(const std::vector<double>& rho0, const std::vecto
   }
   std::int64_t hlle = 0, recon = 0;
   for (int f0 = 0; f0 < nf; f0 += kBlock) {
-  const int f1 = std::min(nf, f0 + kBlock);
+    const int f1 = std::min(nf, f0 + kBlock);
 #pragma omp parallel for schedule(static) reduction(+ : hlle, recon)
-  for (int fi = f0; fi < f1; ++fi) {
-    const Face& f = m.faces[fi];
-    const bool first_order = lo_order_ && (lo_cell_[f.a] || lo_cell_[f.b]);
-    const FaceFlux F = face_flux(f, rho0, v0, P0, extrapolate, first_order, hlle, recon);
-    fm_[fi - f0] = F.m;
-    fp_[fi - f0] = F.p;
-    fe_[fi - f0] = F.e;
-  }
-  for (int fi = f0; fi < f1; ++fi) {
-    const Face& f = m.faces[fi];
-    const double dm = weight * fm_[fi - f0], de = weight * fe_[fi - f0];
-    const Vec3 dp = weight * fp_[fi - f0];
-    dm_[f.a] -= dm;
-    de_[f.a] -= de;
-    dp_[f.a] = dp_[f.a] - dp;
-    if (m.two_sided(f)) {
-      dm_[f.b] += dm;
-      de_[f.b] += de;
-      dp_[f.b] = dp_[f.b] + dp;
-    }
-  }
-  if (scalar_) {
-    // The tracer mass q_c = m c moves with the face mass flux, upwind: F_c = F_m c of the cell the
-    // mass leaves (c = q_c / m at t^n in both passes).
-    const double ts = cpu_seconds();
     for (int fi = f0; fi < f1; ++fi) {
       const Face& f = m.faces[fi];
-      const double fmass = fm_[fi - f0];
-      const int up = fmass >= 0 ? f.a : f.b;
-      const double fc = weight * fmass * (qs_[up] / qm_[up]);
-      ds_[f.a] -= fc;
-      if (m.two_sided(f)) ds_[f.b] += fc;
+      const bool first_order = lo_order_ && (lo_cell_[f.a] || lo_cell_[f.b]);
+      const FaceFlux F = face_flux(f, rho0, v0, P0, extrapolate, first_order, hlle, recon);
+      fm_[fi - f0] = F.m;
+      fp_[fi - f0] = F.p;
+      fe_[fi - f0] = F.e;
     }
-    t_scalar += cpu_seconds() - ts;
-  }
+    for (int fi = f0; fi < f1; ++fi) {
+      const Face& f = m.faces[fi];
+      const double dm = weight * fm_[fi - f0], de = weight * fe_[fi - f0];
+      const Vec3 dp = weight * fp_[fi - f0];
+      dm_[f.a] -= dm;
+      de_[f.a] -= de;
+      dp_[f.a] = dp_[f.a] - dp;
+      if (m.two_sided(f)) {
+        dm_[f.b] += dm;
+        de_[f.b] += de;
+        dp_[f.b] = dp_[f.b] + dp;
+      }
+    }
+    if (scalar_) {
+      // The tracer mass q_c = m c moves with the face mass flux, upwind: F_c = F_m c of the cell the
+      // mass leaves (c = q_c / m at t^n in both passes).
+      const double ts = cpu_seconds();
+      for (int fi = f0; fi < f1; ++fi) {
+        const Face& f = m.faces[fi];
+        const double fmass = fm_[fi - f0];
+        const int up = fmass >= 0 ? f.a : f.b;
+        const double fc = weight * fmass * (qs_[up] / qm_[up]);
+        ds_[f.a] -= fc;
+        if (m.two_sided(f)) ds_[f.b] += fc;
+      }
+      t_scalar += cpu_seconds() - ts;
+    }
   }
   hlle_fallbacks_ += hlle;
   recon_fallbacks_ += recon;

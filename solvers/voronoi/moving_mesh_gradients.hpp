@@ -1,6 +1,6 @@
-// Reconstruction: least-squares gradients over the Voronoi faces (Springel 2010 eq. 21, AREPO's improved estimate of Pakmor et al. 2016) with slope limiting.
-// Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Reconstruction: least-squares gradients over the Voronoi faces (Springel 2010 eq. 21, AREPO's improved estimate of
+// Pakmor et al. 2016) with slope limiting. Part of the one translation unit moving_mesh.cpp, which includes it once, in
+// its order: the rooms of a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/voronoi/moving_mesh_class.hpp"
 

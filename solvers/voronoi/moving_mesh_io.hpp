@@ -67,8 +67,8 @@ StepStats Voronoi<Dim>::stats() const {
   for (auto* a : {&r_, &w_, &origin_, &qp_, &v_, &grho_, &gP_, &v1_, &dp_, &fp_, &keep_qp_, &keep_r_})
     bytes += a->capacity() * sizeof(Vec3);
   for (auto& g : gv_) bytes += g.capacity() * sizeof(Vec3);
-  for (auto* a : {&qm_, &qe_, &rho_, &P_, &cs_, &rho1_, &P1_, &dm_, &de_, &fm_, &fe_, &keep_qm_, &keep_qe_, &qs_,
-                  &ds_, &keep_qs_})
+  for (auto* a : {&qm_, &qe_, &rho_, &P_, &cs_, &rho1_, &P1_, &dm_, &de_, &fm_, &fe_, &keep_qm_, &keep_qe_, &qs_, &ds_,
+                  &keep_qs_})
     bytes += a->capacity() * sizeof(double);
   bytes += (blo_.capacity() + bhi_.capacity()) * sizeof(blo_[0]) + lo_cell_.capacity();
   st.bytes = bytes;
@@ -82,10 +82,10 @@ void Voronoi<Dim>::save(Checkpoint& c) const {
   c.put_int("voronoi.n", n_);
   c.put_scalar("voronoi.time", t_);
   c.put_scalar("voronoi.ghost_width", tess_->ghost_width);
-  c.put("voronoi.counters", std::vector<std::int64_t>{steps_, updates_, hlle_fallbacks_, recon_fallbacks_,
-                                                      predictor_fallbacks_, regularised_, tess_->ghost_retries,
-                                                      first_order_retries_, first_order_cells_, cell_retries_,
-                                                      pass2_repairs_});
+  c.put("voronoi.counters",
+        std::vector<std::int64_t>{steps_, updates_, hlle_fallbacks_, recon_fallbacks_, predictor_fallbacks_,
+                                  regularised_, tess_->ghost_retries, first_order_retries_, first_order_cells_,
+                                  cell_retries_, pass2_repairs_});
   std::vector<double> r(3 * n_), p(3 * n_);
   for (int i = 0; i < n_; ++i)
     for (int k = 0; k < 3; ++k) {

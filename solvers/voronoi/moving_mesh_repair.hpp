@@ -1,6 +1,6 @@
-// Positivity and repair: cells a step leaves unhealthy, first-order retries and second-pass repairs; one step with its retries.
-// Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// Positivity and repair: cells a step leaves unhealthy, first-order retries and second-pass repairs; one step with its
+// retries. Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of a
+// solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/voronoi/moving_mesh_class.hpp"
 

@@ -1,6 +1,6 @@
-// The time step and the mesh motion: mesh-generating-point velocities with regularisation (Springel 2010 §4), the cell that limits dt, open-wall frames.
-// Part of the one translation unit moving_mesh.cpp, which includes it once, in its order: the rooms of
-// a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
+// The time step and the mesh motion: mesh-generating-point velocities with regularisation (Springel 2010 §4), the cell
+// that limits dt, open-wall frames. Part of the one translation unit moving_mesh.cpp, which includes it once, in its
+// order: the rooms of a solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
 #include "solvers/voronoi/moving_mesh_class.hpp"
 
@@ -65,8 +65,10 @@ void Voronoi<Dim>::prepare_step(double t_stop, int order) {
       }
       if (fraction > 0 && d > 0) {
         double curl = 0;
-        if (order == 1) curl = 0;
-        else if constexpr (Dim == 2) curl = std::abs(gv_[1][i][0] - gv_[0][i][1]);
+        if (order == 1)
+          curl = 0;
+        else if constexpr (Dim == 2)
+          curl = std::abs(gv_[1][i][0] - gv_[0][i][1]);
         if (Dim == 3 && order == 2) {
           const Vec3 c{gv_[2][i][1] - gv_[1][i][2], gv_[0][i][2] - gv_[2][i][0], gv_[1][i][0] - gv_[0][i][1]};
           curl = norm(c);
@@ -84,8 +86,7 @@ void Voronoi<Dim>::prepare_step(double t_stop, int order) {
       }
     }
     if (open)
-      for (int k = 0; k < Dim; ++k)
-        w[k] -= u_lo[k] + u_du[k] * ((r_[i][k] - scene_.box.lo[k]) / scene_.box.length(k));
+      for (int k = 0; k < Dim; ++k) w[k] -= u_lo[k] + u_du[k] * ((r_[i][k] - scene_.box.lo[k]) / scene_.box.length(k));
     w_[i] = w;
     dt1 = std::min(dt1, cfl * R / (cs_[i] + norm(v_[i] - w)));
   }
@@ -194,8 +195,10 @@ bool Voronoi<Dim>::open_wall_frame(Vec3& u_lo, Vec3& u_du) const {
     double u[2] = {0, 0};
     for (int side = 0; side < 2; ++side) {
       const BoundarySide& bs = side ? ab.hi : ab.lo;
-      if (bs.kind == BoundaryKind::inflow) u[side] = bs.inflow.v[k];
-      else if (bs.kind == BoundaryKind::outflow && area[k][side] > 0) u[side] = sum[k][side] / area[k][side];
+      if (bs.kind == BoundaryKind::inflow)
+        u[side] = bs.inflow.v[k];
+      else if (bs.kind == BoundaryKind::outflow && area[k][side] > 0)
+        u[side] = sum[k][side] / area[k][side];
     }
     u_lo[k] = u[0];
     u_du[k] = u[1] - u[0];

@@ -36,10 +36,14 @@ class Tessellator1D final : public Tessellator {
     const int t_lo = transform_index(1, {-1, 0, 0}), t_hi = transform_index(1, {1, 0, 0});
     for (int k = 0; k < n; ++k) {
       double left, right;
-      if (k > 0) left = 0.5 * (x_of(k - 1) + x_of(k));
-      else left = periodic ? 0.5 * ((x_of(n - 1) - L) + x_of(0)) : lo;
-      if (k < n - 1) right = 0.5 * (x_of(k) + x_of(k + 1));
-      else right = periodic ? 0.5 * (x_of(n - 1) + (x_of(0) + L)) : hi;
+      if (k > 0)
+        left = 0.5 * (x_of(k - 1) + x_of(k));
+      else
+        left = periodic ? 0.5 * ((x_of(n - 1) - L) + x_of(0)) : lo;
+      if (k < n - 1)
+        right = 0.5 * (x_of(k) + x_of(k + 1));
+      else
+        right = periodic ? 0.5 * (x_of(n - 1) + (x_of(0) + L)) : hi;
       const int i = order_[k];
       const double V = right - left;
       if (!(V > 0)) fail_cell_volume(i, r[i], V);

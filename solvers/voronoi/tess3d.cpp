@@ -264,10 +264,10 @@ class Tessellator3D final : public Tessellator {
   std::vector<std::pair<Point, int>> pts_;
   DT dt_;
   // Scratch of one build, released after it (cc_, cells_) or small (the rest).
-  std::vector<Vec3> cc_;                   // circumcentre of each numbered tetrahedron
-  std::vector<Vertex_handle> vh_;      // real generator id -> vertex
-  std::vector<std::vector<Face>> tbuf_;    // per thread, one block's faces
-  std::vector<Local> local_;               // per thread, a generator's star, edges and polygon
+  std::vector<Vec3> cc_;                 // circumcentre of each numbered tetrahedron
+  std::vector<Vertex_handle> vh_;        // real generator id -> vertex
+  std::vector<std::vector<Face>> tbuf_;  // per thread, one block's faces
+  std::vector<Local> local_;             // per thread, a generator's star, edges and polygon
 };
 
 }  // namespace

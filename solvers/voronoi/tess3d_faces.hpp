@@ -32,8 +32,10 @@ bool Tessellator3D<Tag>::extract(const std::vector<Vec3>& r, int n, Mesh& m) {
     bool real = false, inf = false;
     for (int i = 0; i < 4; ++i) {
       const Vertex_handle v = c->vertex(i);
-      if (dt_.is_infinite(v)) inf = true;
-      else if (v->info() < n) real = true;
+      if (dt_.is_infinite(v))
+        inf = true;
+      else if (v->info() < n)
+        real = true;
     }
     if (real && inf) return false;
     c->info() = real ? nc++ : -1;
@@ -94,8 +96,7 @@ bool Tessellator3D<Tag>::extract(const std::vector<Vec3>& r, int n, Mesh& m) {
       }
   m.triangulation_bytes = dt_.number_of_vertices() * sizeof(Vertex) + dt_.number_of_cells() * sizeof(Cell) +
                           pts_.capacity() * sizeof(pts_[0]) + ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int)) +
-                          cc_.capacity() * sizeof(Vec3) +
-                          vh_.capacity() * sizeof(vh_[0]);
+                          cc_.capacity() * sizeof(Vec3) + vh_.capacity() * sizeof(vh_[0]);
   if (bad > 0) return false;
 
   m.dim = 3;
@@ -185,7 +186,8 @@ void Tessellator3D<Tag>::faces_of(int a, int n, Local& L, std::vector<Face>& out
       unsigned char& seen = L.seen_vertex[iw];
       if (seen) continue;
       seen = 1;
-      const long long key = iw < n ? (long long)iw * 64 : (long long)ghosts_.source[iw - n] * 64 + ghosts_.transform[iw - n];
+      const long long key =
+          iw < n ? (long long)iw * 64 : (long long)ghosts_.source[iw - n] * 64 + ghosts_.transform[iw - n];
       edges.push_back({key, w, c});
     }
   }

@@ -40,10 +40,11 @@ const OptionTable<Settings>& option_table() {
              "colder neighbours faster than they are; sedov 32^3 takes 120 steps instead of 933, docs/voronoi.md)");
     o.boolean("kick", &Settings::kick,
               "mesh velocity includes the half-step pressure acceleration -dt/2 grad P / rho (as AREPO)");
-    o.choice("limiter", &Settings::limiter,
-             {{"minmax", Limiter::minmax}, {"face", Limiter::face}, {"smooth", Limiter::smooth}, {"none", Limiter::none}},
-             "gradient limiter: minmax (Springel 2010 eq. 30: face values within the neighbours' range), "
-             "face (the same range imposed on each face value, the gradient unscaled), smooth (Venkatakrishnan 1995), none");
+    o.choice(
+        "limiter", &Settings::limiter,
+        {{"minmax", Limiter::minmax}, {"face", Limiter::face}, {"smooth", Limiter::smooth}, {"none", Limiter::none}},
+        "gradient limiter: minmax (Springel 2010 eq. 30: face values within the neighbours' range), "
+        "face (the same range imposed on each face value, the gradient unscaled), smooth (Venkatakrishnan 1995), none");
     o.real("smooth_k", &Settings::smooth_k, above(0, 1e300), "K of the smooth limiter's threshold eps^2 = (K h)^3 q^2");
     o.choice("positivity", &Settings::positivity,
              {{"cells", Positivity::cells}, {"step", Positivity::step}, {"none", Positivity::none}},
@@ -73,7 +74,8 @@ SolverInfo voronoi_info() {
   info.effects = {"hydro", "gravity.uniform", "scalar", "viscosity", "conduction"};
   info.make = [] {
     return std::make_unique<DimensionDispatch>(
-        "voronoi", [](const Scene& s, const SolverOptions&) -> std::unique_ptr<Solver> { return voronoi::make_solver(s.dim); });
+        "voronoi",
+        [](const Scene& s, const SolverOptions&) -> std::unique_ptr<Solver> { return voronoi::make_solver(s.dim); });
   };
   return info;
 }

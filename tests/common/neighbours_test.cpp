@@ -54,7 +54,8 @@ std::vector<std::uint8_t> all_codes(const ParticleDomain& d) {
   }
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i) out.push_back(std::uint8_t(opts[0][i] * pw[0] + opts[1][j] * pw[1] + opts[2][k] * pw[2]));
+      for (int i = 0; i < n[0]; ++i)
+        out.push_back(std::uint8_t(opts[0][i] * pw[0] + opts[1][j] * pw[1] + opts[2][k] * pw[2]));
   return out;
 }
 

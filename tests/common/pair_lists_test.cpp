@@ -37,7 +37,8 @@ std::vector<std::uint8_t> image_codes(const ParticleDomain& d) {
   }
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i) out.push_back(std::uint8_t(opt[0][i] * pw[0] + opt[1][j] * pw[1] + opt[2][k] * pw[2]));
+      for (int i = 0; i < n[0]; ++i)
+        out.push_back(std::uint8_t(opt[0][i] * pw[0] + opt[1][j] * pw[1] + opt[2][k] * pw[2]));
   return out;
 }
 

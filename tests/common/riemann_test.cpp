@@ -58,8 +58,8 @@ TEST(Riemann, MirrorAntisymmetryIsExact) {
     std::int64_t fb = 0;
     for (bool fallback : {false, true}) {
       const Flux a = riemann::flux(riemann::Kind::hllc, L, R, kGamma, fallback, fb);
-      const Flux b = riemann::mirror(riemann::flux(riemann::Kind::hllc, riemann::mirror(R), riemann::mirror(L), kGamma,
-                                                   fallback, fb));
+      const Flux b = riemann::mirror(
+          riemann::flux(riemann::Kind::hllc, riemann::mirror(R), riemann::mirror(L), kGamma, fallback, fb));
       expect_flux_eq(a, b);
     }
     expect_flux_eq(riemann::hlle_flux(L, R, kGamma),

@@ -69,8 +69,10 @@ TEST(EffectRegistry, UnknownUnlistedAndUnsupportedEffectsAreConfigErrors) {
     check_effects_supported(sc, hydro_only);
     ADD_FAILURE() << "an effect of a solver that does not implement it was accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("not implemented by solver 'hydro_only' (implemented by: cartesian, exact, mfm, mfv, voronoi, sph)"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "not implemented by solver 'hydro_only' (implemented by: cartesian, exact, mfm, mfv, voronoi, sph)"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_NO_THROW(check_effects_supported(sc, find_solver("sph")));
   // Each solver declares the effects it implements, and every declared name is one a scene may list.
@@ -166,7 +168,10 @@ TEST(Gravity, HydrostaticBoxIsConvectivelyStableAndInBalance) {
   const InitialCondition& ic = *sc.initial;
   const double gam = sc.gamma, g = -0.5, h = 2e-4;
   auto at = [&](double y) { return ic.at(Vec3{0.1, y, 0}); };
-  auto lnK = [&](double y) { const Primitive w = at(y); return std::log(w.P) - gam * std::log(w.rho); };
+  auto lnK = [&](double y) {
+    const Primitive w = at(y);
+    return std::log(w.P) - gam * std::log(w.rho);
+  };
   double n2_min = 1e300, balance = 0;
   for (int k = 0; k <= 2000; ++k) {
     const double y = k / 2000.0;
@@ -368,10 +373,10 @@ TEST(Gravity, RayleighTaylorMixingLayerGrows) {
 TEST(Scalar, UniformTracerStaysExact) {
   for (const std::string integ : {"vl2", "muscl_hancock", "voronoi", "mfv"}) {
     const bool vor = integ == "voronoi" || integ == "mfv";
-    const RunResult r = run_scene("kelvin_helmholtz", vor ? integ : "cartesian", vor ? 16 : 32,
-                                  {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}",
-                                   "t_end=0.5"},
-                                  vor ? std::vector<std::string>{} : std::vector<std::string>{"integrator=" + integ}, true);
+    const RunResult r =
+        run_scene("kelvin_helmholtz", vor ? integ : "cartesian", vor ? 16 : 32,
+                  {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}", "t_end=0.5"},
+                  vor ? std::vector<std::string>{} : std::vector<std::string>{"integrator=" + integ}, true);
     const Snapshot& s = r.snapshots.back();
     ASSERT_EQ(s.scalar.size(), s.size());
     for (std::size_t i = 0; i < s.size(); ++i) ASSERT_NEAR(s.scalar[i], 0.3, 1e-14) << integ << " " << i;
@@ -382,22 +387,22 @@ TEST(Scalar, UniformTracerStaysExact) {
 // mixed volume (0.1 < c < 0.9) grows as the billows roll up.
 TEST(Scalar, KelvinHelmholtzTracerConservesAndMixes) {
   for (const std::string solver : {"cartesian", "voronoi", "mfv"}) {
-  SCOPED_TRACE(solver);
-  const RunResult r = run_scene("kelvin_helmholtz", solver, 32,
-                                {"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"},
-                                {}, true);
-  auto tracer = [](const Snapshot& s) {
-    long double m = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) m += (long double)s.mass[i] * s.scalar[i];
-    return (double)m;
-  };
-  const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
-  EXPECT_NEAR(tracer(b) / tracer(a), 1.0, 1e-13);
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    ASSERT_GE(b.scalar[i], -1e-12);
-    ASSERT_LE(b.scalar[i], 1 + 1e-12);
-  }
-  EXPECT_GT(metric(r, "mixed_volume_fraction", 2.1), metric(r, "mixed_volume_fraction", 0.5));
+    SCOPED_TRACE(solver);
+    const RunResult r =
+        run_scene("kelvin_helmholtz", solver, 32,
+                  {"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"}, {}, true);
+    auto tracer = [](const Snapshot& s) {
+      long double m = 0;
+      for (std::size_t i = 0; i < s.size(); ++i) m += (long double)s.mass[i] * s.scalar[i];
+      return (double)m;
+    };
+    const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
+    EXPECT_NEAR(tracer(b) / tracer(a), 1.0, 1e-13);
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      ASSERT_GE(b.scalar[i], -1e-12);
+      ASSERT_LE(b.scalar[i], 1 + 1e-12);
+    }
+    EXPECT_GT(metric(r, "mixed_volume_fraction", 2.1), metric(r, "mixed_volume_fraction", 0.5));
   }
 }
 
@@ -434,14 +439,14 @@ TEST(Viscosity, ShearWaveDecaysAtTheViscousRate) {
 // Viscosity and conduction are fluxes: mass, momentum and energy conserved to round-off.
 TEST(Viscosity, ViscosityAndConductionConserve) {
   for (const std::string solver : {"cartesian", "voronoi", "mfm", "mfv"}) {
-  SCOPED_TRACE(solver);
-  const RunResult r = run_scene("kelvin_helmholtz_lecoanet", solver, solver == "cartesian" ? 32 : 16,
-                                {"effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
-                                 "initial.delta_rho=1", "t_end=0.5"});
-  EXPECT_LT(metric(r, "mass_rel_err"), 1e-13);
-  EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
-  EXPECT_LT(metric(r, "momentum_err"), 1e-13);
-  ASSERT_EQ(r.results["effects"].size(), 4u);  // hydro, scalar, viscosity, conduction
+    SCOPED_TRACE(solver);
+    const RunResult r = run_scene("kelvin_helmholtz_lecoanet", solver, solver == "cartesian" ? 32 : 16,
+                                  {"effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
+                                   "initial.delta_rho=1", "t_end=0.5"});
+    EXPECT_LT(metric(r, "mass_rel_err"), 1e-13);
+    EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
+    EXPECT_LT(metric(r, "momentum_err"), 1e-13);
+    ASSERT_EQ(r.results["effects"].size(), 4u);  // hydro, scalar, viscosity, conduction
   }
 }
 
@@ -601,10 +606,9 @@ TEST(Gravity, SphRayleighTaylorMixingLayerGrows) {
 TEST(Scalar, SphParticlesCarryTheirTracerExactly) {
   for (const std::string& f : kFormulations) {
     SCOPED_TRACE(f);
-    const RunResult u = run_scene("kelvin_helmholtz", "sph", 16,
-                                  {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}",
-                                   "t_end=0.5"},
-                                  {f}, true);
+    const RunResult u = run_scene(
+        "kelvin_helmholtz", "sph", 16,
+        {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}", "t_end=0.5"}, {f}, true);
     const Snapshot& su = u.snapshots.back();
     ASSERT_EQ(su.scalar.size(), su.size());
     for (std::size_t i = 0; i < su.size(); ++i) ASSERT_EQ(su.scalar[i], 0.3) << i;
@@ -738,4 +742,3 @@ TEST(Viscosity, SphViscosityAndConductionConserve) {
 
 }  // namespace
 }  // namespace hb
-

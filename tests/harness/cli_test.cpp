@@ -90,16 +90,16 @@ TEST(Cli, BadInputExitsTwoNamingTheKeyAndWritesNothing) {
   struct Case {
     std::string args, key;
   };
-  for (const Case& c : {Case{"run sod --solver cartesian --set gamma=1", "gamma"},
-                        Case{"run sod --solver cartesian --set initial.left.rho=-1", "initial.left.rho"},
-                        Case{"run sod --solver cartesian --n 0", "n"},
-                        Case{"run sod --solver cartesian --set gama=1.4", "gama"},
-                        Case{"run sod --solver cartesian --opt cfl=1.5", "opt.cfl"},
-                        Case{"run sod --solver cartesian --opt kernal=cubic", "opt.kernal"},
-                        Case{"run sod --solver athena", "available: cartesian"},
-                        Case{"run nosuchscene --solver cartesian", "no such scene"},
-                        Case{"run sod --solver cartesian --walltime 1h", "walltime"},
-                        Case{"run sod --solver cartesian --bogus", "--bogus"}}) {
+  for (const Case& c :
+       {Case{"run sod --solver cartesian --set gamma=1", "gamma"},
+        Case{"run sod --solver cartesian --set initial.left.rho=-1", "initial.left.rho"},
+        Case{"run sod --solver cartesian --n 0", "n"}, Case{"run sod --solver cartesian --set gama=1.4", "gama"},
+        Case{"run sod --solver cartesian --opt cfl=1.5", "opt.cfl"},
+        Case{"run sod --solver cartesian --opt kernal=cubic", "opt.kernal"},
+        Case{"run sod --solver athena", "available: cartesian"},
+        Case{"run nosuchscene --solver cartesian", "no such scene"},
+        Case{"run sod --solver cartesian --walltime 1h", "walltime"},
+        Case{"run sod --solver cartesian --bogus", "--bogus"}}) {
     SCOPED_TRACE(c.args);
     const Out o = hb(c.args + " --out " + d.string());
     EXPECT_EQ(o.code, 2) << o.text;

@@ -55,8 +55,8 @@ TEST_P(ExactScoresPerfectly, EveryMetric) {
 INSTANTIATE_TEST_SUITE_P(AllScenesWithExactSolutions, ExactScoresPerfectly,
                          ::testing::Values("sod", "sod_toro1", "sod_arepo", "einfeldt_123", "toro3", "leblanc",
                                            "sound_wave", "sound_wave_2d", "sound_wave_3d", "sound_wave_boost",
-                                           "yee_vortex", "gresho", "gresho_g53", "gresho_boost", "sedov",
-                                           "sedov_2d", "sedov_thesis", "noh_2d", "noh_3d", "cold_flow", "square_slow"));
+                                           "yee_vortex", "gresho", "gresho_g53", "gresho_boost", "sedov", "sedov_2d",
+                                           "sedov_thesis", "noh_2d", "noh_3d", "cold_flow", "square_slow"));
 
 TEST(Metrics, KnownPerturbationScoresItsValue) {
   RunRequest req;

@@ -50,10 +50,10 @@ TEST(ReferenceCli, RiemannStar) {
 
 TEST(ReferenceCli, RiemannProfileBothFlagForms) {
   for (const auto& args :
-       {std::vector<std::string>{"riemann", "--gamma=1.4", "--left=1,0,1", "--right=0.125,0,0.1", "--x0=0.5",
-                                 "--t=0.2", "--x=-0.5:1.5:21"},
-        std::vector<std::string>{"riemann", "--gamma", "1.4", "--left", "1,0,1", "--right", "0.125,0,0.1",
-                                 "--x0", "0.5", "--t", "0.2", "--x", "-0.5:1.5:21"}}) {
+       {std::vector<std::string>{"riemann", "--gamma=1.4", "--left=1,0,1", "--right=0.125,0,0.1", "--x0=0.5", "--t=0.2",
+                                 "--x=-0.5:1.5:21"},
+        std::vector<std::string>{"riemann", "--gamma", "1.4", "--left", "1,0,1", "--right", "0.125,0,0.1", "--x0",
+                                 "0.5", "--t", "0.2", "--x", "-0.5:1.5:21"}}) {
     const auto r = run(args);
     ASSERT_EQ(r.rc, 0) << r.err;
     const auto l = lines(r.out);
@@ -70,15 +70,15 @@ TEST(ReferenceCli, RiemannProfileBothFlagForms) {
 }
 
 TEST(ReferenceCli, RiemannAtTimeZeroIsInitialData) {
-  const auto r = run({"riemann", "--gamma", "1.4", "--left", "1,0,1", "--right", "0.125,0,0.1", "--t", "0",
-                      "--x", "-1:1:3"});
+  const auto r =
+      run({"riemann", "--gamma", "1.4", "--left", "1,0,1", "--right", "0.125,0,0.1", "--t", "0", "--x", "-1:1:3"});
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.out, "x,rho,v,P\n-1,1,0,1\n0,0.125,0,0.1\n1,0.125,0,0.1\n");
 }
 
 TEST(ReferenceCli, Sedov) {
-  const auto r = run({"sedov", "--dim", "3", "--gamma", "1.6666666666666667", "--energy", "1", "--rho", "1",
-                      "--t", "0.05", "--r", "0:0.5:51"});
+  const auto r = run({"sedov", "--dim", "3", "--gamma", "1.6666666666666667", "--energy", "1", "--rho", "1", "--t",
+                      "0.05", "--r", "0:0.5:51"});
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto l = lines(r.out);
   ASSERT_EQ(l.size(), 53u);
@@ -134,8 +134,7 @@ TEST(ReferenceCli, BadArguments) {
       {riemann({"--gamma", "1.4", "--gamma", "1.4", "--star"}), {"--gamma", "more than once"}},
       {riemann({"--gamma"}), {"--gamma", "expected a value"}},
       {{"riemann", "--gamma", "1.4", "--left", "1,0", "--right", "1,0,1", "--star"}, {"--left", "RHO,V,P"}},
-      {{"riemann", "--gamma", "1.4", "--left", "1,0,1", "--right", "1,0,-1", "--star"},
-       {"--right", "P >= 0"}},
+      {{"riemann", "--gamma", "1.4", "--left", "1,0,1", "--right", "1,0,-1", "--star"}, {"--right", "P >= 0"}},
       {{"sedov", "--dim", "4", "--gamma", "1.4", "--energy", "1", "--rho", "1", "--t", "1", "--r", "0:1:2"},
        {"--dim", "1, 2 or 3"}},
       {{"sedov", "--dim", "3", "--gamma", "1.4", "--energy", "1", "--rho", "1", "--t", "0", "--r", "0:1:2"},

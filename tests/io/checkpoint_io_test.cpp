@@ -24,11 +24,10 @@ Checkpoint sample_checkpoint() {
   for (auto& x : big) x = std::exp(30 * U(rng)) * U(rng);
   c.put("solver/state/rho", big);
   c.put("empty_reals", std::vector<double>{});
-  c.put("specials", std::vector<double>{-0.0, std::numeric_limits<double>::denorm_min(),
-                                        std::numeric_limits<double>::infinity(),
-                                        -std::numeric_limits<double>::infinity(),
-                                        std::numeric_limits<double>::quiet_NaN(), 0.1 + 0.2,
-                                        std::numeric_limits<double>::max(), std::nextafter(1.0, 2.0)});
+  c.put("specials",
+        std::vector<double>{-0.0, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::infinity(),
+                            -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN(),
+                            0.1 + 0.2, std::numeric_limits<double>::max(), std::nextafter(1.0, 2.0)});
   c.put_scalar("time", 0.30000000000000004);
   c.put_int("step", 123456789012345LL);
   c.put("ids", std::vector<std::int64_t>{std::numeric_limits<std::int64_t>::min(), -1, 0, 1,

@@ -194,7 +194,8 @@ TEST(SnapshotIo, WriteIsAtomicAndLeavesNoTemporary) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"snap.hdf5"});
   EXPECT_EQ(read_snapshot(path).size(), 20u);
   // An unwritable directory: an error, no file.
-  EXPECT_THROW(write_snapshot(dir.file("no/such/dir/snap.hdf5"), random_snapshot(3, 1, 1), 1.0, {}), std::runtime_error);
+  EXPECT_THROW(write_snapshot(dir.file("no/such/dir/snap.hdf5"), random_snapshot(3, 1, 1), 1.0, {}),
+               std::runtime_error);
 }
 
 TEST(SnapshotIo, BadFilesGiveConfigError) {

@@ -94,7 +94,9 @@ TEST(SnapshotYt, YtOpensSnapshotWithGadgetFrontend) {
   if (!yt_available(dir)) FAIL() << kPython << " with yt not available (apt-get install python3-yt)";
   const Snapshot s = lattice_snapshot(32, 24, 2.5);
   const std::string path = dir.file("snapshot_000.hdf5");
-  nlohmann::json params = {{"scene", "gresho"}, {"gamma", 1.4}, {"box", {{"lo", {0, 0}}, {"hi", {1, 1}}}},
+  nlohmann::json params = {{"scene", "gresho"},
+                           {"gamma", 1.4},
+                           {"box", {{"lo", {0, 0}}, {"hi", {1, 1}}}},
                            {"description", "Gresho–Chan vortex, γ = 1.4"}};
   write_snapshot(path, s, 1.0, params);
   const YtView v = load_with_yt(dir, path);

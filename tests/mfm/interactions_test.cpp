@@ -83,9 +83,9 @@ TEST(StarState, CloseToExactForSmallJumpsAndMirrorSymmetric) {
     EXPECT_NEAR(h.u, e.u, 1e-5);
   }
   const riemann::FaceStateT<0> big[][2] = {
-      {state(1, 0, 1), state(0.125, 0, 0.1)},                 // Sod (Toro test 1)
-      {state(1, 0, 1), state(0.25, 0, 0.1795)},               // the thesis' Sod
-      {state(1, 0.75, 1), state(0.125, 0, 0.1)},              // Toro's modified Sod
+      {state(1, 0, 1), state(0.125, 0, 0.1)},     // Sod (Toro test 1)
+      {state(1, 0, 1), state(0.25, 0, 0.1795)},   // the thesis' Sod
+      {state(1, 0.75, 1), state(0.125, 0, 0.1)},  // Toro's modified Sod
   };
   for (const auto& c : big) {
     const StarState h = star_state(c[0], c[1], g), e = exact_star_state(c[0], c[1], g);

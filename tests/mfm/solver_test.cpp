@@ -57,7 +57,8 @@ void expect_conserved(const std::string& solver, const std::string& scene, int n
   }
   EXPECT_LE(std::abs(b.M - a.M) / a.M, 1e-13) << solver << " " << scene;
   const double pscale = a.M * std::max(a.vmax, a.cmax);
-  for (int d = 0; d < 3; ++d) EXPECT_LE(std::abs(b.P[d] - a.P[d]) / pscale, 1e-12) << solver << " " << scene << " axis " << d;
+  for (int d = 0; d < 3; ++d)
+    EXPECT_LE(std::abs(b.P[d] - a.P[d]) / pscale, 1e-12) << solver << " " << scene << " axis " << d;
   EXPECT_LE(std::abs(b.E - a.E) / a.E, 1e-12) << solver << " " << scene;
   ::testing::Test::RecordProperty(solver + "_" + scene + "_energy_rel_err", std::to_string(std::abs(b.E - a.E) / a.E));
 }
@@ -81,8 +82,10 @@ TEST(MeshlessDeterminism, ThreadCountAndPairStorageDoNotChangeTheResult) {
         auto s = make(solver, sc, {std::string("pair_fluxes=") + mode});
         for (int k = 0; k < 8; ++k) s->advance(1e9);
         const Snapshot v = s->view();
-        if (first) ref = v;
-        else expect_identical(ref, v);
+        if (first)
+          ref = v;
+        else
+          expect_identical(ref, v);
         first = false;
       }
   }

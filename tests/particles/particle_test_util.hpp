@@ -17,7 +17,8 @@ namespace hb::testing {
 class LambdaIc : public InitialCondition {
  public:
   using Field = std::function<double(const Vec3&)>;
-  LambdaIc(Field rho, int stretch_axis = -1, bool smooth = true) : rho_(std::move(rho)), axis_(stretch_axis), smooth_(smooth) {}
+  LambdaIc(Field rho, int stretch_axis = -1, bool smooth = true)
+      : rho_(std::move(rho)), axis_(stretch_axis), smooth_(smooth) {}
   Primitive at(const Vec3& x) const override {
     Primitive w;
     w.rho = rho_(x);
@@ -34,8 +35,9 @@ class LambdaIc : public InitialCondition {
   bool smooth_;
 };
 
-inline Scene make_scene(int dim, int n, std::shared_ptr<const InitialCondition> ic, const std::string& lattice = "glass",
-                        std::uint64_t seed = 1, Vec3 lo = {0, 0, 0}, Vec3 hi = {1, 1, 1}, bool walls = false) {
+inline Scene make_scene(int dim, int n, std::shared_ptr<const InitialCondition> ic,
+                        const std::string& lattice = "glass", std::uint64_t seed = 1, Vec3 lo = {0, 0, 0},
+                        Vec3 hi = {1, 1, 1}, bool walls = false) {
   Scene s;
   s.name = "test";
   s.file = "test-scene";

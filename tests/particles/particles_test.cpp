@@ -106,9 +106,8 @@ TEST(ParticlesMass, TotalMassIsTheIntegralOfRho) {
   };
   const std::vector<Case> cases = {
       {2, 64, [](const Vec3& x) { return x[0] < 0.5 ? 4.0 : 1.0; }, 0, false, 2.5, 1e-12, "2D step"},
-      {2, 48,
-       [](const Vec3& x) { return (x[0] - .5) * (x[0] - .5) + (x[1] - .5) * (x[1] - .5) < 0.04 ? 10.0 : 1.0; }, -1,
-       false, 1 + 9 * kPi * 0.04, 1e-4, "2D disc, chi = 10"},
+      {2, 48, [](const Vec3& x) { return (x[0] - .5) * (x[0] - .5) + (x[1] - .5) * (x[1] - .5) < 0.04 ? 10.0 : 1.0; },
+       -1, false, 1 + 9 * kPi * 0.04, 1e-4, "2D disc, chi = 10"},
       {2, 32, [](const Vec3& x) { return 1 + 0.5 * std::sin(2 * kPi * x[0]) * std::sin(2 * kPi * x[1]); }, -1, true,
        1.0, 1e-9, "2D smooth"},
       {3, 16,

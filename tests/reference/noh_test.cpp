@@ -45,8 +45,7 @@ TEST(Noh, ShockPositionAndPreShockState) {
       const auto a = noh(d, g, rs * (1 + 1e-13), t), b = noh(d, g, rs * (1 - 1e-13), t);
       const double Ea = a.P / (g - 1) + 0.5 * a.rho * a.u * a.u, Eb = b.P / (g - 1) + 0.5 * b.rho * b.u * b.u;
       EXPECT_NEAR(b.rho * b.u - a.rho * a.u, D * (b.rho - a.rho), 1e-9 * b.rho);
-      EXPECT_NEAR(b.rho * b.u * b.u + b.P - a.rho * a.u * a.u - a.P, D * (b.rho * b.u - a.rho * a.u),
-                  1e-9 * b.rho);
+      EXPECT_NEAR(b.rho * b.u * b.u + b.P - a.rho * a.u * a.u - a.P, D * (b.rho * b.u - a.rho * a.u), 1e-9 * b.rho);
       EXPECT_NEAR((Eb + b.P) * b.u - (Ea + a.P) * a.u, D * (Eb - Ea), 1e-9 * b.rho);
     }
   }

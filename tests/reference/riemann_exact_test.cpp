@@ -17,8 +17,7 @@ namespace {
 // |value - printed| <= half a unit in the last printed decimal.
 void expect_printed(double value, double printed, int decimals, const char* what) {
   const double half_ulp = 0.5 * std::pow(10.0, -decimals) * (1 + 1e-9);
-  EXPECT_LE(std::abs(value - printed), half_ulp)
-      << what << ": computed " << value << ", Toro prints " << printed;
+  EXPECT_LE(std::abs(value - printed), half_ulp) << what << ": computed " << value << ", Toro prints " << printed;
 }
 
 struct ToroRow {
@@ -123,8 +122,7 @@ TEST(RiemannExact, WaveRelationsOnRandomStates) {
       if (ps > K.P) return (ps - K.P) * std::sqrt(2 / ((g + 1) * K.rho) / (ps + (g - 1) / (g + 1) * K.P));
       return 2 * c / (g - 1) * (std::pow(ps / K.P, (g - 1) / (2 * g)) - 1);
     };
-    const double scale =
-        std::abs(L.u) + std::abs(R.u) + std::sqrt(g * L.P / L.rho) + std::sqrt(g * R.P / R.rho);
+    const double scale = std::abs(L.u) + std::abs(R.u) + std::sqrt(g * L.P / L.rho) + std::sqrt(g * R.P / R.rho);
     EXPECT_NEAR(L.u - curve(L), us, 1e-9 * scale);
     EXPECT_NEAR(R.u + curve(R), us, 1e-9 * scale);
 
@@ -139,8 +137,7 @@ TEST(RiemannExact, WaveRelationsOnRandomStates) {
         const double e0 = K.P / (g - 1) + 0.5 * K.rho * K.u * K.u;
         const double e1 = ps / (g - 1) + 0.5 * rho_s * us * us;
         const double mass[2] = {rho_s * us - K.rho * K.u, S * (rho_s - K.rho)};
-        const double mom[2] = {rho_s * us * us + ps - K.rho * K.u * K.u - K.P,
-                               S * (rho_s * us - K.rho * K.u)};
+        const double mom[2] = {rho_s * us * us + ps - K.rho * K.u * K.u - K.P, S * (rho_s * us - K.rho * K.u)};
         const double en[2] = {(e1 + ps) * us - (e0 + K.P) * K.u, S * (e1 - e0)};
         const double vs = std::abs(S) + std::abs(us) + std::abs(K.u);
         EXPECT_NEAR(mass[0], mass[1], 1e-10 * vs * (rho_s + K.rho));

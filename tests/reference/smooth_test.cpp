@@ -99,7 +99,6 @@ TEST(YeeVortex, RadialBalanceAndIsentropy) {
   EXPECT_NEAR(far.vy, 0, 1e-14);
   // Centre: T0 = 1 - (g-1) beta^2 e / (8 g pi^2) = 0.754..., rho0 = T0^2.5 < 1.
   const auto c = yee_vortex(0, 0, beta, g);
-  EXPECT_NEAR(c.P / c.rho, 1 - 0.4 * 25 * std::exp(1.0) / (8 * 1.4 * std::numbers::pi * std::numbers::pi),
-              1e-14);
+  EXPECT_NEAR(c.P / c.rho, 1 - 0.4 * 25 * std::exp(1.0) / (8 * 1.4 * std::numbers::pi * std::numbers::pi), 1e-14);
   EXPECT_LT(c.rho, 0.5);
 }

@@ -43,18 +43,20 @@ std::string digest(const std::vector<T>& v) {
 }
 
 json digests(const hb::Snapshot& s) {
-  return {{"x", digest(s.x)},     {"v", digest(s.v)},   {"volume", digest(s.volume)}, {"mass", digest(s.mass)},
-          {"rho", digest(s.rho)}, {"P", digest(s.P)},   {"u", digest(s.u)},           {"h", digest(s.h)},
-          {"id", digest(s.id)},   {"scalar", digest(s.scalar)}, {"time", s.time}};
+  return {{"x", digest(s.x)},           {"v", digest(s.v)},     {"volume", digest(s.volume)},
+          {"mass", digest(s.mass)},     {"rho", digest(s.rho)}, {"P", digest(s.P)},
+          {"u", digest(s.u)},           {"h", digest(s.h)},     {"id", digest(s.id)},
+          {"scalar", digest(s.scalar)}, {"time", s.time}};
 }
 
 // What a run must reproduce: no timings, no machine, no paths.
 json fingerprint(const hb::RunResult& r) {
   const json& R = r.results;
-  json f = {{"status", R["status"]},   {"steps", R["steps"]},       {"element_updates", R["element_updates"]},
-            {"counters", R["counters"]}, {"summary", R["summary"]}, {"label", R["label"]},
-            {"outputs", json::array()}, {"snapshots", json::array()}};
-  for (auto& o : R["outputs"]) f["outputs"].push_back({{"time", o["time"]}, {"step", o["step"]}, {"metrics", o["metrics"]}});
+  json f = {{"status", R["status"]},     {"steps", R["steps"]},       {"element_updates", R["element_updates"]},
+            {"counters", R["counters"]}, {"summary", R["summary"]},   {"label", R["label"]},
+            {"outputs", json::array()},  {"snapshots", json::array()}};
+  for (auto& o : R["outputs"])
+    f["outputs"].push_back({{"time", o["time"]}, {"step", o["step"]}, {"metrics", o["metrics"]}});
   for (auto& s : r.snapshots) f["snapshots"].push_back(digests(s));
   // Through text and back: what is compared is what the file holds (NaN as null, doubles round-trip).
   return json::parse(f.dump());
@@ -82,7 +84,8 @@ hb::RunResult run_entry(const json& e) {
 
 // The first difference between two fingerprints, as a key path.
 std::string first_difference(const json& want, const json& got, const std::string& path = "") {
-  if (want.type() != got.type()) return path + " (" + want.dump().substr(0, 80) + " vs " + got.dump().substr(0, 80) + ")";
+  if (want.type() != got.type())
+    return path + " (" + want.dump().substr(0, 80) + " vs " + got.dump().substr(0, 80) + ")";
   if (want.is_object()) {
     for (auto& [k, v] : want.items()) {
       if (!got.contains(k)) return path + "/" + k + " (missing)";
@@ -94,7 +97,8 @@ std::string first_difference(const json& want, const json& got, const std::strin
     return "";
   }
   if (want.is_array()) {
-    if (want.size() != got.size()) return path + " (size " + std::to_string(want.size()) + " vs " + std::to_string(got.size()) + ")";
+    if (want.size() != got.size())
+      return path + " (size " + std::to_string(want.size()) + " vs " + std::to_string(got.size()) + ")";
     for (std::size_t i = 0; i < want.size(); ++i) {
       const std::string d = first_difference(want[i], got[i], path + "/" + std::to_string(i));
       if (!d.empty()) return d;

@@ -40,7 +40,9 @@ TEST(RegressionGuard, QuickCiSubsetMatchesTheCommittedBaseline) {
   ASSERT_TRUE(fs::exists(baseline)) << baseline;
 
   std::string out;
-  ASSERT_EQ(hydrobench({"sweep", "--suite", "ci", "--tier", "quick", "--jobs", "1", "--out", (dir / "ci").string()}, &out), 0) << out;
+  ASSERT_EQ(
+      hydrobench({"sweep", "--suite", "ci", "--tier", "quick", "--jobs", "1", "--out", (dir / "ci").string()}, &out), 0)
+      << out;
   const std::string results = (dir / "ci" / "results.json").string();
   const int rc = hydrobench({"check", results, "--baseline", baseline}, &out);
   EXPECT_EQ(rc, 0) << "accuracy regressed against " << baseline << ":\n" << out;

@@ -19,16 +19,29 @@ namespace {
 
 // A merged sweep document with two runs, as harness/sweep.cpp writes it.
 json sweep_doc() {
-  json sod = {{"status", "completed"},
-              {"summary", {{"l1_density", 0.01}, {"mass_rel_err", 1e-16}, {"shock_width", 3.0}, {"postshock_density", 15.0}}}};
+  json sod = {
+      {"status", "completed"},
+      {"summary", {{"l1_density", 0.01}, {"mass_rel_err", 1e-16}, {"shock_width", 3.0}, {"postshock_density", 15.0}}}};
   json gresho = {{"status", "completed"}, {"summary", {{"vphi_peak_retention", 0.9}, {"l1_vphi", 0.02}}}};
   return {{"schema", "hydrobench.sweep/1"},
           {"tier", "quick"},
           {"runs",
-           {{{"scene", "sod"}, {"label", "cartesian"}, {"n", 32}, {"seed", -1}, {"roles", {"tier"}}, {"dir", "sod/cartesian/n32"},
-             {"status", "completed"}, {"results", sod}},
-            {{"scene", "gresho"}, {"label", "cartesian"}, {"n", 16}, {"seed", -1}, {"roles", {"tier"}},
-             {"dir", "gresho/cartesian/n16"}, {"status", "completed"}, {"results", gresho}}}}};
+           {{{"scene", "sod"},
+             {"label", "cartesian"},
+             {"n", 32},
+             {"seed", -1},
+             {"roles", {"tier"}},
+             {"dir", "sod/cartesian/n32"},
+             {"status", "completed"},
+             {"results", sod}},
+            {{"scene", "gresho"},
+             {"label", "cartesian"},
+             {"n", 16},
+             {"seed", -1},
+             {"roles", {"tier"}},
+             {"dir", "gresho/cartesian/n16"},
+             {"status", "completed"},
+             {"results", gresho}}}}};
 }
 
 std::string write(const fs::path& p, const json& j) {

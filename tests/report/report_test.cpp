@@ -53,7 +53,7 @@ TEST(Report, TinySweepWritesReportWithFiguresAndWithoutGnuplot) {
   // Layout: DIR/<scene>/<label>/n<N>/results.json and the merged DIR/results.json.
   EXPECT_TRUE(fs::exists(dir / "sod" / first_label() / "n16" / "results.json"));
   EXPECT_TRUE(fs::exists(dir / "sod" / first_label() / "n24" / "results.json"));
-  EXPECT_TRUE(fs::exists(dir / "sod" / first_label() / "n16" / "snapshot_000.h5"));  // the tier run keeps snapshots
+  EXPECT_TRUE(fs::exists(dir / "sod" / first_label() / "n16" / "snapshot_000.h5"));   // the tier run keeps snapshots
   EXPECT_FALSE(fs::exists(dir / "sod" / first_label() / "n24" / "snapshot_000.h5"));  // ladder runs do not
   const SweepData d = load_sweep_data(dir.string());
   EXPECT_EQ((int)d.runs.size(), s.total);
@@ -75,7 +75,8 @@ TEST(Report, TinySweepWritesReportWithFiguresAndWithoutGnuplot) {
   EXPECT_NE(l4.find("compiler:"), std::string::npos) << l4;
   EXPECT_NE(l5.find("commit:"), std::string::npos) << l5;
   EXPECT_NE(md.find("tier: quick"), std::string::npos);
-  for (const char* sec : {"## Thesis comparison", "## What accuracy costs", "## Stability matrix", "## Thesis figures", "## Every run"})
+  for (const char* sec :
+       {"## Thesis comparison", "## What accuracy costs", "## Stability matrix", "## Thesis figures", "## Every run"})
     EXPECT_NE(md.find(sec), std::string::npos) << sec;
   EXPECT_NE(md.find("| voronoi |"), std::string::npos);  // a visible column, available or not
   EXPECT_NE(md.find("thesis MFM"), std::string::npos);   // the published values beside ours

@@ -139,7 +139,8 @@ TEST(SweepPlan, BudgetSkipsRunsAboveTheSolversElementCap) {
   EXPECT_TRUE(std::any_of(p.skipped.begin(), p.skipped.end(), [](const std::string& s) {
     return s.find("gresho / exact / N=32") != std::string::npos && s.find("budget") != std::string::npos;
   }));
-  EXPECT_TRUE(std::any_of(p.runs.begin(), p.runs.end(), [](const PlannedRun& r) { return r.scene == "sod_toro1" && r.n == 32; }));
+  EXPECT_TRUE(std::any_of(p.runs.begin(), p.runs.end(),
+                          [](const PlannedRun& r) { return r.scene == "sod_toro1" && r.n == 32; }));
 }
 
 TEST(Sweep, FailuresAreRecordedAndTheSweepGoesOn) {
@@ -277,7 +278,8 @@ TEST(SweepPlan, SceneSpecificConfigurationsRunOnTheirScenesOnly) {
   for (auto& c : p.configs)
     if (c.config.solver == "cartesian") mc = &c;
   ASSERT_NE(mc, nullptr);
-  EXPECT_EQ(std::set<std::string>(mc->only_scenes.begin(), mc->only_scenes.end()), (std::set<std::string>{"gresho", "sod_toro1"}));
+  EXPECT_EQ(std::set<std::string>(mc->only_scenes.begin(), mc->only_scenes.end()),
+            (std::set<std::string>{"gresho", "sod_toro1"}));
   ASSERT_NE(config(p, "exact"), nullptr);
   EXPECT_TRUE(config(p, "exact")->only_scenes.empty());  // already a whole column: stays one
   std::set<std::string> mc_scenes, exact_scenes;
@@ -336,7 +338,8 @@ TEST(Suites, BadTierEntriesNameTheirKeyPath) {
   const fs::path dir = test::fresh_dir("bad_suites");
   auto key_of = [&](const std::string& extra) {
     const fs::path file = dir / "suites.json";
-    std::ofstream(file) << R"({"suites": {"a": {"scenes": ["sod"]}}, "solvers": {"quick": ["exact"]}, )" << extra << "}";
+    std::ofstream(file) << R"({"suites": {"a": {"scenes": ["sod"]}}, "solvers": {"quick": ["exact"]}, )" << extra
+                        << "}";
     try {
       load_suites(file.string());
     } catch (const ConfigError& e) {

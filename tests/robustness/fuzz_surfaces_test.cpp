@@ -26,8 +26,8 @@ const fs::path kCorpus = fs::path(HB_SOURCE_DIR) / "tests/robustness/corpus";
 
 std::vector<std::string> hostile_values() {
   std::vector<std::string> v = json::parse(read_text(kCorpus / "hostile_values.json")).get<std::vector<std::string>>();
-  v.push_back("caf\xe9");         // not UTF-8
-  v.push_back("\xff\xfe\x00x");   // not UTF-8, with a NUL cut short by C strings
+  v.push_back("caf\xe9");        // not UTF-8
+  v.push_back("\xff\xfe\x00x");  // not UTF-8, with a NUL cut short by C strings
   v.push_back(std::string(5000, '9'));
   v.push_back(std::string(3000, '['));
   return v;
@@ -57,7 +57,8 @@ Tally& tally() {
 }
 
 // The common contract: no signal; a documented status; an error says so.
-void expect_clean(const std::string& surface, const std::string& what, const ProcResult& r, std::initializer_list<int> allowed) {
+void expect_clean(const std::string& surface, const std::string& what, const ProcResult& r,
+                  std::initializer_list<int> allowed) {
   tally().add(surface, r);
   SCOPED_TRACE(surface + ": " + what.substr(0, 300));
   ASSERT_FALSE(r.crashed()) << r.describe();
@@ -89,7 +90,8 @@ TEST(FuzzSurfaces, CommandLine) {
   std::mt19937_64 rng(20261223);
   const auto hostile = hostile_values();
   std::vector<std::vector<std::string>> seeds;
-  for (auto& l : lines_of(kCorpus / "command_lines.jsonl")) seeds.push_back(json::parse(l).get<std::vector<std::string>>());
+  for (auto& l : lines_of(kCorpus / "command_lines.jsonl"))
+    seeds.push_back(json::parse(l).get<std::vector<std::string>>());
   const fs::path d = scratch("fuzz_cli");
   const ProcOptions in_scratch = in_dir(d.string(), {{"HYDROBENCH_GNUPLOT", "/nonexistent"}});
   int k = 0;
@@ -98,12 +100,17 @@ TEST(FuzzSurfaces, CommandLine) {
     std::vector<std::string> a = seeds[rng() % seeds.size()];
     const int kind = int(rng() % 4);
     const std::size_t at = 1 + rng() % std::max<std::size_t>(1, a.size() - 1);
-    if (kind == 0 && a.size() > 1) a.erase(a.begin() + std::min(at, a.size() - 1));
-    else if (kind == 1 && at < a.size()) a[at] = hostile[rng() % hostile.size()];
-    else if (kind == 2 && at < a.size()) a.insert(a.begin() + at, a[at]);
-    else a.push_back(hostile[rng() % hostile.size()]);
+    if (kind == 0 && a.size() > 1)
+      a.erase(a.begin() + std::min(at, a.size() - 1));
+    else if (kind == 1 && at < a.size())
+      a[at] = hostile[rng() % hostile.size()];
+    else if (kind == 2 && at < a.size())
+      a.insert(a.begin() + at, a[at]);
+    else
+      a.push_back(hostile[rng() % hostile.size()]);
     // Nothing may compute for long or write outside the scratch directory: runs and sweeps stay dry.
-    if ((a[0] == "run" || a[0] == "sweep") && std::find(a.begin(), a.end(), "--dry-run") == a.end()) a.push_back("--dry-run");
+    if ((a[0] == "run" || a[0] == "sweep") && std::find(a.begin(), a.end(), "--dry-run") == a.end())
+      a.push_back("--dry-run");
     expect_clean("command line", join(a), hydrobench(a, in_scratch), {0, 1, 2, 4});
   }
   EXPECT_FALSE(fs::exists(d / "pwned"));
@@ -115,17 +122,21 @@ TEST(FuzzSurfaces, SetValues) {
   std::mt19937_64 rng(7001);
   const auto hostile = hostile_values();
   const auto seeds = lines_of(kCorpus / "set_assignments.txt");
-  const std::vector<std::string> scenes = {"sod", "gresho", "sedov", "kelvin_helmholtz", "noh_2d", "blob_2d", "rayleigh_taylor"};
+  const std::vector<std::string> scenes = {"sod",    "gresho",  "sedov",          "kelvin_helmholtz",
+                                           "noh_2d", "blob_2d", "rayleigh_taylor"};
   int k = 0;
   for (auto& s : seeds)
     expect_clean("--set", s, hydrobench({"run", "sod", "--solver", "cartesian", "--dry-run", "--set", s}), {0, 2}), ++k;
   for (; k < 120; ++k) {
     std::string s = seeds[rng() % seeds.size()];
     const auto eq = s.find('=');
-    if (rng() % 4 == 0) s = hostile[rng() % hostile.size()] + s.substr(eq);   // a hostile key path
-    else s = s.substr(0, eq + 1) + hostile[rng() % hostile.size()];           // a hostile value
+    if (rng() % 4 == 0)
+      s = hostile[rng() % hostile.size()] + s.substr(eq);  // a hostile key path
+    else
+      s = s.substr(0, eq + 1) + hostile[rng() % hostile.size()];  // a hostile value
     const std::string scene = scenes[rng() % scenes.size()];
-    expect_clean("--set", scene + " " + s, hydrobench({"run", scene, "--solver", "cartesian", "--dry-run", "--set", s}), {0, 2});
+    expect_clean("--set", scene + " " + s, hydrobench({"run", scene, "--solver", "cartesian", "--dry-run", "--set", s}),
+                 {0, 2});
   }
   report_surface("--set", 120);
 }
@@ -141,13 +152,17 @@ TEST(FuzzSurfaces, SceneFileBytes) {
   for (int k = 0; k < 100; ++k) {
     std::string text = read_text(scenes[rng() % scenes.size()]);
     const int kind = int(rng() % 3);
-    if (kind == 0) text.resize(rng() % text.size());                                        // truncated
-    else if (kind == 1) text[rng() % text.size()] ^= char(1u << (rng() % 8));               // a bit flipped
-    else text.insert(rng() % text.size(), hostile_values()[rng() % hostile_values().size()]);  // text spliced in
+    if (kind == 0)
+      text.resize(rng() % text.size());  // truncated
+    else if (kind == 1)
+      text[rng() % text.size()] ^= char(1u << (rng() % 8));  // a bit flipped
+    else
+      text.insert(rng() % text.size(), hostile_values()[rng() % hostile_values().size()]);  // text spliced in
     const fs::path f = d / ("case" + std::to_string(k) + ".json");
     write_text(f, text);
     // A parent named in the damaged file is looked up beside it or in problems/: both are fine.
-    expect_clean("scene file", f.string(), hydrobench({"run", f.string(), "--solver", "cartesian", "--dry-run"}), {0, 2});
+    expect_clean("scene file", f.string(), hydrobench({"run", f.string(), "--solver", "cartesian", "--dry-run"}),
+                 {0, 2});
   }
   fs::remove_all(d);
   report_surface("scene file", 100);
@@ -155,15 +170,18 @@ TEST(FuzzSurfaces, SceneFileBytes) {
 
 TEST(FuzzSurfaces, CheckpointFiles) {
   const fs::path d = scratch("fuzz_ckpt");
-  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--max-steps", "3", "--out", (d / "seed").string(),
-                        "--quiet", "--no-snapshots"}).exit_code, 0);
+  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--max-steps", "3", "--out",
+                        (d / "seed").string(), "--quiet", "--no-snapshots"})
+                .exit_code,
+            0);
   const fs::path seed = d / "seed/checkpoint.h5";
   const std::string bytes = read_text(seed);
   const hb::Checkpoint good = hb::read_checkpoint(seed.string());
   std::mt19937_64 rng(99);
   auto restart = [&](const fs::path& f, const std::string& what, int k) {
     const fs::path out = d / ("out" + std::to_string(k));
-    const ProcResult r = hydrobench({"run", "--restart", f.string(), "--out", out.string(), "--max-steps", "2", "--quiet", "--no-snapshots"});
+    const ProcResult r = hydrobench(
+        {"run", "--restart", f.string(), "--out", out.string(), "--max-steps", "2", "--quiet", "--no-snapshots"});
     expect_clean("checkpoint", what, r, {0, 2, 3, 4});
     // Refused: nothing written for it.
     if (r.exit_code == 2) {
@@ -244,7 +262,9 @@ TEST(FuzzSurfaces, CheckpointFiles) {
 
 TEST(FuzzSurfaces, ResultsFilesForReportAndCheck) {
   const fs::path d = scratch("fuzz_results");
-  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "seed").string(), "--quiet"}).exit_code, 0);
+  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "seed").string(), "--quiet"})
+                .exit_code,
+            0);
   const json good = json::parse(read_text(d / "seed/results.json"));
   std::vector<json::json_pointer> leaves;
   std::function<void(const json&, const std::string&)> walk = [&](const json& j, const std::string& p) {
@@ -257,7 +277,8 @@ TEST(FuzzSurfaces, ResultsFilesForReportAndCheck) {
   };
   walk(good, "");
   const fs::path base = d / "base.json";
-  ASSERT_EQ(hydrobench({"baseline", "update", (d / "seed/results.json").string(), "--out", base.string()}).exit_code, 0);
+  ASSERT_EQ(hydrobench({"baseline", "update", (d / "seed/results.json").string(), "--out", base.string()}).exit_code,
+            0);
   ASSERT_EQ(hydrobench({"check", (d / "seed/results.json").string(), "--baseline", base.string()}).exit_code, 0);
   const json good_base = json::parse(read_text(base));
   std::vector<json::json_pointer> base_leaves;
@@ -271,14 +292,16 @@ TEST(FuzzSurfaces, ResultsFilesForReportAndCheck) {
   const auto hostile = hostile_values();
   std::mt19937_64 rng(31337);
   const ProcOptions no_gnuplot = in_dir(d.string(), {{"HYDROBENCH_GNUPLOT", "/nonexistent"}});
-  const json replacements[] = {json::object(), json::array(), json(nullptr), json(-1), json(1e308), json("x"), json(true),
-                               json::array({json::object()})};
+  const json replacements[] = {json::object(), json::array(), json(nullptr), json(-1),
+                               json(1e308),    json("x"),     json(true),    json::array({json::object()})};
   for (int k = 0; k < 90; ++k) {
     json R = good;
     const auto& p = leaves[rng() % leaves.size()];
     std::string what;
     switch (rng() % 4) {
-      case 0: R[p] = replacements[rng() % 8], what = "type at " + p.to_string(); break;
+      case 0:
+        R[p] = replacements[rng() % 8], what = "type at " + p.to_string();
+        break;
       case 1: {
         const std::string h = hostile[rng() % hostile.size()];
         try {
@@ -318,8 +341,7 @@ TEST(FuzzSurfaces, ResultsFilesForReportAndCheck) {
     write_text(run / "results.json", text);
     const ProcResult r = hydrobench({"report", run.string()}, no_gnuplot);
     expect_clean("results file (report)", what, r, {0, 2});
-    for (auto& e : fs::recursive_directory_iterator(d))
-      EXPECT_NE(e.path().filename(), "pwned") << what;
+    for (auto& e : fs::recursive_directory_iterator(d)) EXPECT_NE(e.path().filename(), "pwned") << what;
     if (r.exit_code == 0)
       for (auto& e : fs::recursive_directory_iterator(run))
         if (e.path().extension() == ".gp") {
@@ -329,13 +351,16 @@ TEST(FuzzSurfaces, ResultsFilesForReportAndCheck) {
         }
     // The same results file checked against the seed's baseline; and a damaged baseline.
     if (k % 3 == 0) {
-      const ProcResult c = hydrobench({"check", (run / "results.json").string(), "--baseline", base.string()}, no_gnuplot);
+      const ProcResult c =
+          hydrobench({"check", (run / "results.json").string(), "--baseline", base.string()}, no_gnuplot);
       expect_clean("results file (check)", what, c, {0, 1, 2});
       json B = good_base;
       const auto& bp = base_leaves[rng() % base_leaves.size()];
-      B[bp] = rng() % 2 ? replacements[rng() % 8] : json(hostile[rng() % hostile.size()].substr(0, 3) == "caf" ? "x" : "\u0007");
+      B[bp] = rng() % 2 ? replacements[rng() % 8]
+                        : json(hostile[rng() % hostile.size()].substr(0, 3) == "caf" ? "x" : "\u0007");
       write_text(d / "bad_base.json", B.dump());
-      const ProcResult b = hydrobench({"check", (d / "seed/results.json").string(), "--baseline", (d / "bad_base.json").string()}, no_gnuplot);
+      const ProcResult b = hydrobench(
+          {"check", (d / "seed/results.json").string(), "--baseline", (d / "bad_base.json").string()}, no_gnuplot);
       expect_clean("baseline file (check)", "baseline " + bp.to_string(), b, {0, 1, 2});
     }
   }
@@ -344,4 +369,3 @@ TEST(FuzzSurfaces, ResultsFilesForReportAndCheck) {
   report_surface("results file (check)", 30);
   report_surface("baseline file (check)", 30);
 }
-

@@ -59,10 +59,12 @@ TEST(Hardening, GnuplotStringsAreOneInertLine) {
 
 TEST(Hardening, ReportRefusesALabelThatWouldRunACommand) {
   const fs::path d = scratch("inject");
-  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "run").string(), "--quiet"}).exit_code, 0);
+  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "run").string(), "--quiet"})
+                .exit_code,
+            0);
   const json good = read_json(d / "run/results.json");
-  for (const std::string label : {"cartesian\n!touch pwned\n", "cartesian`touch pwned`", "cartesian' . system('touch pwned') . '",
-                                  "<script>alert(1)</script>"}) {
+  for (const std::string label : {"cartesian\n!touch pwned\n", "cartesian`touch pwned`",
+                                  "cartesian' . system('touch pwned') . '", "<script>alert(1)</script>"}) {
     SCOPED_TRACE(label);
     json R = good;
     R["label"] = label;
@@ -96,7 +98,8 @@ TEST(Hardening, MarkdownCarriesNoRawHtml) {
   s.figures({{"figures/x.png", "<svg onload=alert(1)>", false, ""}});
   doc.sections.push_back(s);
   const std::string md = hb::render_markdown(doc);
-  for (const char* tag : {"<script", "<img", "<i>", "<iframe", "<svg", "<b>"}) EXPECT_EQ(md.find(tag), std::string::npos) << tag << "\n" << md;
+  for (const char* tag : {"<script", "<img", "<i>", "<iframe", "<svg", "<b>"})
+    EXPECT_EQ(md.find(tag), std::string::npos) << tag << "\n" << md;
   EXPECT_EQ(md.find("\n# not a heading"), std::string::npos) << md;
   EXPECT_NE(md.find("&lt;script&gt;"), std::string::npos) << md;
 }
@@ -109,9 +112,10 @@ TEST(Hardening, VacuumRiemannProblemEndsWithItsMetricsRecordedAsUnavailable) {
     for (const std::string v : {"5", "50"}) {
       SCOPED_TRACE(solver + " ±" + v);
       const fs::path out = d / (solver + v);
-      const ProcResult r = hydrobench({"run", "sod_toro1", "--solver", solver, "--n", "64", "--set", "initial.left.v=[-" + v + "]",
-                                       "--set", "initial.right.v=[" + v + "]", "--set", "initial.left.P=1e-6", "--set",
-                                       "initial.right.P=1e-6", "--out", out.string(), "--quiet", "--no-snapshots"});
+      const ProcResult r =
+          hydrobench({"run", "sod_toro1", "--solver", solver, "--n", "64", "--set", "initial.left.v=[-" + v + "]",
+                      "--set", "initial.right.v=[" + v + "]", "--set", "initial.left.P=1e-6", "--set",
+                      "initial.right.P=1e-6", "--out", out.string(), "--quiet", "--no-snapshots"});
       ASSERT_FALSE(r.crashed()) << r.describe();
       EXPECT_EQ(r.exit_code, 0) << r.describe();
       const json R = read_json(out / "results.json");
@@ -130,14 +134,16 @@ TEST(Hardening, VacuumRiemannProblemEndsWithItsMetricsRecordedAsUnavailable) {
 TEST(Hardening, DiskFullIsAnIoErrorThatKeepsTheLastCheckpoint) {
   const fs::path d = scratch("full");
   const fs::path run = d / "run";
-  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "2000", "--max-steps", "5", "--out", run.string(), "--quiet",
-                        "--no-snapshots"}).exit_code, 0);
+  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "2000", "--max-steps", "5", "--out", run.string(),
+                        "--quiet", "--no-snapshots"})
+                .exit_code,
+            0);
   ASSERT_TRUE(fs::exists(run / "checkpoint.h5"));
   const std::string before = read_text(run / "checkpoint.h5");
   ASSERT_GT(before.size(), 60000u);
   // Every file write past 50 KB fails with EFBIG (SIGXFSZ ignored), as on a full disk.
-  const ProcResult r = hydrobench({"run", "--restart", (run / "checkpoint.h5").string(), "--out", run.string(), "--quiet",
-                                   "--checkpoint-every", "0.001"},
+  const ProcResult r = hydrobench({"run", "--restart", (run / "checkpoint.h5").string(), "--out", run.string(),
+                                   "--quiet", "--checkpoint-every", "0.001"},
                                   file_size_limit(50000));
   ASSERT_FALSE(r.crashed()) << r.describe();
   EXPECT_EQ(r.exit_code, 4) << r.describe();
@@ -148,8 +154,9 @@ TEST(Hardening, DiskFullIsAnIoErrorThatKeepsTheLastCheckpoint) {
   EXPECT_TRUE(leftover_temporaries(d).empty());
   EXPECT_FALSE(fs::exists(run / ".hydrobench.lock"));
   // A snapshot that does not fit either.
-  const ProcResult s = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "4000", "--out", (d / "snap").string(), "--quiet"},
-                                  file_size_limit(50000));
+  const ProcResult s =
+      hydrobench({"run", "sod", "--solver", "cartesian", "--n", "4000", "--out", (d / "snap").string(), "--quiet"},
+                 file_size_limit(50000));
   ASSERT_FALSE(s.crashed()) << s.describe();
   EXPECT_EQ(s.exit_code, 4) << s.describe();
   EXPECT_TRUE(leftover_temporaries(d).empty());
@@ -158,11 +165,13 @@ TEST(Hardening, DiskFullIsAnIoErrorThatKeepsTheLastCheckpoint) {
 
 TEST(Hardening, DiskFullOnARealSmallFileSystem) {
   const fs::path d = scratch("tmpfs");
-  if (::geteuid() != 0 || std::system(("mount -t tmpfs -o size=256k hbtest " + d.string() + " 2>/dev/null").c_str()) != 0) {
+  if (::geteuid() != 0 ||
+      std::system(("mount -t tmpfs -o size=256k hbtest " + d.string() + " 2>/dev/null").c_str()) != 0) {
     fs::remove_all(d);
     GTEST_SKIP() << "no tmpfs can be mounted here (needs root and a mount namespace that allows it)";
   }
-  const ProcResult r = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "6000", "--out", (d / "run").string(), "--quiet"});
+  const ProcResult r =
+      hydrobench({"run", "sod", "--solver", "cartesian", "--n", "6000", "--out", (d / "run").string(), "--quiet"});
   std::printf("tmpfs of 256 KiB: %s\n", r.describe().substr(0, 200).c_str());
   EXPECT_FALSE(r.crashed()) << r.describe();
   EXPECT_EQ(r.exit_code, 4) << r.describe();
@@ -180,7 +189,8 @@ TEST(Hardening, ParentCycleIsRefusedNamingTheCycle) {
   write_text(home / "problems/a.json", R"({"parent": "b", "description": "a"})");
   write_text(home / "problems/b.json", R"({"parent": "a", "description": "b"})");
   const ProcOptions o = with_env({{"HYDROBENCH_HOME", home.string()}});
-  for (const auto& args : std::vector<std::vector<std::string>>{{"run", "a", "--solver", "cartesian", "--dry-run"}, {"list", "scenes"}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"run", "a", "--solver", "cartesian", "--dry-run"}, {"list", "scenes"}}) {
     const ProcResult r = hydrobench(args, o);
     ASSERT_FALSE(r.crashed()) << r.describe();
     EXPECT_EQ(r.exit_code, 2) << r.describe();
@@ -202,7 +212,8 @@ TEST(Hardening, DeepJsonIsRefusedWhileParsing) {
   EXPECT_NE(r.output.find("deep.json"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("256"), std::string::npos) << r.output;
   // (one argument holds at most 128 KiB: 60 000 levels)
-  r = hydrobench({"run", "sod", "--solver", "cartesian", "--dry-run", "--set", "notes=" + std::string(60000, '[') + std::string(60000, ']')});
+  r = hydrobench({"run", "sod", "--solver", "cartesian", "--dry-run", "--set",
+                  "notes=" + std::string(60000, '[') + std::string(60000, ']')});
   ASSERT_FALSE(r.crashed()) << r.describe();
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   // A results file handed to `report`.
@@ -239,20 +250,22 @@ TEST(Hardening, AtomicWriterNeverWritesThroughAPlantedLink) {
 
 TEST(Hardening, RestartRefusesWhatWouldChangeThePhysics) {
   const fs::path d = scratch("restart");
-  ASSERT_EQ(hydrobench({"run", "gresho", "--solver", "cartesian", "--n", "16", "--max-steps", "3", "--out", d.string(), "--quiet",
-                        "--no-snapshots"}).exit_code, 0);
+  ASSERT_EQ(hydrobench({"run", "gresho", "--solver", "cartesian", "--n", "16", "--max-steps", "3", "--out", d.string(),
+                        "--quiet", "--no-snapshots"})
+                .exit_code,
+            0);
   const std::string ck = (d / "checkpoint.h5").string();
   struct Case {
     std::vector<std::string> args;
     std::string names;
   };
   for (const Case& c : std::vector<Case>{{{"sod", "--solver", "mfm", "--n", "16"}, "gresho"},
-                                          {{"--solver", "mfm"}, "cartesian"},
-                                          {{"--n", "32"}, "16"},
-                                          {{"--tier", "standard"}, "quick"},
-                                          {{"--opt", "limiter=minmod"}, "limiter"},
-                                          {{"--set", "gamma=1.3"}, "gamma"},
-                                          {{"--set", "t_end=1e-9"}, "t_end"}}) {
+                                         {{"--solver", "mfm"}, "cartesian"},
+                                         {{"--n", "32"}, "16"},
+                                         {{"--tier", "standard"}, "quick"},
+                                         {{"--opt", "limiter=minmod"}, "limiter"},
+                                         {{"--set", "gamma=1.3"}, "gamma"},
+                                         {{"--set", "t_end=1e-9"}, "t_end"}}) {
     std::vector<std::string> args = {"run", "--restart", ck, "--out", d.string(), "--quiet"};
     args.insert(args.end(), c.args.begin(), c.args.end());
     const ProcResult r = hydrobench(args);
@@ -262,9 +275,26 @@ TEST(Hardening, RestartRefusesWhatWouldChangeThePhysics) {
     EXPECT_NE(r.output.find(c.names), std::string::npos) << r.output;
   }
   // What a continuation needs stays allowed: the same values, a later end, more outputs after now.
-  const ProcResult ok = hydrobench({"run", "gresho", "--solver", "cartesian", "--n", "16", "--restart", ck, "--out", d.string(),
-                                    "--quiet", "--no-snapshots", "--set", "t_end=0.06", "--set", "outputs=[0.04]",
-                                    "--walltime", "00:10:00", "--checkpoint-every", "0.01"});
+  const ProcResult ok = hydrobench({"run",
+                                    "gresho",
+                                    "--solver",
+                                    "cartesian",
+                                    "--n",
+                                    "16",
+                                    "--restart",
+                                    ck,
+                                    "--out",
+                                    d.string(),
+                                    "--quiet",
+                                    "--no-snapshots",
+                                    "--set",
+                                    "t_end=0.06",
+                                    "--set",
+                                    "outputs=[0.04]",
+                                    "--walltime",
+                                    "00:10:00",
+                                    "--checkpoint-every",
+                                    "0.01"});
   EXPECT_EQ(ok.exit_code, 0) << ok.describe();
   const json R = read_json(d / "results.json");
   EXPECT_EQ(R["status"], "completed");
@@ -277,18 +307,20 @@ TEST(Hardening, RestartRefusesWhatWouldChangeThePhysics) {
 
 TEST(Hardening, ARunDirectoryBelongsToOneRun) {
   const fs::path d = scratch("outdir");
-  const std::vector<std::string> first = {"run", "sod", "--solver", "cartesian", "--n", "32", "--out", d.string(), "--quiet",
-                                          "--set", "outputs=[1,2]"};
+  const std::vector<std::string> first = {"run",   "sod",      "--solver", "cartesian", "--n",          "32",
+                                          "--out", d.string(), "--quiet",  "--set",     "outputs=[1,2]"};
   ASSERT_EQ(hydrobench(first).exit_code, 0);
   ASSERT_TRUE(fs::exists(d / "snapshot_002.h5"));
   // A second run into it is refused, and the message says how to go on.
-  ProcResult r = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "64", "--out", d.string(), "--quiet", "--no-snapshots"});
+  ProcResult r = hydrobench(
+      {"run", "sod", "--solver", "cartesian", "--n", "64", "--out", d.string(), "--quiet", "--no-snapshots"});
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   EXPECT_NE(r.output.find("--replace"), std::string::npos) << r.output;
   EXPECT_EQ(read_json(d / "results.json")["n"], 32) << "the refused run wrote nothing";
   // --replace: nothing of the old run is left beside the new one's results.
   write_text(d / ".results.json.tmp.999999.0.deadbeef", "a dead writer's temporary");
-  r = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "64", "--out", d.string(), "--quiet", "--no-snapshots", "--replace"});
+  r = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "64", "--out", d.string(), "--quiet", "--no-snapshots",
+                  "--replace"});
   EXPECT_EQ(r.exit_code, 0) << r.describe();
   EXPECT_EQ(read_json(d / "results.json")["n"], 64);
   EXPECT_FALSE(fs::exists(d / "snapshot_000.h5"));
@@ -316,8 +348,10 @@ TEST(Hardening, ARunDirectoryBelongsToOneRun) {
 TEST(Hardening, TwoRunsAtOnceDoNotShareADirectory) {
   const fs::path d = scratch("twice");
   Child a({"run", "kelvin_helmholtz", "--solver", "cartesian", "--n", "128", "--out", d.string(), "--quiet"});
-  for (int i = 0; i < 200 && !fs::exists(d / ".hydrobench.lock"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  const ProcResult b = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", d.string(), "--quiet", "--replace"});
+  for (int i = 0; i < 200 && !fs::exists(d / ".hydrobench.lock"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const ProcResult b =
+      hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", d.string(), "--quiet", "--replace"});
   a.kill(SIGKILL);
   a.wait();
   EXPECT_EQ(b.exit_code, 4) << b.describe();
@@ -330,19 +364,20 @@ TEST(Hardening, TwoRunsAtOnceDoNotShareADirectory) {
 TEST(Hardening, LongTextNonUtf8AndUnwritableOutFailBeforeStepOne) {
   const fs::path d = scratch("early");
   // A 100 000-character description: no HDF5 attribute limit at the first snapshot.
-  const ProcResult r = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "long").string(), "--quiet",
-                                   "--set", "description=" + std::string(100000, 'x')});
+  const ProcResult r = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "long").string(),
+                                   "--quiet", "--set", "description=" + std::string(100000, 'x')});
   EXPECT_EQ(r.exit_code, 0) << r.describe();
   EXPECT_TRUE(fs::exists(d / "long/snapshot_000.h5"));
   // Not UTF-8: refused at once, nothing written.
-  const ProcResult u = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "utf").string(), "--quiet",
-                                   "--set", "description=caf\xe9"});
+  const ProcResult u = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "utf").string(),
+                                   "--quiet", "--set", "description=caf\xe9"});
   EXPECT_EQ(u.exit_code, 2) << u.describe();
   EXPECT_NE(u.output.find("UTF-8"), std::string::npos) << u.output;
   EXPECT_FALSE(fs::exists(d / "utf"));
   // An --out below a regular file cannot be made: exit 4 before any step (no results line).
   write_text(d / "file", "x");
-  const ProcResult w = hydrobench({"run", "kelvin_helmholtz", "--solver", "cartesian", "--n", "256", "--out", (d / "file/sub").string()});
+  const ProcResult w = hydrobench(
+      {"run", "kelvin_helmholtz", "--solver", "cartesian", "--n", "256", "--out", (d / "file/sub").string()});
   EXPECT_EQ(w.exit_code, 4) << w.describe();
   EXPECT_EQ(w.output.find("steps"), std::string::npos) << w.output;
   fs::remove_all(d);
@@ -400,8 +435,8 @@ TEST(Hardening, SceneValuesNameTheirFile) {
   EXPECT_NE(r.output.find("dir.json"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("directory"), std::string::npos) << r.output;
   // Outputs beyond t_end are recorded and reported, not dropped silently.
-  const ProcResult o = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "out").string(), "--quiet",
-                                   "--no-snapshots", "--set", "t_end=1", "--set", "outputs=[0.5,3]"});
+  const ProcResult o = hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--out", (d / "out").string(),
+                                   "--quiet", "--no-snapshots", "--set", "t_end=1", "--set", "outputs=[0.5,3]"});
   EXPECT_EQ(o.exit_code, 0) << o.describe();
   EXPECT_NE(o.output.find("outputs after t_end"), std::string::npos) << o.output;
   EXPECT_EQ(read_json(d / "out/results.json")["outputs_beyond_t_end"], json::array({3}));
@@ -410,15 +445,17 @@ TEST(Hardening, SceneValuesNameTheirFile) {
 
 TEST(Hardening, AnInvalidSceneInsideACheckpointNamesTheCheckpoint) {
   const fs::path d = scratch("ckscene");
-  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--max-steps", "2", "--out", d.string(), "--quiet",
-                        "--no-snapshots"}).exit_code, 0);
+  ASSERT_EQ(hydrobench({"run", "sod", "--solver", "cartesian", "--n", "32", "--max-steps", "2", "--out", d.string(),
+                        "--quiet", "--no-snapshots"})
+                .exit_code,
+            0);
   hb::Checkpoint cp = hb::read_checkpoint((d / "checkpoint.h5").string());
   json scene = json::parse(cp.string("harness/scene"));
   for (const std::string& bad : {std::string("{not json"), json({{"dimension", 7}}).dump(), [&] {
-                                  json s = scene;
-                                  s["gamma"] = -1;
-                                  return s.dump();
-                                }()}) {
+                                   json s = scene;
+                                   s["gamma"] = -1;
+                                   return s.dump();
+                                 }()}) {
     cp.put_string("harness/scene", bad);  // a valid checksum: written by the library itself
     hb::write_checkpoint((d / "crafted.h5").string(), cp);
     const ProcResult r = hydrobench({"run", "--restart", (d / "crafted.h5").string(), "--quiet"});
@@ -443,9 +480,11 @@ TEST(Hardening, SigtermAndSigusr1WriteACheckpointAndEndInterrupted) {
   for (int sig : {SIGTERM, SIGUSR1}) {
     SCOPED_TRACE(sig);
     const fs::path d = scratch("signal" + std::to_string(sig));
-    Child c({"run", "kelvin_helmholtz", "--solver", "cartesian", "--n", "128", "--out", d.string(), "--quiet", "--no-snapshots"});
+    Child c({"run", "kelvin_helmholtz", "--solver", "cartesian", "--n", "128", "--out", d.string(), "--quiet",
+             "--no-snapshots"});
     // Wait until it is stepping (its lock exists, the set-up is done), then signal it.
-    for (int i = 0; i < 200 && !fs::exists(d / ".hydrobench.lock"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 200 && !fs::exists(d / ".hydrobench.lock"); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     c.kill(sig);
     const ProcResult r = c.wait();
@@ -457,8 +496,8 @@ TEST(Hardening, SigtermAndSigusr1WriteACheckpointAndEndInterrupted) {
     ASSERT_TRUE(fs::exists(d / "checkpoint.h5"));
     EXPECT_FALSE(fs::exists(d / ".hydrobench.lock"));
     // It goes on from there.
-    const ProcResult more = hydrobench({"run", "--restart", (d / "checkpoint.h5").string(), "--out", d.string(), "--quiet",
-                                        "--max-steps", "2", "--no-snapshots"});
+    const ProcResult more = hydrobench({"run", "--restart", (d / "checkpoint.h5").string(), "--out", d.string(),
+                                        "--quiet", "--max-steps", "2", "--no-snapshots"});
     EXPECT_EQ(more.exit_code, 0) << more.describe();
     EXPECT_GT(read_json(d / "results.json")["steps"].get<long>(), R["steps"].get<long>());
     fs::remove_all(d);
@@ -467,8 +506,9 @@ TEST(Hardening, SigtermAndSigusr1WriteACheckpointAndEndInterrupted) {
 
 TEST(Hardening, ASweepPassesTheSignalOnAndResumes) {
   const fs::path d = scratch("sweepsig");
-  const std::vector<std::string> sweep = {"sweep", "--tier", "quick", "--scenes", "kelvin_helmholtz", "--solvers", "cartesian",
-                                          "--ladder", "128", "--set", "t_end=0.6", "--jobs", "1", "--out", (d / "s").string()};
+  const std::vector<std::string> sweep = {"sweep",     "--tier",    "quick",    "--scenes", "kelvin_helmholtz",
+                                          "--solvers", "cartesian", "--ladder", "128",      "--set",
+                                          "t_end=0.6", "--jobs",    "1",        "--out",    (d / "s").string()};
   Child c(sweep);
   // Wait for the run to be stepping (its directory's lock), then signal the sweep alone.
   bool started = false;

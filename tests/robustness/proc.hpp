@@ -25,8 +25,8 @@ inline std::string hydrobench_exe() {
 }
 
 struct ProcOptions {
-  std::string cwd;            // "" = the test's own
-  long fsize_limit = -1;      // RLIMIT_FSIZE in bytes, SIGXFSZ ignored (writes then fail with EFBIG)
+  std::string cwd;        // "" = the test's own
+  long fsize_limit = -1;  // RLIMIT_FSIZE in bytes, SIGXFSZ ignored (writes then fail with EFBIG)
   std::vector<std::pair<std::string, std::string>> env;  // added to the environment
 };
 
@@ -48,12 +48,13 @@ inline ProcOptions with_env(std::vector<std::pair<std::string, std::string>> env
 }
 
 struct ProcResult {
-  int exit_code = -1;         // -1 when killed by a signal
+  int exit_code = -1;  // -1 when killed by a signal
   int signal = 0;
-  std::string output;         // stdout and stderr
+  std::string output;  // stdout and stderr
   bool crashed() const { return signal != 0; }
   std::string describe() const {
-    return (signal ? "signal " + std::to_string(signal) : "exit " + std::to_string(exit_code)) + ": " + output.substr(0, 2000);
+    return (signal ? "signal " + std::to_string(signal) : "exit " + std::to_string(exit_code)) + ": " +
+           output.substr(0, 2000);
   }
 };
 
@@ -62,7 +63,8 @@ class Child {
   Child(const std::vector<std::string>& args, const ProcOptions& o = {}) {
     static int counter = 0;
     log_ = (std::filesystem::temp_directory_path() /
-            ("hb_proc_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".log")).string();
+            ("hb_proc_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".log"))
+               .string();
     std::vector<std::string> argv = {hydrobench_exe()};
     argv.insert(argv.end(), args.begin(), args.end());
     pid_ = ::fork();

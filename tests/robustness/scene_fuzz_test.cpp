@@ -31,7 +31,8 @@ void leaves(const json& j, const std::string& p, std::vector<std::string>& out) 
 }
 
 bool positive_key(const std::string& p) {
-  for (auto k : {"/rho", "/P", "/gamma", "/t_end", "/n", "/energy", "/radius", "/L", "/rho1", "/rho2", "/beta", "/r_max"})
+  for (auto k :
+       {"/rho", "/P", "/gamma", "/t_end", "/n", "/energy", "/radius", "/L", "/rho1", "/rho2", "/beta", "/r_max"})
     if (p.size() >= std::strlen(k) && p.compare(p.size() - std::strlen(k), std::strlen(k), k) == 0) return true;
   return false;
 }
@@ -60,7 +61,8 @@ Mutant mutate(const json& base, std::mt19937_64& rng) {
     m.scene[json::json_pointer(p)] = json::object({{"oops", 1}});
     m.what = "object at " + p;
   } else if (kind == 2) {  // missing required key
-    static const std::vector<std::string> req = {"dimension", "box", "boundary", "gamma", "t_end", "tiers", "initial", "metrics"};
+    static const std::vector<std::string> req = {"dimension", "box",   "boundary", "gamma",
+                                                 "t_end",     "tiers", "initial",  "metrics"};
     const auto k = pick(req);
     m.scene.erase(k);
     m.what = "missing " + k;
@@ -127,7 +129,8 @@ TEST(SceneFuzz, CliExitsTwo) {
       std::ofstream out(tmp);
       out << text;
     }
-    const std::string cmd = std::string(HB_BINARY_DIR) + "/hydrobench run " + tmp.string() + " --solver cartesian --dry-run 2>&1";
+    const std::string cmd =
+        std::string(HB_BINARY_DIR) + "/hydrobench run " + tmp.string() + " --solver cartesian --dry-run 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     std::string s;
     std::array<char, 512> buf;

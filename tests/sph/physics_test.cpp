@@ -86,7 +86,8 @@ TEST(SphPhysics, SoundWave1DOrder) {
 }
 
 TEST(SphPhysics, GreshoCubicThesisRetention) {
-  const RunResult r = run_scene("gresho", 64, {"kernel=cubic", "neighbours=32", "cfl=0.2"}, {"t_end=2.5", "outputs=[2.5]"});
+  const RunResult r =
+      run_scene("gresho", 64, {"kernel=cubic", "neighbours=32", "cfl=0.2"}, {"t_end=2.5", "outputs=[2.5]"});
   EXPECT_GE(record(r, "gresho_cubic", "vphi_peak_retention_raw"), 0.40);
   record(r, "gresho_cubic", "l1_vphi");
 }
@@ -111,8 +112,8 @@ TEST(SphPhysics, Sedov3DLowResolution) {
 // few times below the maximum) stays under the seed the KHI test grows from. Measured 0.0144 (psph),
 // 0.0182 (tsph); the unsettled glass (settle=0) gives 0.134, which must fail the bound.
 TEST(SphPhysics, SettledGlassStaysAtRest) {
-  const std::vector<std::string> rest{"initial.U1=0", "initial.U2=0", "initial.vy_amplitude=0", "t_end=0.05",
-                                      "outputs=[0.05]", "metrics=[\"velocity_max_over_cs\"]"};
+  const std::vector<std::string> rest{"initial.U1=0", "initial.U2=0",   "initial.vy_amplitude=0",
+                                      "t_end=0.05",   "outputs=[0.05]", "metrics=[\"velocity_max_over_cs\"]"};
   for (const char* f : {"psph", "tsph"}) {
     const RunResult r = run_scene("kelvin_helmholtz", 32, {std::string("formulation=") + f}, rest);
     EXPECT_LE(record(r, std::string("khi_rest_") + f, "velocity_max_over_cs"), 0.025) << f;

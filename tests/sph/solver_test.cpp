@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
 using testing_support::expect_identical;
 
 using testing_support::load;
-std::unique_ptr<Solver> make(const Scene& sc, std::vector<std::string> opts) { return testing_support::make("sph", sc, opts); }
+std::unique_ptr<Solver> make(const Scene& sc, std::vector<std::string> opts) {
+  return testing_support::make("sph", sc, opts);
+}
 
 struct Totals {
   double M = 0, E = 0;
@@ -80,7 +82,6 @@ TEST(SphConservation, KelvinHelmholtzMomentum) {
   }
 }
 
-
 // 48^2 = 2304 particles: above the size at which the solver goes parallel.
 TEST(SphDeterminism, ThreadCountDoesNotChangeTheResult) {
   const Scene sc = load("gresho", 48);
@@ -91,8 +92,10 @@ TEST(SphDeterminism, ThreadCountDoesNotChangeTheResult) {
       auto s = make(sc, {std::string("formulation=") + f});
       for (int k = 0; k < 8; ++k) s->advance(1e9);
       const Snapshot v = s->view();
-      if (threads == 1) ref = v;
-      else expect_identical(ref, v);
+      if (threads == 1)
+        ref = v;
+      else
+        expect_identical(ref, v);
     }
   }
   omp_set_num_threads(omp_get_num_procs());

@@ -20,9 +20,10 @@ TEST(StabilitySuite, HardCasesStayStable) {
   const std::string hb = std::string(HB_BINARY_DIR) + "/hydrobench";
   const std::string baseline = hb::source_dir() + "/reports/baselines/stability_ci.json";
   std::string out;
-  ASSERT_EQ(hb::run_capture({hb, "sweep", "--suite", "stability_ci", "--tier", "quick", "--jobs", "2", "--out", dir.string()},
-                            &out),
-            0)
+  ASSERT_EQ(
+      hb::run_capture({hb, "sweep", "--suite", "stability_ci", "--tier", "quick", "--jobs", "2", "--out", dir.string()},
+                      &out),
+      0)
       << out;
   EXPECT_EQ(hb::run_capture({hb, "check", (dir / "results.json").string(), "--baseline", baseline}, &out), 0)
       << "stability regressed:\n"

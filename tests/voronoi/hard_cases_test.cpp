@@ -83,8 +83,8 @@ TEST(VoronoiHardCases, Einfeldt123FirstOrderFailsTheBound) {
 // with the gas relative to the walls' flow, i.e. it stays at rest, and the state stays uniform to
 // round-off; a Lagrangian mesh would pile its generators against the downstream wall.
 TEST(VoronoiHardCases, UniformFlowThroughOpenWallsStaysUniform) {
-  const RunResult r = run_hard("einfeldt_123", 64, {},
-                               {"initial.left.v=[1.5]", "initial.right.v=[1.5]", "t_end=0.5", "outputs=[0.5]"});
+  const RunResult r =
+      run_hard("einfeldt_123", 64, {}, {"initial.left.v=[1.5]", "initial.right.v=[1.5]", "t_end=0.5", "outputs=[0.5]"});
   ASSERT_EQ(r.status, "completed") << r.results["error"];
   const Snapshot& s = r.snapshots.back();
   double dev = 0, vmin = INFINITY, vmax = 0;

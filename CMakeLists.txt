@@ -22,7 +22,6 @@ if(HB_SANITIZE)
 endif()
 
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GTest REQUIRED)
@@ -62,9 +61,9 @@ function(hb_library name)
   endif()
 endfunction()
 
-hb_library(hb_reference DIRS reference DEPS nlohmann_json::nlohmann_json Eigen3::Eigen)
+hb_library(hb_reference DIRS reference DEPS nlohmann_json::nlohmann_json)
 hb_library(hb_core DIRS solvers solvers/common solvers/effects problems problems/vocabulary
-           DEPS hb_reference nlohmann_json::nlohmann_json Eigen3::Eigen OpenMP::OpenMP_CXX)
+           DEPS hb_reference nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 # Every family folder under solvers/ is one library (common/ and effects/ belong to hb_core): adding a
 # solver is a folder plus one line in harness/registry.cpp.
 find_package(CGAL REQUIRED)

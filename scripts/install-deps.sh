@@ -2,7 +2,7 @@
 # Installs the Debian packages hydrobench builds and tests with, if any is missing.
 # Without root it prints the exact apt-get command and stops (exit 1).
 set -eu
-PKGS="cmake make g++ pkg-config libcgal-dev libtbb-dev libeigen3-dev libhdf5-dev nlohmann-json3-dev \
+PKGS="cmake make g++ pkg-config libcgal-dev libtbb-dev libhdf5-dev nlohmann-json3-dev \
 libgtest-dev libbenchmark-dev gnuplot-nox python3-yt python3-h5py python3-numpy"
 missing=""
 for p in $PKGS; do

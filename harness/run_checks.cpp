@@ -108,8 +108,8 @@ double available_memory_bytes() {
 
 }  // namespace
 
-// Refuses a resolution the machine cannot hold before anything is allocated (it used to end in
-// a bare std::bad_alloc, or in the kernel's OOM killer, minutes into the set-up).
+// Refuses a resolution the machine cannot hold before anything is allocated, rather than a bare
+// std::bad_alloc, or the kernel's OOM killer, minutes into the set-up.
 void check_memory(const Scene& scene) {
   const auto shape = scene.grid_shape();
   const double elements = double(shape[0]) * shape[1] * shape[2];

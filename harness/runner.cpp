@@ -188,8 +188,8 @@ RunResult run(const RunRequest& req) {
     const json eff = checked_restart_scene(req, restart_cp, ckpt_scene, solver_name, given_opts);
     scene = parse_scene(eff, req.restart, restart_cp.string("harness/tier"), (int)restart_cp.integer("harness/n"));
     // The tier the run started in, which its own checkpoints must record again: without it a run
-    // restarted twice was re-read as the quick tier (KHI: t_end 2.1 instead of 8.4) and "completed"
-    // at once.
+    // restarted twice is re-read as the quick tier (KHI: t_end 2.1 instead of 8.4) and "completes" at
+    // once.
     scene.tier = restart_cp.string("harness/tier");
   } else {
     if (solver_name.empty()) {
@@ -388,7 +388,7 @@ RunResult run(const RunRequest& req) {
       ++next_out;
       if (stop && next_out < scene.outputs.size()) {
         // The limit or the signal came in the step that reached this output: it is written, the
-        // run stops here (it used to end as "completed" with the later outputs missing).
+        // run stops here, "interrupted" (not "completed" with the later outputs missing).
         status = "interrupted";
         res.signal = g_interrupt;
         R["interrupted_by"] = stop_reason();

@@ -1,7 +1,7 @@
 // Smoothing kernels of compact support for the particle methods (MFM/MFV, SPH), written in terms of
 // the support radius H (W = 0 for r >= H) and q = r / H:
 //     W(r, H) = sigma_d / H^d * f(q),   dW/dr = sigma_d / H^(d+1) * f'(q),
-// each normalised so that the integral of W over d-dimensional space is 1 (tests/mfm/kernels_test).
+// each normalised so that the integral of W over d-dimensional space is 1 (tests/common/kernels_test).
 //
 //  - cubic     : the M4 B-spline of Monaghan & Lattanzio (1985), thesis eq. 3.35:
 //                f = 1 - 6q^2 + 6q^3 (q < 1/2), 2(1-q)^3 (q < 1); sigma = 4/3, 40/(7 pi), 8/pi.

@@ -15,7 +15,7 @@
 // Image codes: per axis a, digit c_a in base 5 of the code: 0 the particle itself, 1 shifted by +L_a,
 // 2 shifted by -L_a, 3 mirrored about the low wall (x -> 2 lo - x), 4 about the high wall.
 //
-// Proven against brute force over all images on random sets in tests/mfm/neighbours_test.cpp (the
+// Proven against brute force over all images on random sets in tests/common/neighbours_test.cpp (the
 // idea of SWIFT's tests/test27cells: optimised vs brute-force interactions).
 #pragma once
 #include <array>
@@ -143,7 +143,7 @@ inline constexpr std::size_t kMaxNeighbourParticles = std::size_t(1) << 25;
 
 // A uniform cell-linked grid (Hockney & Eastwood 1988): correct for any query radius (a large one
 // scans more cells). Images: the query point is transformed, then a plain range search runs in the
-// grid. (A kd-tree stood beside it, used only by its own test: removed, issue 21.)
+// grid.
 class CellGrid {
  public:
   // cell: the cell side (typically the median query radius); the grid covers the particles' bounds.

@@ -77,8 +77,34 @@ void ParticleBase::start_scalar(const Scene& scene) {
     c_[i] = fx_.scalar->uniform ? *fx_.scalar->uniform : scene.initial->scalar(x_[i]);
 }
 
+void ParticleBase::build_search_grid(CellGrid& grid, const std::vector<Vec3>& pos, const std::vector<double>& H) const {
+  double hs = 0;
+  for (std::size_t i = 0; i < pos.size(); ++i) hs += H[i];
+  grid.build(dom_, pos, 0.6 * kSearchSlack * hs / double(pos.size()));
+}
+
 void ParticleBase::fail(std::size_t i, const char* quantity, double value) const {
   throw NumericalFailure({steps_, t_, std::int64_t(i), i < x_.size() ? x_[i] : Vec3{0, 0, 0}, quantity, value});
+}
+
+Snapshot ParticleBase::base_view(int dim, const std::vector<double>& H, std::vector<std::size_t>& shown) const {
+  Snapshot s;
+  s.time = t_;
+  s.dim = dim;
+  shown = measured_.shown(x_);
+  s.resize(shown.size());
+  for (std::size_t k = 0; k < shown.size(); ++k) {
+    const std::size_t i = shown[k];
+    s.x[k] = x_[i];
+    s.mass[k] = m_[i];
+    s.h[k] = H[i];
+    s.id[k] = i;
+  }
+  if (scalar_) {
+    s.scalar.resize(shown.size());
+    for (std::size_t k = 0; k < shown.size(); ++k) s.scalar[k] = c_[shown[k]];
+  }
+  return s;
 }
 
 void ParticleBase::base_stats(StepStats& st) const {

@@ -9,7 +9,7 @@
 //  - the first guess of H and the cap on it;
 //  - the effects' state: the parameters, the frozen wall layer that holds reflective walls along g in
 //    hydrostatic balance (H15 §4.8), the passive scalar, the effect-phase clocks and their statistics;
-//  - the global step (issue 22 turns it into a hierarchy of time bins, here, once for both);
+//  - the global step (the place where a hierarchy of individual time bins belongs, once for both);
 //  - the checkpoint of the shared state and the array helpers the families store theirs with.
 #pragma once
 #include <array>
@@ -36,6 +36,12 @@ struct ImageTransform {
   bool mirror = false, inflow = false;
   Primitive inflow_state;
 };
+
+// The gather radius of the smoothing-length pass, in units of the previous H (the pass repeats with 1.6
+// times the radius when it holds too few neighbours), and the fewest particles a pass is threaded for
+// (below, OpenMP's overhead dominates).
+constexpr double kSearchSlack = 1.08;
+constexpr std::size_t kParallelMin = 2048;
 
 class ParticleBase : public Solver {
  public:
@@ -73,6 +79,15 @@ class ParticleBase : public Solver {
   }
 
   [[noreturn]] void fail(std::size_t i, const char* quantity, double value) const;
+
+  // The neighbour grid of a smoothing-length pass over `pos`: cells of 0.6 times the mean gather
+  // radius (measured fastest for 2D and 3D glasses).
+  void build_search_grid(CellGrid& grid, const std::vector<Vec3>& pos, const std::vector<double>& H) const;
+
+  // The snapshot rows of the particles in the scene's box (outflow buffers are evolved, not
+  // reported) with what the base holds: x, mass, h (from the view's own supports H), id, scalar.
+  // shown[k] is the particle of row k; the family fills v, rho, volume, u and P.
+  Snapshot base_view(int dim, const std::vector<double>& H, std::vector<std::size_t>& shown) const;
 
   // The effects' seconds (phase_seconds["effect:<name>"]), the frozen-layer count, the step counts.
   void base_stats(StepStats& st) const;

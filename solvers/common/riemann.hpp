@@ -21,7 +21,7 @@
 //     flux(L, R) == mirror(flux(mirror(R), mirror(L)))   (mirror: vn -> -vn; mass, tangential momentum
 //     and energy fluxes change sign, the normal-momentum flux does not),
 // because every sum or product is formed symmetrically (a + b == b + a, (-a) - (-b) == b - a). The
-// Cartesian solver relies on it for bit-exact mirror symmetry (tests/cartesian/riemann_test.cpp).
+// Cartesian solver relies on it for bit-exact mirror symmetry (tests/common/riemann_test.cpp).
 #pragma once
 #include <algorithm>
 #include <array>

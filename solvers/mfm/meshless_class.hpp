@@ -33,8 +33,6 @@ constexpr double kCondDanger = 1000;  // GIZMO's CONDITION_NUMBER_DANGER
 
 // resize with 1/8 headroom when growing: list sizes fluctuate from step to step, and the default
 // doubling would leave buffers twice as large as needed
-constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread (OpenMP overhead dominates)
-constexpr double kSearchSlack = 1.08;       // gather radius / previous H (repeated with 1.6x when too small)
 
 template <int Dim>
 using Mat = std::array<double, Dim * Dim>;

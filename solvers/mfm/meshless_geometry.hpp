@@ -16,12 +16,7 @@ namespace {
 template <int Dim>
 void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const {
   const std::size_t n = pos.size();
-  {
-    // cells of 0.6 times the mean search radius (measured fastest for 2D and 3D glasses)
-    double hs = 0;
-    for (std::size_t i = 0; i < n; ++i) hs += H[i];
-    w.grid.build(dom_, pos, 0.6 * kSearchSlack * hs / double(n));
-  }
+  build_search_grid(w.grid, pos, H);
   w.omega.resize(n);
   w.vol.resize(n);
   w.cond.resize(n);
@@ -229,7 +224,7 @@ void Meshless<Dim>::build_lists(int nth, Workspace& w) const {
   }
 }
 
-// Inlined into both face loops, as the code it replaces was (one call per pair otherwise).
+// Inlined into both face loops (one call per pair otherwise).
 template <int Dim>
 [[gnu::always_inline]] inline typename Meshless<Dim>::EffectiveFace Meshless<Dim>::effective_face(
     const Pack& pa, const Pack& pb, const std::array<double, Dim>& d, double r, double inv_r) const {

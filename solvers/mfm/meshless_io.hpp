@@ -14,29 +14,17 @@ Snapshot Meshless<Dim>::view() const {
   Workspace w;
   std::vector<double> H = H_;
   compute_geometry(x_, H, w);
-  Snapshot s;
-  s.time = t_;
-  s.dim = Dim;
-  // Only the particles in the scene's box: outflow buffers are evolved, not reported.
-  const std::vector<std::size_t> shown = measured_.shown(x_);
-  s.resize(shown.size());
+  std::vector<std::size_t> shown;
+  Snapshot s = base_view(Dim, H, shown);
   for (std::size_t k = 0; k < shown.size(); ++k) {
     const std::size_t i = shown[k];
-    s.x[k] = x_[i];
     Vec3 v{0, 0, 0};
     for (int a = 0; a < Dim; ++a) v[a] = p_[i][a] / m_[i];
     s.v[k] = v;
-    s.mass[k] = m_[i];
     s.volume[k] = w.vol[i];
     s.rho[k] = m_[i] / w.vol[i];
     s.u[k] = u_of(i);
     s.P[k] = (gamma_ - 1) * s.rho[k] * s.u[k];
-    s.h[k] = H[i];
-    s.id[k] = i;
-  }
-  if (scalar_) {
-    s.scalar.resize(shown.size());
-    for (std::size_t k = 0; k < shown.size(); ++k) s.scalar[k] = c_[shown[k]];
   }
   return s;
 }

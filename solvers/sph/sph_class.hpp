@@ -30,9 +30,6 @@ namespace {
 
 double cpu_seconds() { return process_cpu_seconds(); }
 
-constexpr std::size_t kParallelMin = 2048;  // fewer particles: one thread
-constexpr double kSearchSlack = 1.08;       // gather radius / previous H (x1.6 when too small)
-
 template <int Dim>
 class Sph final : public ParticleBase {
  public:

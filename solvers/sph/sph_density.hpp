@@ -26,11 +26,7 @@ template <int Dim>
 void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
                        std::vector<double>& H, Workspace& w) const {
   const std::size_t n = pos.size();
-  {
-    double hs = 0;
-    for (std::size_t i = 0; i < n; ++i) hs += H[i];
-    w.grid.build(dom_, pos, 0.6 * kSearchSlack * hs / double(n));
-  }
+  build_search_grid(w.grid, pos, H);
   w.pk.resize(n);
   w.divv.resize(n);
   w.curl.resize(n);

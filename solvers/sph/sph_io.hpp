@@ -14,27 +14,15 @@ Snapshot Sph<Dim>::view() const {
   Workspace w;
   std::vector<double> H = H_;
   density(x_, v_, s_, H, w);
-  Snapshot s;
-  s.time = t_;
-  s.dim = Dim;
-  // Only the particles in the scene's box: outflow buffers are evolved, not reported.
-  const std::vector<std::size_t> shown = measured_.shown(x_);
-  s.resize(shown.size());
+  std::vector<std::size_t> shown;
+  Snapshot s = base_view(Dim, H, shown);
   for (std::size_t k = 0; k < shown.size(); ++k) {
     const std::size_t i = shown[k];
-    s.x[k] = x_[i];
     s.v[k] = v_[i];
-    s.mass[k] = m_[i];
     s.rho[k] = w.pk[i].rho;
     s.volume[k] = m_[i] / w.pk[i].rho;
     s.u[k] = w.pk[i].u;
     s.P[k] = w.pk[i].P;
-    s.h[k] = H[i];
-    s.id[k] = i;
-  }
-  if (scalar_) {
-    s.scalar.resize(shown.size());
-    for (std::size_t k = 0; k < shown.size(); ++k) s.scalar[k] = c_[shown[k]];
   }
   return s;
 }

@@ -41,8 +41,8 @@ enum class Regularize { angle, distance, none };
 // minmax: Springel 2010 eq. 30; smooth: Venkatakrishnan 1995 (no clipping of smooth extrema).
 // face: the same bounds applied to each face value instead of scaling the gradient.
 enum class Limiter { minmax, smooth, face, none };
-// What a second-order step that leaves a cell with rho <= 0 or P <= 0 does (issue 8: every positivity
-// fix is an option and counted). cells: the step is taken again with first-order fluxes on every face
+// What a second-order step that leaves a cell with rho <= 0 or P <= 0 does (every positivity fix is an
+// option and counted). cells: the step is taken again with first-order fluxes on every face
 // of the offending cells (a posteriori, as MOOD: Clain, Diot & Loubere 2011, J. Comput. Phys. 230,
 // 4028), up to 3 times, then as `step`; step: the whole step again at first order; none: the run fails.
 enum class Positivity { cells, step, none };

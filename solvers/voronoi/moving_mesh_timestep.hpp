@@ -127,7 +127,7 @@ void Voronoi<Dim>::prepare_step(double t_stop, int order) {
 }
 
 // The cell whose signal-speed criterion of prepare_step sets the step (for the failure report only:
-// a time step below the floor names the cell, its position and state, as issue 8 asks).
+// a time step below the floor names the cell, its position and state).
 template <int Dim>
 int Voronoi<Dim>::dt_limiting_cell() const {
   const Mesh& m = mesh_;

@@ -36,8 +36,12 @@ TEST(PairwiseLimiter, BoundsAndSymmetry) {
       }
       // the face value from the smaller side never exceeds the interpolant by more than psi2 |dq|
       const double mid = a + frac * (b - a);
-      if (a < b) EXPECT_LE(fi, mid + kPsi2 * (b - a) + 1e-12);
-      if (a > b) EXPECT_GE(fi, mid - kPsi2 * (a - b) - 1e-12);
+      if (a < b) {
+        EXPECT_LE(fi, mid + kPsi2 * (b - a) + 1e-12);
+      }
+      if (a > b) {
+        EXPECT_GE(fi, mid - kPsi2 * (a - b) - 1e-12);
+      }
     }
   }
   double fi = 7, fj = -3;

@@ -60,8 +60,9 @@ void check(bool psph) {
       EXPECT_LE(std::abs(work + ab.eA + ab.eB) / scale, 1e-12);
     }
     if (vd > 0) ++approaching;  // approaching: v_sig above c_A + c_B
-    if (vd > 0 && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < std::max(A.H, B.H) * std::max(A.H, B.H))
+    if (vd > 0 && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < std::max(A.H, B.H) * std::max(A.H, B.H)) {
       EXPECT_GT(ab.vsig, A.c + B.c);
+    }
   }
   EXPECT_GT(approaching, 100);
 }

@@ -33,26 +33,35 @@ std::string base64_encode(const std::string& in) {
   return out;
 }
 
+namespace {
+
+// Appends the entity of c when c is '&', '<', '>' (or '"' with `quote`); false for any other c.
+bool append_entity(std::string& o, char c, bool quote) {
+  switch (c) {
+    case '&':
+      o += "&amp;";
+      return true;
+    case '<':
+      o += "&lt;";
+      return true;
+    case '>':
+      o += "&gt;";
+      return true;
+    case '"':
+      if (!quote) return false;
+      o += "&quot;";
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
 std::string html_escape(const std::string& s) {
   std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
+  for (char c : s)
+    if (!append_entity(o, c, true)) o += c;
   return o;
 }
 
@@ -64,21 +73,8 @@ namespace {
 // `code` spans keep their backquotes.
 std::string md_inline(const std::string& s) {
   std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      default:
-        o += (unsigned char)c < 0x20 || c == 0x7f ? ' ' : c;
-    }
-  }
+  for (char c : s)
+    if (!append_entity(o, c, false)) o += (unsigned char)c < 0x20 || c == 0x7f ? ' ' : c;
   return o;
 }
 

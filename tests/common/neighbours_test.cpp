@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "tests/common/image_codes.hpp"
 #include "solvers/common/neighbours.hpp"
 
 namespace hb {
@@ -42,23 +43,6 @@ ParticleDomain domain_for(const Case& c) {
   return d;
 }
 
-std::vector<std::uint8_t> all_codes(const ParticleDomain& d) {
-  std::vector<std::uint8_t> out;
-  const int pw[3] = {1, 5, 25};
-  int opts[3][3], n[3] = {1, 1, 1};
-  for (int a = 0; a < 3; ++a) opts[a][0] = 0;
-  for (int a = 0; a < d.dim; ++a) {
-    n[a] = 3;
-    opts[a][1] = d.periodic[a] ? 1 : 3;
-    opts[a][2] = d.periodic[a] ? 2 : 4;
-  }
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i)
-        out.push_back(std::uint8_t(opts[0][i] * pw[0] + opts[1][j] * pw[1] + opts[2][k] * pw[2]));
-  return out;
-}
-
 using Found = std::set<std::pair<std::uint32_t, std::uint8_t>>;
 
 void check_case(const Case& c, std::uint64_t seed) {
@@ -81,7 +65,7 @@ void check_case(const Case& c, std::uint64_t seed) {
   CellGrid grid;
   grid.build(d, x, 0.7 * h0);
   const double hmax = *std::max_element(H.begin(), H.end());
-  const auto codes = all_codes(d);
+  const auto codes = test::all_image_codes(d);
   std::size_t total_gather = 0, total_sym = 0;
   for (std::size_t i = 0; i < c.n; ++i) {
     Found g_grid, s_grid, g_brute, s_brute;

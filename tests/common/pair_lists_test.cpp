@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "tests/common/image_codes.hpp"
 #include "solvers/common/pair_lists.hpp"
 
 namespace hb {
@@ -24,22 +25,6 @@ ParticleDomain box(int dim, bool periodic_x) {
     d.lo_kind[a] = d.hi_kind[a] = d.periodic[a] ? BoundaryKind::periodic : BoundaryKind::reflective;
   }
   return d;
-}
-
-std::vector<std::uint8_t> image_codes(const ParticleDomain& d) {
-  std::vector<std::uint8_t> out;
-  const int pw[3] = {1, 5, 25};
-  int opt[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, n[3] = {1, 1, 1};
-  for (int a = 0; a < d.dim; ++a) {
-    n[a] = 3;
-    opt[a][1] = d.periodic[a] ? 1 : 3;
-    opt[a][2] = d.periodic[a] ? 2 : 4;
-  }
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i)
-        out.push_back(std::uint8_t(opt[0][i] * pw[0] + opt[1][j] * pw[1] + opt[2][k] * pw[2]));
-  return out;
 }
 
 struct Lists {
@@ -85,7 +70,7 @@ void check(int dim, bool periodic_x, std::size_t n, std::uint64_t seed) {
     H[i] = h0 * std::exp(std::log(2.0) * (2 * u(rng) - 1));  // supports over a factor 4
   }
   const Lists one = build(d, x, H, 1);
-  const auto codes = image_codes(d);
+  const auto codes = test::all_image_codes(d);
   std::size_t entries = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::vector<NeighbourEntry> brute;

@@ -18,9 +18,7 @@ ElementSet build_mesh_points(const Scene& scene);
 // Cell average of the conserved state over [lo, hi] (the unused axes of lo/hi are ignored).
 Conserved cell_average(const Scene& scene, const Vec3& lo, const Vec3& hi);
 
-// Equal-mass particles, scene.n in total for 1D and along x otherwise (see README), placed on a
-// lattice whose spacing follows the density (or a relaxed glass, scene.particle_lattice),
-// deterministic given scene.seed; then finalize().
-ElementSet build_particles(const Scene& scene);
+// Particle sets are built on the solvers' floor, with their kernel and neighbour grid:
+// solvers/common/particle_sets.hpp (build_particles).
 
 }  // namespace hb

@@ -54,7 +54,7 @@ struct Scene {
   std::string tier = "quick";
   int n = 0;  // elements along x (cells: per axis scales with the box; particles: see ic)
   std::uint64_t seed = 1;
-  std::string particle_lattice = "glass";  // glass | lattice | equal_volume ... (problems/particles.cpp)
+  std::string particle_lattice = "glass";  // glass | lattice | equal_volume ... (solvers/common/particle_sets.cpp)
   std::string mesh_points = "lattice";     // moving-mesh generators: lattice | polar (problems/mesh_points.cpp)
   std::vector<MetricRequest> metrics;
   std::shared_ptr<const InitialCondition> initial;

@@ -3,7 +3,7 @@
 // physics (density and forces, or geometry, gradients and fluxes).
 //
 //  - the particles: positions, masses, kernel support radii H, the time, the step counters;
-//  - the domain (problems/outflow_buffer.hpp: 1D outflow walls get buffers of their state; the domain
+//  - the domain (solvers/common/outflow_buffer.hpp: 1D outflow walls get buffers of their state; the domain
 //    evolved is the extended one, the one reported the scene's box) and the table of how each of the
 //    125 images (periodic copies and wall mirrors, ParticleDomain) transforms a particle's state;
 //  - the first guess of H and the cap on it;
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "problems/outflow_buffer.hpp"
+#include "solvers/common/outflow_buffer.hpp"
 #include "problems/scene.hpp"
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "problems/ic_builders.hpp"
+#include "solvers/common/particle_sets.hpp"
 
 namespace hb {
 

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "problems/ic_builders.hpp"
-#include "problems/outflow_buffer.hpp"
+#include "solvers/common/outflow_buffer.hpp"
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"

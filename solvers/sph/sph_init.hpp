@@ -61,7 +61,7 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
 // ------------------------------------------------------------------------------------------------ settling
 
 // Settles a multi-D glass under this solver's own pressure forces before t = 0 (option `settle`, the
-// number of sweeps). The shared particle glass (problems/particles.cpp) is relaxed with its own
+// number of sweeps). The shared particle glass (solvers/common/particle_sets.cpp) is relaxed with its own
 // cubic-spline repulsion, not with these SPH forces, so it is no SPH equilibrium: a uniform fluid at
 // rest on it (the KHI box with U = 0 and no seed, 64^2, cubic) develops velocity noise of 0.04 = 2% of
 // c_s by t = 0.05, and 0.06 (3%) where it is stretched to the KHI's density profile: 4-6 times the

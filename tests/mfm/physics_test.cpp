@@ -51,7 +51,7 @@ TEST(MeshlessPhysics, SodMfv) {
 }
 
 // Einfeldt 1-2-3 (two rarefactions, v = -+2 at the outflow walls): the fluid must leave through the
-// walls (problems/outflow_buffer.hpp) as it does through a mesh's outflow boundary. With mirror images
+// walls (solvers/common/outflow_buffer.hpp) as it does through a mesh's outflow boundary. With mirror images
 // at the walls instead, the leaving mass piled up there: L1(rho) 0.74 and no mass lost. The exact
 // solution loses 60% of the mass by t = 0.15; equal-mass particles leave one at a time (128: 0.594).
 // L1(v) 0.019 here, 0.030 at first order.

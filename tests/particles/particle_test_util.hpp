@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "problems/ic_builders.hpp"
+#include "solvers/common/particle_sets.hpp"
 #include "problems/scene.hpp"
 
 namespace hb::testing {

@@ -1,4 +1,4 @@
-// Equal-mass particle ICs (problems/particles.cpp): counts, masses, 1D mass inversion, density
+// Equal-mass particle ICs (solvers/common/particle_sets.cpp): counts, masses, 1D mass inversion, density
 // following the target (independent SPH estimate), determinism of the glass, positions in the box.
 #include <gtest/gtest.h>
 

@@ -67,7 +67,7 @@ TEST_P(SphSod, ThesisShockTube) {
 INSTANTIATE_TEST_SUITE_P(Formulations, SphSod, ::testing::Values("psph", "tsph"));
 
 // Einfeldt 1-2-3: the fluid leaves through the outflow walls into buffers of the walls' state
-// (problems/outflow_buffer.hpp). With mirror images at the walls the leaving mass piled up there:
+// (solvers/common/outflow_buffer.hpp). With mirror images at the walls the leaving mass piled up there:
 // L1(rho) 0.74 and no mass lost. Here 0.015 (psph) / 0.016 (tsph); the exact solution loses 60%
 // of the mass, 128 equal-mass particles 0.594.
 TEST_P(SphSod, EinfeldtFluidLeavesThroughOutflowWalls) {

@@ -1,9 +1,10 @@
-#include "problems/outflow_buffer.hpp"
+#include "solvers/common/outflow_buffer.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "problems/ic_builders.hpp"
+#include "solvers/common/particle_sets.hpp"
 
 namespace hb {
 

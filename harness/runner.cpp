@@ -25,6 +25,7 @@
 #include "harness/snapshot_io.hpp"
 #include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
+#include "solvers/common/time_bins.hpp"
 #include "solvers/cpu_clock.hpp"
 
 namespace hb {
@@ -367,7 +368,15 @@ RunResult run(const RunRequest& req) {
       MetricContext ctx{scene, snap, initial, exact.get(), solver->time()};
       json o;
       o["time"] = solver->time();
-      o["step"] = solver->stats().steps;
+      {
+        const StepStats ost = solver->stats();
+        o["step"] = ost.steps;
+        // individual time steps: the bins the interval ended with, and the speed-up they imply
+        if (!ost.time_bins.empty()) {
+          o["time_bins"] = ost.time_bins;
+          o["ideal_speedup"] = ideal_speedup(ost.time_bins);
+        }
+      }
       json metric_errors = json::object();
       o["metrics"] = evaluate_metrics(ctx, &metric_errors);
       if (!metric_errors.empty()) o["metric_errors"] = metric_errors;
@@ -426,6 +435,7 @@ RunResult run(const RunRequest& req) {
   phases["io"] = cpu_io;
   R["phase_seconds"] = phases;
   R["counters"] = st.counters;
+  R["time_stepping"] = st.time_bins.empty() ? "global" : "individual";
   // Each effect's CPU seconds as the solver timed it (phase "effect:<name>"); hydro is the rest.
   double cpu_effects = 0;
   for (auto& e : scene.effects)

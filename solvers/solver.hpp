@@ -24,6 +24,9 @@ struct StepStats {
   std::map<std::string, std::int64_t> counters;  // e.g. positivity fixes used ("hlle_fallbacks")
   double last_dt = 0;
   std::size_t bytes = 0;  // memory the solver holds for its state and scratch
+  // Individual time steps (solvers/common/time_bins.hpp): elements per bin (index = bin, bin k steps
+  // 2^-k of the output interval); empty with global steps.
+  std::vector<std::int64_t> time_bins;
 };
 
 class Solver {

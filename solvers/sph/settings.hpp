@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solvers/common/kernels.hpp"
+#include "solvers/common/time_bins.hpp"
 #include "solvers/options.hpp"
 
 namespace hb::sph {
@@ -27,6 +28,8 @@ struct Settings {
   double h_tolerance = 1e-4;
   double wall_layer = 2.0;  // effect gravity.uniform: frozen wall layer thickness in support radii H
   int settle = 300;         // relaxation sweeps of a multi-D glass in uniform pressure (sph_solver.cpp settle)
+  TimeStepping timestep = TimeStepping::global;
+  bool timestep_limiter = true;  // individual steps: the limiter and wake-up (off only to show they matter)
 
   static Settings from(const SolverOptions& o);
 };

@@ -56,6 +56,16 @@ const OptionTable<Settings>& option_table() {
               "done only for smooth ICs in uniform pressure without gravity (KHI, cold_flow); 0 = off. "
               "The shared glass is no SPH equilibrium: at rest it develops velocity noise of 2-3% of c_s "
               "(docs/sph.md)");
+    o.choice("timestep", &Settings::timestep,
+             {{"global", TimeStepping::global}, {"individual", TimeStepping::individual}},
+             "global: every particle on the smallest CFL step; individual: power-of-two time bins on an "
+             "integer timeline with KDK kicks per bin (Springel 2005 §5), inactive particles drifted and "
+             "predicted, the limiter and wake-up of Saitoh & Makino 2009 (steps within 4x of a neighbour's); "
+             "outputs synchronise (solvers/common/time_bins.hpp). Hydro and scalar only so far");
+    o.boolean("timestep_limiter", &Settings::timestep_limiter,
+              "timestep=individual: the limiter (no step above 4x a neighbour's) and the wake-up of a "
+              "neighbour of a particle that takes a much smaller step (Saitoh & Makino 2009; Durier & Dalla "
+              "Vecchia 2012); off only to measure what they are for");
     o.check([](const Settings& s) {
       if (s.alpha_min > s.alpha_max) throw ConfigError("command line", "opt.alpha_min", "alpha_min <= alpha_max");
     });

@@ -19,6 +19,7 @@
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/particle_base.hpp"
 #include "solvers/common/smoothing_length.hpp"
+#include "solvers/common/time_bins.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/sph/interactions.hpp"
 #include "solvers/sph/sph_solver.hpp"
@@ -61,10 +62,13 @@ class Sph final : public ParticleBase {
   bool psph() const { return set_.formulation == Formulation::psph; }
   double u_from(double s, double rho) const { return psph() ? s : s * std::pow(rho, gamma_ - 1) / (gamma_ - 1); }
   void density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
-               std::vector<double>& H, Workspace& w) const;
+               std::vector<double>& H, Workspace& w, const std::vector<std::uint32_t>* subset = nullptr) const;
   void build_lists(int nth, Workspace& w) const;
   void update_alpha(double dt, Workspace& w);
+  void alpha_of(std::size_t i, double dt, Workspace& w);
   void forces(const std::vector<Vec3>& pos, Workspace& w);
+  void force_on(std::size_t i, const std::vector<Vec3>& pos, const Workspace& w, const NeighbourEntry* b,
+                const NeighbourEntry* e, const Kernel& kernel, const PairParams& pp);
   void image_part(Part& p, std::uint8_t code) const;
   bool settles(const Scene& scene, const ElementSet& e) const;
   void settle(const Scene& scene, const ElementSet& e);
@@ -117,6 +121,34 @@ class Sph final : public ParticleBase {
     double s;
   };
   std::vector<Held> held_;
+
+  // Individual time steps (timestep=individual; sph_bins.hpp): the interval's timeline, each
+  // particle's bin and step, the active set of the current tick and its symmetric lists, and each
+  // particle's state at its last density pass (the start of its step), which its neighbours' sums
+  // read, predicted to the current time, while it is inactive.
+  bool individual() const { return set_.timestep == TimeStepping::individual; }
+  double advance_individual(double t_stop);
+  void open_interval();
+  void predict_inactive();
+  void active_lists();
+  void close_and_reopen(Tick now, bool last);
+  double dt_limit(std::size_t i) const;
+  Tick interval_now() const { return tl_.now(); }
+  TimeLine tl_;
+  TimeBins bins_;
+  std::vector<std::uint32_t> active_;
+  std::vector<char> is_active_;
+  std::vector<Part> pk_base_;
+  std::vector<double> divv_base_;
+  struct ActiveLists {
+    std::vector<std::uint32_t> off;  // nb(active_[k]) = nb[off[k] .. off[k+1])
+    std::vector<NeighbourEntry> nb;
+    CellGrid grid;  // of the active particles
+    std::vector<Vec3> xa;
+    std::vector<std::vector<std::pair<std::uint32_t, NeighbourEntry>>> scatter;  // per thread
+    std::vector<std::uint32_t> slot;  // position of a particle in active_, or -1
+  } al_;
+  std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
 };
 
 }  // namespace

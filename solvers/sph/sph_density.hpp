@@ -22,16 +22,19 @@ void Sph<Dim>::image_part(Part& p, std::uint8_t code) const {
 
 // Per particle: H_i (Newton/bisection on one gather query, repeated with a larger radius if needed),
 // the kernel sums and their H-derivatives, div v, |curl v|, and the gather list {j' : r < H_i}.
+// With `subset` (individual time steps: the active particles, sph_bins.hpp), only those particles'
+// entries of w are computed, w.goff holds their gather lengths by position in the subset, and the
+// symmetric lists are left to the caller; the others' entries of w stay as they are (predicted).
 template <int Dim>
 void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& vel, const std::vector<double>& s,
-                       std::vector<double>& H, Workspace& w) const {
-  const std::size_t n = pos.size();
+                       std::vector<double>& H, Workspace& w, const std::vector<std::uint32_t>* subset) const {
+  const std::size_t n = pos.size(), count = subset ? subset->size() : n;
   build_search_grid(w.grid, pos, H);
   w.pk.resize(n);
   w.divv.resize(n);
   w.curl.resize(n);
-  w.goff.assign(n + 1, 0);
-  const int nth = n < kParallelMin ? 1 : omp_get_max_threads();
+  w.goff.assign(count + 1, 0);
+  const int nth = count < kParallelMin ? 1 : omp_get_max_threads();
   if (int(w.parts.size()) < nth) w.parts.resize(nth);
   const Kernel kernel = kernel_;
   const double gm1 = gamma_ - 1;
@@ -52,11 +55,12 @@ void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& ve
     std::vector<Cand> cand;
     std::vector<double> rs;
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
+    const std::size_t ib = count * t / nt, ie = count * (t + 1) / nt;
     std::vector<NeighbourEntry>& out = w.parts[t];
     if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
     out.clear();
-    for (std::size_t i = ib; i < ie; ++i) {
+    for (std::size_t slot = ib; slot < ie; ++slot) {
+      const std::size_t i = subset ? (*subset)[slot] : slot;
       const Vec3 xi = pos[i];
       double R = std::min(H_cap_, kSearchSlack * H[i]);
       SmoothingLengthResult res;
@@ -126,7 +130,7 @@ void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& ve
         if (!(j == i && code == 0)) out.push_back(cand[k].e);
       }
       std::sort(out.begin() + std::ptrdiff_t(start), out.end());
-      w.goff[i + 1] = std::uint32_t(out.size() - start);
+      w.goff[slot + 1] = std::uint32_t(out.size() - start);
       const double nrm = kernel.norm(Hi), dn = -nrm * ih;
       // Dehnen & Aly (2012) eq. 18: remove eps times the self contribution (W(0) = norm f(0))
       const double f0 = kernel.f(0.0), eps = da_eps_;
@@ -157,7 +161,7 @@ void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& ve
       H[i] = Hi;
     }
   }
-  build_lists(nth, w);
+  if (!subset) build_lists(nth, w);
 }
 
 // Symmetric lists {j' : |x_j' - x_i| < max(H_i, H_j)} (solvers/common/pair_lists.hpp).

@@ -13,45 +13,49 @@ template <int Dim>
 void Sph<Dim>::update_alpha(double dt, Workspace& w) {
   const std::size_t n = x_.size();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    Part& p = w.pk[i];
-    const double H = p.H, divv = w.divv[i];
-    const double vs = std::max(vsig_[i], 2 * p.c);
-    double a = alpha_[i];
-    switch (set_.av_switch) {
-      case ViscositySwitch::none:
-        a = set_.alpha_max;
-        break;
-      case ViscositySwitch::cullen_dehnen: {
-        // Cullen & Dehnen (2010) §3: shock indicator from the rate of change of div v
-        double S = 0;
-        if (dt > 0 && divv < 0) S = std::max(0.0, -(divv - divv_old_[i]) / dt);
-        const double hs = H * H * S;
-        const double aloc = std::max(set_.alpha_min, set_.alpha_max * hs / (hs + vs * vs));
-        if (aloc >= a)
-          a = aloc;
-        else if (dt > 0)
-          a = aloc + (a - aloc) * std::exp(-dt * 2 * set_.av_length * vs / H);
-        break;
-      }
-      case ViscositySwitch::morris_monaghan: {
-        // Morris & Monaghan (1997) eq. 12, implicit in alpha over the step
-        if (dt > 0) {
-          const double itau = 2 * set_.av_length * p.c / H, src = std::max(0.0, -divv);
-          a = (a + dt * (set_.alpha_min * itau + src * set_.alpha_max)) / (1 + dt * (itau + src));
-        }
-        break;
-      }
+  for (std::size_t i = 0; i < n; ++i) alpha_of(i, dt, w);
+}
+
+// The switched viscosity of particle i after a step dt of its own.
+template <int Dim>
+void Sph<Dim>::alpha_of(std::size_t i, double dt, Workspace& w) {
+  Part& p = w.pk[i];
+  const double H = p.H, divv = w.divv[i];
+  const double vs = std::max(vsig_[i], 2 * p.c);
+  double a = alpha_[i];
+  switch (set_.av_switch) {
+    case ViscositySwitch::none:
+      a = set_.alpha_max;
+      break;
+    case ViscositySwitch::cullen_dehnen: {
+      // Cullen & Dehnen (2010) §3: shock indicator from the rate of change of div v
+      double S = 0;
+      if (dt > 0 && divv < 0) S = std::max(0.0, -(divv - divv_old_[i]) / dt);
+      const double hs = H * H * S;
+      const double aloc = std::max(set_.alpha_min, set_.alpha_max * hs / (hs + vs * vs));
+      if (aloc >= a)
+        a = aloc;
+      else if (dt > 0)
+        a = aloc + (a - aloc) * std::exp(-dt * 2 * set_.av_length * vs / H);
+      break;
     }
-    alpha_[i] = a;
-    double bal = 1;
-    if (set_.balsara) {
-      // Balsara (1995): suppresses viscosity in shear flows
-      const double ad = std::abs(divv);
-      bal = ad / (ad + w.curl[i] + 1e-4 * p.c / H);
+    case ViscositySwitch::morris_monaghan: {
+      // Morris & Monaghan (1997) eq. 12, implicit in alpha over the step
+      if (dt > 0) {
+        const double itau = 2 * set_.av_length * p.c / H, src = std::max(0.0, -divv);
+        a = (a + dt * (set_.alpha_min * itau + src * set_.alpha_max)) / (1 + dt * (itau + src));
+      }
+      break;
     }
-    p.alpha = a * bal;
   }
+  alpha_[i] = a;
+  double bal = 1;
+  if (set_.balsara) {
+    // Balsara (1995): suppresses viscosity in shear flows
+    const double ad = std::abs(divv);
+    bal = ad / (ad + w.curl[i] + 1e-4 * p.c / H);
+  }
+  p.alpha = a * bal;
 }
 
 // ------------------------------------------------------------------------------------------------ forces
@@ -66,50 +70,57 @@ void Sph<Dim>::forces(const std::vector<Vec3>& pos, Workspace& w) {
   PairParams pp;
   pp.psph = psph();
   pp.alpha_conduction = set_.alpha_conduction;
-  const double gm1 = gamma_ - 1;
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::array<double, Dim> F{};
-    double e = 0, vs = 2 * w.pk[i].c;
-    const double Hi = w.pk[i].H;
-    for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
-      const std::uint32_t j = neighbour_index(w.lists.nb[k]);
-      const std::uint8_t code = neighbour_image(w.lists.nb[k]);
-      const Vec3 d = dom_.displacement(pos[i], pos[j], code);
-      const double r2 = dot(d, d), Hm = std::max(Hi, w.pk[j].H);
-      if (!(r2 < Hm * Hm)) continue;
-      if (xf_[code].mirror || j == i) {
-        // wall ghost (or a periodic image of itself): evaluated from this side only
-        Part b = w.pk[j];
-        image_part(b, code);
-        const PairResult<Dim> r = pair_interaction<Dim>(w.pk[i], b, d, kernel, pp);
-        for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
-        e += r.eA;
-        vs = std::max(vs, r.vsig);
-        continue;
-      }
-      PairResult<Dim> r;
-      if (i < j) {
-        r = pair_interaction<Dim>(w.pk[i], w.pk[j], d, kernel, pp);
-        for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
-        e += r.eA;
-      } else {
-        const Vec3 dj = dom_.displacement(pos[j], pos[i], ParticleDomain::inverse(code));
-        r = pair_interaction<Dim>(w.pk[j], w.pk[i], dj, kernel, pp);
-        for (int a = 0; a < Dim; ++a) F[a] -= r.F[a];
-        e += r.eB;
-      }
+  for (std::size_t i = 0; i < n; ++i)
+    force_on(i, pos, w, w.lists.nb.data() + w.lists.off[i], w.lists.nb.data() + w.lists.off[i + 1], kernel, pp);
+}
+
+// The force, du/dt (or dA/dt) and signal speed of particle i from its symmetric list [b, e). Each
+// pair is evaluated with the lower index as A, so i's share is exactly minus its partner's.
+template <int Dim>
+void Sph<Dim>::force_on(std::size_t i, const std::vector<Vec3>& pos, const Workspace& w, const NeighbourEntry* b,
+                        const NeighbourEntry* e_end, const Kernel& kernel, const PairParams& pp) {
+  const double gm1 = gamma_ - 1;
+  std::array<double, Dim> F{};
+  double e = 0, vs = 2 * w.pk[i].c;
+  const double Hi = w.pk[i].H;
+  for (const NeighbourEntry* it = b; it != e_end; ++it) {
+    const std::uint32_t j = neighbour_index(*it);
+    const std::uint8_t code = neighbour_image(*it);
+    const Vec3 d = dom_.displacement(pos[i], pos[j], code);
+    const double r2 = dot(d, d), Hm = std::max(Hi, w.pk[j].H);
+    if (!(r2 < Hm * Hm)) continue;
+    if (xf_[code].mirror || j == i) {
+      // wall ghost (or a periodic image of itself): evaluated from this side only
+      Part bp = w.pk[j];
+      image_part(bp, code);
+      const PairResult<Dim> r = pair_interaction<Dim>(w.pk[i], bp, d, kernel, pp);
+      for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
+      e += r.eA;
       vs = std::max(vs, r.vsig);
+      continue;
     }
-    const double im = 1 / m_[i];
-    Vec3 ai{0, 0, 0};
-    for (int a = 0; a < Dim; ++a) ai[a] = F[a] * im;
-    acc_[i] = ai;
-    const double du = e * im;
-    // tsph: dA/dt = (gamma-1) / rho^(gamma-1) du/dt (Springel & Hernquist 2002 eq. 9)
-    ds_[i] = psph() ? du : gm1 * du / std::pow(w.pk[i].rho, gm1);
-    vsig_[i] = vs;
+    PairResult<Dim> r;
+    if (i < j) {
+      r = pair_interaction<Dim>(w.pk[i], w.pk[j], d, kernel, pp);
+      for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
+      e += r.eA;
+    } else {
+      const Vec3 dj = dom_.displacement(pos[j], pos[i], ParticleDomain::inverse(code));
+      r = pair_interaction<Dim>(w.pk[j], w.pk[i], dj, kernel, pp);
+      for (int a = 0; a < Dim; ++a) F[a] -= r.F[a];
+      e += r.eB;
+    }
+    vs = std::max(vs, r.vsig);
   }
+  const double im = 1 / m_[i];
+  Vec3 ai{0, 0, 0};
+  for (int a = 0; a < Dim; ++a) ai[a] = F[a] * im;
+  acc_[i] = ai;
+  const double du = e * im;
+  // tsph: dA/dt = (gamma-1) / rho^(gamma-1) du/dt (Springel & Hernquist 2002 eq. 9)
+  ds_[i] = psph() ? du : gm1 * du / std::pow(w.pk[i].rho, gm1);
+  vsig_[i] = vs;
 }
 
 }  // namespace

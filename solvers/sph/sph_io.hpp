@@ -43,8 +43,14 @@ StepStats Sph<Dim>::stats() const {
   st.phase_seconds["forces"] = sec_forces_;
   st.phase_seconds["update"] = sec_update_;
   st.counters["thermal_floor_uses"] = floors_;
-  st.counters["neighbour_entries"] = std::int64_t(ws_.lists.nb.size());
+  st.counters["neighbour_entries"] = std::int64_t(individual() ? al_.nb.size() : ws_.lists.nb.size());
   if (settle_sweeps_ > 0) st.counters["settle_sweeps"] = settle_sweeps_;
+  if (individual()) {
+    st.counters["active_updates"] = active_updates_;
+    st.counters["sync_points"] = sync_points_;
+    st.counters["woken"] = woken_;
+    st.time_bins = bins_.histogram();
+  }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(v_) + cap(acc_) + cap(s_) + cap(ds_) + cap(alpha_) + cap(divv_old_) +
              cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_);
@@ -66,6 +72,20 @@ void Sph<Dim>::save(Checkpoint& c) const {
   c.put(pre + "alpha", alpha_);
   c.put(pre + "divv_old", divv_old_);
   c.put(pre + "vsig", vsig_);
+  if (individual()) {
+    c.put_string(pre + "timestep", "individual");
+    c.put(pre + "timeline", std::vector<double>{tl_.t_begin(), tl_.t_end(), double(tl_.now()),
+                                                double(active_updates_), double(sync_points_), double(woken_)});
+    c.put(pre + "bins", bins_.bins_as_reals());
+    c.put(pre + "bin_begin", bins_.begins_as_reals());
+    c.put(pre + "bin_end", bins_.ends_as_reals());
+    c.put(pre + "divv_base", divv_base_);
+    std::vector<double> pb;
+    pb.reserve(pk_base_.size() * 13);
+    for (const Part& p : pk_base_)
+      for (double v : {p.v[0], p.v[1], p.v[2], p.m, p.H, p.xw, p.y, p.P, p.corr, p.rho, p.c, p.u, p.alpha}) pb.push_back(v);
+    c.put(pre + "part_base", pb);
+  }
 }
 
 template <int Dim>
@@ -84,6 +104,27 @@ void Sph<Dim>::load(const Checkpoint& c) {
   alpha_ = get_reals(c, pre + "alpha", n);
   divv_old_ = get_reals(c, pre + "divv_old", n);
   vsig_ = get_reals(c, pre + "vsig", n);
+  if (individual()) {
+    const auto tl = get_reals(c, pre + "timeline", 6);
+    if (tl[1] > tl[0]) {
+      tl_.start(tl[0], tl[1]);
+      tl_.set_now(Tick(tl[2]));
+    }
+    active_updates_ = std::int64_t(tl[3]);
+    sync_points_ = std::int64_t(tl[4]);
+    woken_ = std::int64_t(tl[5]);
+    bins_.assign(get_reals(c, pre + "bins", n), get_reals(c, pre + "bin_begin", n), get_reals(c, pre + "bin_end", n));
+    divv_base_ = get_reals(c, pre + "divv_base", n);
+    const auto pb = get_reals(c, pre + "part_base", n * 13);
+    pk_base_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* q = pb.data() + 13 * i;
+      Part& p = pk_base_[i];
+      p.v = {q[0], q[1], q[2]};
+      p.m = q[3], p.H = q[4], p.xw = q[5], p.y = q[6], p.P = q[7], p.corr = q[8], p.rho = q[9], p.c = q[10],
+      p.u = q[11], p.alpha = q[12];
+    }
+  }
   // the time step reads the support radii of the workspace: bring it to the loaded state
   std::vector<double> H = H_;
   density(x_, v_, s_, H, ws_);

@@ -15,6 +15,7 @@
 #include "solvers/sph/sph_forces.hpp"
 #include "solvers/sph/sph_effects.hpp"
 #include "solvers/sph/sph_step.hpp"
+#include "solvers/sph/sph_bins.hpp"
 #include "solvers/sph/sph_io.hpp"
 
 namespace hb::sph {

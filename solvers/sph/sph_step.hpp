@@ -90,6 +90,7 @@ void Sph<Dim>::step(double dt) {
 
 template <int Dim>
 double Sph<Dim>::advance(double t_stop) {
+  if (individual()) return advance_individual(t_stop);
   return global_step(
       t_stop, [&](double dt) { step(dt); },
       [&] {

@@ -1,0 +1,313 @@
+// The step with individual time steps (timestep=individual): GADGET-2's scheme (Springel 2005, MNRAS
+// 364, 1105, §5) on the integer timeline of solvers/common/time_bins.hpp.
+//
+// Each particle takes KDK steps of its own bin: the opening half kick at the start of its step, the
+// closing one at its end, with the rates of a force evaluation at that end. Every system step (from
+// one tick where some particle is active to the next) drifts all positions with their half-kicked
+// velocities and predicts every particle's velocity and u (or A) to the current time; only the
+// active particles get a density pass and forces. An inactive neighbour is seen at its state of its
+// last density pass predicted along its own div v (rho ~ exp(-div v dt), H ~ exp(div v dt / d), as
+// GADGET-2's drift and SWIFT's hydro_predict_extra do), with its predicted velocity and u.
+//
+// Pairs: an active particle's symmetric list {j' : r < max(H_i, H_j)} is its own gather list joined
+// with the particles whose (predicted) support holds it, found by one query of every particle into a
+// grid of the active ones. The force on an active particle is the one the global scheme gives; its
+// inactive partners are not kicked by the reaction now (they get their own force when active), so
+// momentum and energy are conserved only to the time-integration error, as in GADGET-2.
+//
+// Bins: the largest power-of-two step not above C H_i / v_sig,i, no larger than 4 times any
+// neighbour's (Saitoh & Makino 2009); a neighbour of an active particle whose step is more than 4
+// times the new one is woken (Durier & Dalla Vecchia 2012): its step is cut to the next boundary of
+// the allowed bin and its opening kick corrected to the new midpoint (time_bins.hpp).
+// Part of the one translation unit sph_solver.cpp, which includes it once, in its order.
+#pragma once
+#include "solvers/sph/sph_class.hpp"
+
+namespace hb::sph {
+namespace {
+
+template <int Dim>
+double Sph<Dim>::dt_limit(std::size_t i) const {
+  // H_ is the support of the particle's last density pass (= ws_.pk[i].H then), and a checkpoint holds it
+  return vsig_[i] > 0 ? set_.cfl * H_[i] / vsig_[i] : std::numeric_limits<double>::infinity();
+}
+
+// Every particle starts a step at tick 0 of a new interval: bins from their limits, the limiter over
+// all pairs within max(H_i, H_j) until no bin changes, then the opening kicks.
+template <int Dim>
+void Sph<Dim>::open_interval() {
+  const std::size_t n = x_.size();
+  bins_.resize(n);
+  std::vector<int> b(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    b[i] = tl_.bin_for(dt_limit(i));
+    if (b[i] < 0) fail(i, "dt", dt_limit(i));
+  }
+  // gather pairs {j' : r < H_i}; each pair is used both ways, so the relation is max(H_i, H_j)
+  CellGrid grid;
+  build_search_grid(grid, x_, H_);
+  std::vector<std::uint32_t> off(n + 1, 0), nb;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double R2 = H_[i] * H_[i];
+    grid.gather(x_[i], H_[i], [&](std::uint32_t j, std::uint8_t code) {
+      const Vec3 d = dom_.displacement(x_[i], x_[j], code);
+      if (j != i && dot(d, d) < R2) nb.push_back(j);
+    });
+    off[i + 1] = std::uint32_t(nb.size());
+  }
+  for (bool changed = set_.timestep_limiter; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::uint32_t j = nb[k];
+        if (b[j] < b[i] - TimeLine::kLimiterBins) b[j] = b[i] - TimeLine::kLimiterBins, changed = true;
+        if (b[i] < b[j] - TimeLine::kLimiterBins) b[i] = b[j] - TimeLine::kLimiterBins, changed = true;
+      }
+  }
+  std::int64_t floors = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    bins_.start_step(i, 0, b[i]);
+    const double h = tl_.span(0, bins_.mid(i));
+    for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
+    s_[i] = positive(s_[i], h * ds_[i], floors);
+  }
+  floors_ += floors;
+  pk_base_ = ws_.pk;
+  divv_base_ = ws_.divv;
+}
+
+// The inactive particles' Parts, from their last density pass predicted to t_ (file comment).
+template <int Dim>
+void Sph<Dim>::predict_inactive() {
+  const std::size_t n = x_.size();
+  const double gm1 = gamma_ - 1;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t j = 0; j < n; ++j) {
+    if (is_active_[j]) continue;
+    Part p = pk_base_[j];
+    const double dt = t_ - tl_.time(bins_.begin(j)), divv = divv_base_[j];
+    const double rho = p.rho * std::exp(-divv * dt);
+    p.H = p.H * std::exp(divv * dt / Dim);
+    p.v = vp_[j];
+    const double s = sp_[j];
+    if (psph()) {
+      p.xw = gm1 * m_[j] * s;
+      // the smoothed pressure follows the compression only: it is a sum over the neighbours' u, which
+      // a cold particle beside a hot one does not share (scaling it by the particle's own u, which a
+      // hot neighbour raises by orders of magnitude within a step, blows it up)
+      p.y = p.y * (rho / p.rho);
+      p.P = p.y;
+      p.c = std::sqrt(gamma_ * gm1 * std::max(s, 0.0));
+    } else {
+      p.y = rho;
+      p.P = s * std::pow(rho, gamma_);
+      p.c = std::sqrt(gamma_ * std::max(p.P, 0.0) / rho);
+    }
+    p.rho = rho;
+    p.u = u_from(s, rho);
+    ws_.pk[j] = p;
+  }
+}
+
+// The symmetric lists of the active particles (file comment), sorted, self excluded, the same for any
+// number of threads.
+template <int Dim>
+void Sph<Dim>::active_lists() {
+  const std::size_t n = x_.size(), na = active_.size();
+  // gather lists, as the density pass left them: thread t's part holds those of [na t/nt, na (t+1)/nt)
+  const int nth = na < kParallelMin ? 1 : omp_get_max_threads();
+  std::vector<const NeighbourEntry*> gp(na);
+  for (int t = 0; t < nth; ++t) {
+    std::size_t pos = 0;
+    for (std::size_t k = na * t / nth; k < na * (t + 1) / nth; ++k) {
+      gp[k] = ws_.parts[t].data() + pos;
+      pos += ws_.goff[k + 1];
+    }
+  }
+  // scatter: every particle's support queried in a grid of the active particles
+  al_.xa.resize(na);
+  double hs = 0;
+  for (std::size_t k = 0; k < na; ++k) {
+    al_.xa[k] = x_[active_[k]];
+    hs += ws_.pk[active_[k]].H;
+  }
+  al_.grid.build(dom_, al_.xa, 0.6 * hs / double(na));
+  const int nts = n < kParallelMin ? 1 : omp_get_max_threads();
+  if (int(al_.scatter.size()) < nts) al_.scatter.resize(nts);
+#pragma omp parallel num_threads(nts)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    auto& out = al_.scatter[t];
+    out.clear();
+    for (std::size_t j = n * t / nt; j < n * (t + 1) / nt; ++j)
+      al_.grid.gather(x_[j], ws_.pk[j].H, [&](std::uint32_t k, std::uint8_t code) {
+        if (active_[k] == j && code == 0) return;
+        out.push_back({k, pack_neighbour(std::uint32_t(j), ParticleDomain::inverse(code))});
+      });
+  }
+  // join: counting sort of the scatter entries by active slot, then per slot sort and unique
+  std::vector<std::uint32_t> cnt(na + 1, 0);
+  for (const auto& part : al_.scatter)
+    for (const auto& e : part) ++cnt[e.first + 1];
+  for (std::size_t k = 0; k < na; ++k) cnt[k + 1] += cnt[k] + ws_.goff[k + 1];
+  al_.off.assign(cnt.begin(), cnt.end());
+  al_.nb.resize(al_.off[na]);
+  std::vector<std::uint32_t> fill(na);
+  for (std::size_t k = 0; k < na; ++k) {
+    std::copy(gp[k], gp[k] + ws_.goff[k + 1], al_.nb.begin() + al_.off[k]);
+    fill[k] = al_.off[k] + ws_.goff[k + 1];
+  }
+  for (const auto& part : al_.scatter)
+    for (const auto& e : part) al_.nb[fill[e.first]++] = e.second;
+  std::vector<std::uint32_t> len(na);
+#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMin)
+  for (std::size_t k = 0; k < na; ++k) {
+    auto b = al_.nb.begin() + al_.off[k], e = al_.nb.begin() + al_.off[k + 1];
+    std::sort(b, e);
+    len[k] = std::uint32_t(std::unique(b, e) - b);
+  }
+  std::uint32_t w = 0;
+  for (std::size_t k = 0; k < na; ++k) {
+    const std::uint32_t b = al_.off[k];
+    al_.off[k] = w;
+    std::copy(al_.nb.begin() + b, al_.nb.begin() + b + len[k], al_.nb.begin() + w);
+    w += len[k];
+  }
+  al_.off[na] = w;
+  al_.nb.resize(w);
+}
+
+// The closing kicks of the active particles; unless the interval ends, their new bins (limiter),
+// the wake-up of their neighbours, and the opening kicks.
+template <int Dim>
+void Sph<Dim>::close_and_reopen(Tick now, bool last) {
+  const std::size_t na = active_.size();
+  std::int64_t floors = 0;
+  for (std::size_t k = 0; k < na; ++k) {
+    const std::uint32_t i = active_[k];
+    const double h = t_ - tl_.time(bins_.mid(i));
+    for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
+    s_[i] = positive(s_[i], h * ds_[i], floors);
+    pk_base_[i] = ws_.pk[i];
+    divv_base_[i] = ws_.divv[i];
+    divv_old_[i] = ws_.divv[i];
+  }
+  if (!last) {
+    std::vector<int> b(na);
+    for (std::size_t k = 0; k < na; ++k) {
+      b[k] = tl_.bin_for(dt_limit(active_[k]));
+      if (b[k] < 0) fail(active_[k], "dt", dt_limit(active_[k]));
+    }
+    // the limiter: within 4x of every neighbour's step (an active neighbour's new one)
+    std::vector<int> lim(b);
+    for (std::size_t k = 0; k < na && set_.timestep_limiter; ++k)
+      for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
+        const std::uint32_t j = neighbour_index(al_.nb[e]);
+        const int bj = is_active_[j] ? b[al_.slot[j]] : bins_.bin(j);
+        lim[k] = std::max(lim[k], bj - TimeLine::kLimiterBins);
+      }
+    for (std::size_t k = 0; k < na; ++k) bins_.start_step(active_[k], now, lim[k]);
+    // the wake-up: a neighbour whose step is more than 4x an active particle's new one (serial: a
+    // max over pairs, then one pass in index order, so the result does not depend on threads)
+    std::vector<std::pair<std::uint32_t, int>> need;
+    for (std::size_t k = 0; k < na && set_.timestep_limiter; ++k) {
+      const int bi = bins_.bin(active_[k]) - TimeLine::kLimiterBins;
+      for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
+        const std::uint32_t j = neighbour_index(al_.nb[e]);
+        if (bins_.bin(j) < bi) need.push_back({j, bi});
+      }
+    }
+    std::sort(need.begin(), need.end());
+    for (std::size_t q = 0; q < need.size(); ++q) {
+      if (q + 1 < need.size() && need[q + 1].first == need[q].first) continue;  // the largest bin of j
+      const std::uint32_t j = need[q].first;
+      const Tick mid_old = bins_.mid(j);
+      const bool inactive = bins_.begin(j) < now;
+      if (!bins_.wake(j, now, need[q].second)) continue;
+      ++woken_;
+      if (!inactive) continue;  // an active particle has not had its opening kick yet
+      const double h = tl_.time(bins_.mid(j)) - tl_.time(mid_old);  // the opening kick to the new midpoint
+      for (int a = 0; a < Dim; ++a) v_[j][a] += h * acc_[j][a];
+      s_[j] = positive(s_[j], h * ds_[j], floors);
+    }
+    for (std::size_t k = 0; k < na; ++k) {
+      const std::uint32_t i = active_[k];
+      const double h = tl_.span(now, bins_.mid(i));
+      for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
+      s_[i] = positive(s_[i], h * ds_[i], floors);
+    }
+  }
+  floors_ += floors;
+}
+
+template <int Dim>
+double Sph<Dim>::advance_individual(double t_stop) {
+  if (!(t_ < t_stop)) return t_;
+  if (!tl_.started() || tl_.at_end()) {
+    tl_.start(t_, t_stop);
+    open_interval();
+  } else if (t_stop != tl_.t_end()) {
+    throw std::logic_error("sph: the end of a time-bin interval moved while the particles are out of step");
+  }
+  const std::size_t n = x_.size();
+  const double c0 = cpu_seconds();
+  const Tick now0 = tl_.now(), now = bins_.next_tick();
+  const double dt = tl_.span(now0, now);
+  std::int64_t folds = 0, dummy = 0;
+  // drift every particle; then predict velocities and u (or A) to the new time
+  fit(vp_, n);
+  fit(sp_, n);
+  tl_.set_now(now);
+  const double t_prev = t_;
+  t_ = tl_.time(now);
+#pragma omp parallel for schedule(static) reduction(+ : folds) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < Dim; ++a) x_[i][a] += dt * v_[i][a];
+    folds += dom_.fold(x_[i], &v_[i]);
+  }
+  wall_reflections_ += folds;
+  bins_.active_set(now, active_);
+  is_active_.assign(n, 0);
+  al_.slot.resize(n);
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    is_active_[active_[k]] = 1;
+    al_.slot[active_[k]] = std::uint32_t(k);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double h = t_ - tl_.time(bins_.mid(i));
+    Vec3 vp = v_[i];
+    for (int a = 0; a < Dim; ++a) vp[a] += h * acc_[i][a];
+    vp_[i] = vp;
+    sp_[i] = positive(s_[i], h * ds_[i], dummy);
+  }
+  predict_inactive();
+  const double c1 = cpu_seconds();
+  sec_update_ += c1 - c0;
+  density(x_, vp_, sp_, H_, ws_, &active_);
+  for (std::uint32_t i : active_) alpha_of(i, tl_.span(bins_.begin(i), now), ws_);
+  active_lists();
+  const double c2 = cpu_seconds();
+  sec_density_ += c2 - c1;
+  const Kernel kernel = kernel_;
+  PairParams pp;
+  pp.psph = psph();
+  pp.alpha_conduction = set_.alpha_conduction;
+  const std::size_t na = active_.size();
+#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMin)
+  for (std::size_t k = 0; k < na; ++k)
+    force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp);
+  const double c3 = cpu_seconds();
+  sec_forces_ += c3 - c2;
+  close_and_reopen(now, now == TimeLine::kTicks);
+  ++steps_;
+  updates_ += std::int64_t(na);
+  active_updates_ += std::int64_t(na);
+  dt_next_ = now == TimeLine::kTicks ? t_ - t_prev : tl_.span(now, bins_.next_tick());
+  if (now == TimeLine::kTicks) ++sync_points_;
+  sec_update_ += cpu_seconds() - c3;
+  health_check();
+  return t_;
+}
+
+}  // namespace
+}  // namespace hb::sph

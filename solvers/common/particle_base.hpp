@@ -42,6 +42,9 @@ struct ImageTransform {
 // (below, OpenMP's overhead dominates).
 constexpr double kSearchSlack = 1.08;
 constexpr std::size_t kParallelMin = 2048;
+// The same for a pass over the active particles of individual time steps alone: each of them costs
+// a neighbour search and a kernel sum, so far fewer fill two threads.
+constexpr std::size_t kParallelMinActive = 256;
 
 class ParticleBase : public Solver {
  public:

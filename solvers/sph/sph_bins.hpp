@@ -115,7 +115,7 @@ template <int Dim>
 void Sph<Dim>::active_lists() {
   const std::size_t n = x_.size(), na = active_.size();
   // gather lists, as the density pass left them: thread t's part holds those of [na t/nt, na (t+1)/nt)
-  const int nth = na < kParallelMin ? 1 : omp_get_max_threads();
+  const int nth = na < kParallelMinActive ? 1 : omp_get_max_threads();  // as density() chose
   std::vector<const NeighbourEntry*> gp(na);
   for (int t = 0; t < nth; ++t) {
     std::size_t pos = 0;
@@ -160,7 +160,7 @@ void Sph<Dim>::active_lists() {
   for (const auto& part : al_.scatter)
     for (const auto& e : part) al_.nb[fill[e.first]++] = e.second;
   std::vector<std::uint32_t> len(na);
-#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMinActive)
   for (std::size_t k = 0; k < na; ++k) {
     auto b = al_.nb.begin() + al_.off[k], e = al_.nb.begin() + al_.off[k + 1];
     std::sort(b, e);
@@ -253,7 +253,7 @@ double Sph<Dim>::advance_individual(double t_stop) {
   const double c0 = cpu_seconds();
   const Tick now0 = tl_.now(), now = bins_.next_tick();
   const double dt = tl_.span(now0, now);
-  std::int64_t folds = 0, dummy = 0;
+  std::int64_t folds = 0;
   // drift every particle; then predict velocities and u (or A) to the new time
   fit(vp_, n);
   fit(sp_, n);
@@ -273,7 +273,9 @@ double Sph<Dim>::advance_individual(double t_stop) {
     is_active_[active_[k]] = 1;
     al_.slot[active_[k]] = std::uint32_t(k);
   }
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
+    std::int64_t dummy = 0;
     const double h = t_ - tl_.time(bins_.mid(i));
     Vec3 vp = v_[i];
     for (int a = 0; a < Dim; ++a) vp[a] += h * acc_[i][a];
@@ -293,7 +295,7 @@ double Sph<Dim>::advance_individual(double t_stop) {
   pp.psph = psph();
   pp.alpha_conduction = set_.alpha_conduction;
   const std::size_t na = active_.size();
-#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 16) if (na >= kParallelMinActive)
   for (std::size_t k = 0; k < na; ++k)
     force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp);
   const double c3 = cpu_seconds();

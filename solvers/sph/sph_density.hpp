@@ -34,7 +34,7 @@ void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& ve
   w.divv.resize(n);
   w.curl.resize(n);
   w.goff.assign(count + 1, 0);
-  const int nth = count < kParallelMin ? 1 : omp_get_max_threads();
+  const int nth = count < (subset ? kParallelMinActive : kParallelMin) ? 1 : omp_get_max_threads();
   if (int(w.parts.size()) < nth) w.parts.resize(nth);
   const Kernel kernel = kernel_;
   const double gm1 = gamma_ - 1;

@@ -1,15 +1,15 @@
 // Individual time steps on an integer timeline, for the particle families (and the moving mesh).
 //
-// As GADGET-2 (Springel 2005, MNRAS 364, 1105, §5: power-of-two steps on an integer timeline) and
-// SWIFT: one synchronisation interval [t_begin, t_end] (the start or an output, to the next output)
-// is divided into 2^kDepth ticks; an element in bin k takes steps of 2^(kDepth - k) ticks, i.e.
-// (t_end - t_begin) / 2^k, and is active at the ticks where its step ends. An element's new bin is
-// the one of the largest such step not above its own limit (CFL and effects); a step may only grow
-// where the current tick is a boundary of the larger step, so every element ends the interval at
-// its last tick: outputs are synchronisation points, everything else (checkpoints included) is not.
+// As GADGET-2 (Springel 2005, MNRAS 364, 1105, its time-integration section: power-of-two steps on an integer timeline)
+// and SWIFT: one synchronisation interval [t_begin, t_end] (the start or an output, to the next output) is divided into
+// 2^kDepth ticks; an element in bin k takes steps of 2^(kDepth - k) ticks, i.e. (t_end - t_begin) / 2^k, and is active
+// at the ticks where its step ends. An element's new bin is the one of the largest such step not above its own limit
+// (CFL and effects); a step may only grow where the current tick is a boundary of the larger step, so every element
+// ends the interval at its last tick: outputs are synchronisation points, everything else (checkpoints included) is
+// not.
 //
-// The limiter of Saitoh & Makino (2009, ApJ 697, L99; the factor 4 of their §3) and Durier & Dalla
-// Vecchia (2012, MNRAS 419, 465, §3: the wake-up): no element's step exceeds 4 times a neighbour's
+// The limiter of Saitoh & Makino (2009, ApJ 697, L99: the factor 4) and Durier & Dalla
+// Vecchia (2012, MNRAS 419, 465: the wake-up): no element's step exceeds 4 times a neighbour's
 // (two bins), and when an element takes a small step, a neighbour whose step is more than 4 times
 // longer is woken at once: its current step is cut to end at the next boundary of the allowed bin
 // (not at its own end). (Ending it now instead and opening a short step with the old rates, as

@@ -59,7 +59,7 @@ const OptionTable<Settings>& option_table() {
     o.choice("timestep", &Settings::timestep,
              {{"global", TimeStepping::global}, {"individual", TimeStepping::individual}},
              "global: every particle on the smallest CFL step; individual: power-of-two time bins on an "
-             "integer timeline with KDK kicks per bin (Springel 2005 §5), inactive particles drifted and "
+             "integer timeline with KDK kicks per bin (Springel 2005, GADGET-2), inactive particles drifted and "
              "predicted, the limiter and wake-up of Saitoh & Makino 2009 (steps within 4x of a neighbour's); "
              "outputs synchronise (solvers/common/time_bins.hpp). Hydro and scalar only so far");
     o.boolean("timestep_limiter", &Settings::timestep_limiter,

@@ -1,5 +1,5 @@
 // The step with individual time steps (timestep=individual): GADGET-2's scheme (Springel 2005, MNRAS
-// 364, 1105, §5) on the integer timeline of solvers/common/time_bins.hpp.
+// 364, 1105, the time-integration section) on the integer timeline of solvers/common/time_bins.hpp.
 //
 // Each particle takes KDK steps of its own bin: the opening half kick at the start of its step, the
 // closing one at its end, with the rates of a force evaluation at that end. Every system step (from

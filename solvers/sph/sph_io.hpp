@@ -74,8 +74,8 @@ void Sph<Dim>::save(Checkpoint& c) const {
   c.put(pre + "vsig", vsig_);
   if (individual()) {
     c.put_string(pre + "timestep", "individual");
-    c.put(pre + "timeline", std::vector<double>{tl_.t_begin(), tl_.t_end(), double(tl_.now()),
-                                                double(active_updates_), double(sync_points_), double(woken_)});
+    c.put(pre + "timeline", std::vector<double>{tl_.t_begin(), tl_.t_end(), double(tl_.now()), double(active_updates_),
+                                                double(sync_points_), double(woken_)});
     c.put(pre + "bins", bins_.bins_as_reals());
     c.put(pre + "bin_begin", bins_.begins_as_reals());
     c.put(pre + "bin_end", bins_.ends_as_reals());
@@ -83,7 +83,8 @@ void Sph<Dim>::save(Checkpoint& c) const {
     std::vector<double> pb;
     pb.reserve(pk_base_.size() * 13);
     for (const Part& p : pk_base_)
-      for (double v : {p.v[0], p.v[1], p.v[2], p.m, p.H, p.xw, p.y, p.P, p.corr, p.rho, p.c, p.u, p.alpha}) pb.push_back(v);
+      for (double v : {p.v[0], p.v[1], p.v[2], p.m, p.H, p.xw, p.y, p.P, p.corr, p.rho, p.c, p.u, p.alpha})
+        pb.push_back(v);
     c.put(pre + "part_base", pb);
   }
 }

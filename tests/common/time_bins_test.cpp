@@ -60,7 +60,7 @@ TEST(TimeBins, WakeCutsTheStepToTheNextBoundaryOfTheAllowedBin) {
   EXPECT_EQ(b.begin(0), 0);
   EXPECT_EQ(b.end(0), 6 * s4);  // the first boundary of bin 4 after the wake-up
   EXPECT_FALSE(b.wake(0, 5 * s4 + 3, 3));
-  b.start_step(1, 6 * s4, 1);  // bin 1 does not fit 6 s4 (= 3/8 of the interval): bin 3
+  b.start_step(1, 6 * s4, 1);         // bin 1 does not fit 6 s4 (= 3/8 of the interval): bin 3
   EXPECT_TRUE(b.wake(1, 6 * s4, 4));  // a step that begins now takes the smaller bin
   EXPECT_EQ(b.begin(1), 6 * s4);
   EXPECT_EQ(b.end(1), 7 * s4);

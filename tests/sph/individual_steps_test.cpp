@@ -53,7 +53,8 @@ TEST(SphIndividualSteps, SedovConservationBoundsAndTheLimiterMatters) {
   const double scale = sum_m_abs_v(b);
   for (int d = 0; d < 3; ++d) {
     EXPECT_LE(std::abs(double(P[d])), 1e-4 * scale) << "axis " << d;
-    ::testing::Test::RecordProperty("momentum_over_sum_m_abs_v_" + std::to_string(d), std::to_string(std::abs(double(P[d])) / scale));
+    ::testing::Test::RecordProperty("momentum_over_sum_m_abs_v_" + std::to_string(d),
+                                    std::to_string(std::abs(double(P[d])) / scale));
   }
   const double e_bins = bins.results["summary"]["energy_rel_err"].get<double>();
   const double e_global = global.results["summary"]["energy_rel_err"].get<double>();

@@ -29,7 +29,8 @@ struct Settings {
   double wall_layer = 2.0;  // effect gravity.uniform: frozen wall layer thickness in support radii H
   int settle = 300;         // relaxation sweeps of a multi-D glass in uniform pressure (sph_solver.cpp settle)
   TimeStepping timestep = TimeStepping::global;
-  bool timestep_limiter = true;  // individual steps: the limiter and wake-up (off only to show they matter)
+  bool timestep_limiter = true;
+  int mixed_bins = 0;  // test device: the step limit divided by 2^k in the k-th of mixed_bins + 1 slabs along x  // individual steps: the limiter and wake-up (off only to show they matter)
 
   static Settings from(const SolverOptions& o);
 };

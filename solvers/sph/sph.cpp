@@ -66,6 +66,10 @@ const OptionTable<Settings>& option_table() {
               "timestep=individual: the limiter (no step above 4x a neighbour's) and the wake-up of a "
               "neighbour of a particle that takes a much smaller step (Saitoh & Makino 2009; Durier & Dalla "
               "Vecchia 2012); off only to measure what they are for");
+    o.integer("mixed_bins", &Settings::mixed_bins, closed(0, 20),
+              "test device for time steps on smooth flows: the step limit of a particle in the k-th of "
+              "mixed_bins + 1 equal slabs along x is divided by 2^k (global steps take the smallest); "
+              "0 = off");
     o.check([](const Settings& s) {
       if (s.alpha_min > s.alpha_max) throw ConfigError("command line", "opt.alpha_min", "alpha_min <= alpha_max");
     });

@@ -29,7 +29,14 @@ namespace {
 template <int Dim>
 double Sph<Dim>::dt_limit(std::size_t i) const {
   // H_ is the support of the particle's last density pass (= ws_.pk[i].H then), and a checkpoint holds it
-  return vsig_[i] > 0 ? set_.cfl * H_[i] / vsig_[i] : std::numeric_limits<double>::infinity();
+  const double dt = vsig_[i] > 0 ? set_.cfl * H_[i] / vsig_[i] : std::numeric_limits<double>::infinity();
+  return set_.mixed_bins > 0 ? std::ldexp(dt, -mixed_slab(i)) : dt;
+}
+
+template <int Dim>
+int Sph<Dim>::mixed_slab(std::size_t i) const {
+  const int k = int(std::floor((set_.mixed_bins + 1) * (x_[i][0] - dom_.lo[0]) / dom_.L[0]));
+  return std::clamp(k, 0, set_.mixed_bins);
 }
 
 // Every particle starts a step at tick 0 of a new interval: bins from their limits, the limiter over

@@ -133,6 +133,7 @@ class Sph final : public ParticleBase {
   void active_lists();
   void close_and_reopen(Tick now, bool last);
   double dt_limit(std::size_t i) const;
+  int mixed_slab(std::size_t i) const;  // option mixed_bins: the slab of particle i
   Tick interval_now() const { return tl_.now(); }
   TimeLine tl_;
   TimeBins bins_;

@@ -24,6 +24,12 @@ double Sph<Dim>::next_dt() const {
     for (std::size_t i = 0; i < n; ++i) dmin = std::min(dmin, std::pow(m_[i] / ws_.pk[i].rho, 1.0 / Dim));
     dt = std::min(dt, diffusion_dt(fx_, dmin, Dim));
   }
+  if (set_.mixed_bins > 0) {  // the test device of option mixed_bins: the smallest of the divided limits
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i)
+      if (vsig_[i] > 0) d = std::min(d, std::ldexp(set_.cfl * ws_.pk[i].H / vsig_[i], -mixed_slab(i)));
+    dt = std::min(dt, d);
+  }
   return dt;
 }
 

@@ -102,19 +102,4 @@ void TimeBins::assign(const std::vector<double>& bins, const std::vector<double>
   }
 }
 
-void TimeBins::compact(const std::vector<bool>& keep) {
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < bin_.size(); ++i) {
-    if (!keep[i]) continue;
-    bin_[k] = bin_[i];
-    begin_[k] = begin_[i];
-    end_[k] = end_[i];
-    ++k;
-  }
-  resize(k);
-  bin_.resize(k);
-  begin_.resize(k);
-  end_.resize(k);
-}
-
 }  // namespace hb

@@ -99,8 +99,6 @@ class TimeBins {
   std::vector<double> begins_as_reals() const;
   std::vector<double> ends_as_reals() const;
   void assign(const std::vector<double>& bins, const std::vector<double>& begins, const std::vector<double>& ends);
-  // Keeps the elements whose keep[i] is true, in order (outflow removal).
-  void compact(const std::vector<bool>& keep);
 
  private:
   std::vector<std::int8_t> bin_;

@@ -134,7 +134,6 @@ class Sph final : public ParticleBase {
   void close_and_reopen(Tick now, bool last);
   double dt_limit(std::size_t i) const;
   int mixed_slab(std::size_t i) const;  // option mixed_bins: the slab of particle i
-  Tick interval_now() const { return tl_.now(); }
   TimeLine tl_;
   TimeBins bins_;
   std::vector<std::uint32_t> active_;

@@ -87,7 +87,7 @@ TEST(TimeBins, NextTickActiveSetAndIdealSpeedup) {
   EXPECT_DOUBLE_EQ(same.ideal_speedup(), 1.0);
 }
 
-TEST(TimeBins, CheckpointArraysRoundTripAndCompactKeepsOrder) {
+TEST(TimeBins, CheckpointArraysRoundTrip) {
   TimeBins b;
   b.resize(3);
   b.start_step(0, 0, 1);
@@ -99,9 +99,7 @@ TEST(TimeBins, CheckpointArraysRoundTripAndCompactKeepsOrder) {
     EXPECT_EQ(c.bin(i), b.bin(i));
     EXPECT_EQ(c.end(i), b.end(i));
   }
-  c.compact({true, false, true});
-  ASSERT_EQ(c.size(), 2u);
-  EXPECT_EQ(c.bin(1), TimeLine::kMaxBin);
+  EXPECT_EQ(c.bin(2), TimeLine::kMaxBin);
 }
 
 }  // namespace

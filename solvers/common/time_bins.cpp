@@ -84,8 +84,6 @@ double ideal_speedup(const std::vector<std::int64_t>& h) {
   return work > 0 ? double(n / work) : 1.0;
 }
 
-double TimeBins::ideal_speedup() const { return hb::ideal_speedup(histogram()); }
-
 std::vector<double> TimeBins::bins_as_reals() const { return {bin_.begin(), bin_.end()}; }
 std::vector<double> TimeBins::begins_as_reals() const { return {begin_.begin(), begin_.end()}; }
 std::vector<double> TimeBins::ends_as_reals() const { return {end_.begin(), end_.end()}; }

@@ -73,7 +73,6 @@ class TimeBins {
   int bin(std::size_t i) const { return bin_[i]; }
   Tick begin(std::size_t i) const { return begin_[i]; }
   Tick end(std::size_t i) const { return end_[i]; }
-  bool active(std::size_t i, Tick now) const { return end_[i] == now; }
 
   // Element i starts a step at tick now in bin `bin`, or in the largest finer bin whose boundaries
   // include now (a step grows only at a boundary of the larger step).
@@ -90,9 +89,6 @@ class TimeBins {
   void active_set(Tick now, std::vector<std::uint32_t>& out) const;
   // How many elements sit in each bin (index = bin).
   std::vector<std::int64_t> histogram() const;
-  // The work the bins imply over one interval relative to every element on the smallest step:
-  // N 2^kmax / sum_k n_k 2^k (1 when every element shares one bin).
-  double ideal_speedup() const;
 
   // Raw arrays for checkpoints (ticks as doubles: exact below 2^53).
   std::vector<double> bins_as_reals() const;

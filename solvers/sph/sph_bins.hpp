@@ -83,13 +83,20 @@ void Sph<Dim>::open_interval() {
   divv_base_ = ws_.divv;
 }
 
-// The inactive particles' Parts, from their last density pass predicted to t_ (file comment).
+// Every particle's velocity and u (or A) predicted to t_ from its kicked state and last rates, and
+// the inactive particles' Parts from their last density pass predicted to t_ (file comment).
 template <int Dim>
-void Sph<Dim>::predict_inactive() {
+void Sph<Dim>::predict_all() {
   const std::size_t n = x_.size();
   const double gm1 = gamma_ - 1;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t j = 0; j < n; ++j) {
+    std::int64_t dummy = 0;
+    const double h = t_ - tl_.time(bins_.mid(j));
+    Vec3 vp = v_[j];
+    for (int a = 0; a < Dim; ++a) vp[a] += h * acc_[j][a];
+    vp_[j] = vp;
+    sp_[j] = positive(s_[j], h * ds_[j], dummy);
     if (is_active_[j]) continue;
     Part p = pk_base_[j];
     const double dt = t_ - tl_.time(bins_.begin(j)), divv = divv_base_[j];
@@ -280,16 +287,7 @@ double Sph<Dim>::advance_individual(double t_stop) {
     is_active_[active_[k]] = 1;
     al_.slot[active_[k]] = std::uint32_t(k);
   }
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int64_t dummy = 0;
-    const double h = t_ - tl_.time(bins_.mid(i));
-    Vec3 vp = v_[i];
-    for (int a = 0; a < Dim; ++a) vp[a] += h * acc_[i][a];
-    vp_[i] = vp;
-    sp_[i] = positive(s_[i], h * ds_[i], dummy);
-  }
-  predict_inactive();
+  predict_all();
   const double c1 = cpu_seconds();
   sec_update_ += c1 - c0;
   density(x_, vp_, sp_, H_, ws_, &active_);

@@ -129,7 +129,7 @@ class Sph final : public ParticleBase {
   bool individual() const { return set_.timestep == TimeStepping::individual; }
   double advance_individual(double t_stop);
   void open_interval();
-  void predict_inactive();
+  void predict_all();
   void active_lists();
   void close_and_reopen(Tick now, bool last);
   double dt_limit(std::size_t i) const;

@@ -80,11 +80,11 @@ TEST(TimeBins, NextTickActiveSetAndIdealSpeedup) {
   EXPECT_EQ(h[0], 3);
   EXPECT_EQ(h[2], 1);
   // all four on bin 2: 16 updates per interval; with bins 3 * 1 + 1 * 4 = 7
-  EXPECT_DOUBLE_EQ(b.ideal_speedup(), 16.0 / 7.0);
+  EXPECT_DOUBLE_EQ(ideal_speedup(h), 16.0 / 7.0);
   TimeBins same;
   same.resize(3);
   for (std::size_t i = 0; i < 3; ++i) same.start_step(i, 0, 5);
-  EXPECT_DOUBLE_EQ(same.ideal_speedup(), 1.0);
+  EXPECT_DOUBLE_EQ(ideal_speedup(same.histogram()), 1.0);
 }
 
 TEST(TimeBins, CheckpointArraysRoundTrip) {

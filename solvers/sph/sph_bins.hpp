@@ -123,74 +123,6 @@ void Sph<Dim>::predict_all() {
   }
 }
 
-// The symmetric lists of the active particles (file comment), sorted, self excluded, the same for any
-// number of threads.
-template <int Dim>
-void Sph<Dim>::active_lists() {
-  const std::size_t n = x_.size(), na = active_.size();
-  // gather lists, as the density pass left them: thread t's part holds those of [na t/nt, na (t+1)/nt)
-  const int nth = na < kParallelMinActive ? 1 : omp_get_max_threads();  // as density() chose
-  std::vector<const NeighbourEntry*> gp(na);
-  for (int t = 0; t < nth; ++t) {
-    std::size_t pos = 0;
-    for (std::size_t k = na * t / nth; k < na * (t + 1) / nth; ++k) {
-      gp[k] = ws_.parts[t].data() + pos;
-      pos += ws_.goff[k + 1];
-    }
-  }
-  // scatter: every particle's support queried in a grid of the active particles
-  al_.xa.resize(na);
-  double hs = 0;
-  for (std::size_t k = 0; k < na; ++k) {
-    al_.xa[k] = x_[active_[k]];
-    hs += ws_.pk[active_[k]].H;
-  }
-  al_.grid.build(dom_, al_.xa, 0.6 * hs / double(na));
-  const int nts = n < kParallelMin ? 1 : omp_get_max_threads();
-  if (int(al_.scatter.size()) < nts) al_.scatter.resize(nts);
-#pragma omp parallel num_threads(nts)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    auto& out = al_.scatter[t];
-    out.clear();
-    for (std::size_t j = n * t / nt; j < n * (t + 1) / nt; ++j)
-      al_.grid.gather(x_[j], ws_.pk[j].H, [&](std::uint32_t k, std::uint8_t code) {
-        if (active_[k] == j && code == 0) return;
-        out.push_back({k, pack_neighbour(std::uint32_t(j), ParticleDomain::inverse(code))});
-      });
-  }
-  // join: counting sort of the scatter entries by active slot, then per slot sort and unique
-  std::vector<std::uint32_t> cnt(na + 1, 0);
-  for (const auto& part : al_.scatter)
-    for (const auto& e : part) ++cnt[e.first + 1];
-  for (std::size_t k = 0; k < na; ++k) cnt[k + 1] += cnt[k] + ws_.goff[k + 1];
-  al_.off.assign(cnt.begin(), cnt.end());
-  al_.nb.resize(al_.off[na]);
-  std::vector<std::uint32_t> fill(na);
-  for (std::size_t k = 0; k < na; ++k) {
-    std::copy(gp[k], gp[k] + ws_.goff[k + 1], al_.nb.begin() + al_.off[k]);
-    fill[k] = al_.off[k] + ws_.goff[k + 1];
-  }
-  for (const auto& part : al_.scatter)
-    for (const auto& e : part) al_.nb[fill[e.first]++] = e.second;
-  std::vector<std::uint32_t> len(na);
-#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMinActive)
-  for (std::size_t k = 0; k < na; ++k) {
-    auto b = al_.nb.begin() + al_.off[k], e = al_.nb.begin() + al_.off[k + 1];
-    std::sort(b, e);
-    len[k] = std::uint32_t(std::unique(b, e) - b);
-  }
-  std::uint32_t w = 0;
-  for (std::size_t k = 0; k < na; ++k) {
-    const std::uint32_t b = al_.off[k];
-    al_.off[k] = w;
-    std::copy(al_.nb.begin() + b, al_.nb.begin() + b + len[k], al_.nb.begin() + w);
-    w += len[k];
-  }
-  al_.off[na] = w;
-  al_.nb.resize(w);
-}
-
 // The closing kicks of the active particles; unless the interval ends, their new bins (limiter),
 // the wake-up of their neighbours, and the opening kicks.
 template <int Dim>
@@ -292,7 +224,13 @@ double Sph<Dim>::advance_individual(double t_stop) {
   sec_update_ += c1 - c0;
   density(x_, vp_, sp_, H_, ws_, &active_);
   for (std::uint32_t i : active_) alpha_of(i, tl_.span(bins_.begin(i), now), ws_);
-  active_lists();
+  {
+    // the gather lists as the density pass left them (it threads as this does)
+    const std::size_t na = active_.size();
+    const int nth = na < kParallelMinActive ? 1 : omp_get_max_threads();
+    al_.build(dom_, x_, active_, ws_.parts, ws_.goff, nth, n < kParallelMin ? 1 : omp_get_max_threads(),
+              na >= kParallelMinActive, [&](std::size_t j) { return ws_.pk[j].H; });
+  }
   const double c2 = cpu_seconds();
   sec_density_ += c2 - c1;
   const Kernel kernel = kernel_;

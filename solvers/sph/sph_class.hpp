@@ -19,6 +19,7 @@
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/particle_base.hpp"
 #include "solvers/common/smoothing_length.hpp"
+#include "solvers/common/active_pairs.hpp"
 #include "solvers/common/time_bins.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/sph/interactions.hpp"
@@ -130,7 +131,6 @@ class Sph final : public ParticleBase {
   double advance_individual(double t_stop);
   void open_interval();
   void predict_all();
-  void active_lists();
   void close_and_reopen(Tick now, bool last);
   double dt_limit(std::size_t i) const;
   int mixed_slab(std::size_t i) const;  // option mixed_bins: the slab of particle i
@@ -140,14 +140,7 @@ class Sph final : public ParticleBase {
   std::vector<char> is_active_;
   std::vector<Part> pk_base_;
   std::vector<double> divv_base_;
-  struct ActiveLists {
-    std::vector<std::uint32_t> off;  // nb(active_[k]) = nb[off[k] .. off[k+1])
-    std::vector<NeighbourEntry> nb;
-    CellGrid grid;  // of the active particles
-    std::vector<Vec3> xa;
-    std::vector<std::vector<std::pair<std::uint32_t, NeighbourEntry>>> scatter;  // per thread
-    std::vector<std::uint32_t> slot;  // position of a particle in active_, or -1
-  } al_;
+  ActivePairs al_;  // the symmetric lists of the active set (solvers/common/active_pairs.hpp)
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
 };
 

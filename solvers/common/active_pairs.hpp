@@ -1,0 +1,104 @@
+// The symmetric neighbour lists of the active particles of a tick (individual time steps,
+// solvers/common/time_bins.hpp), for SPH and the meshless solvers alike.
+//
+// An active particle's list {j' : r < max(H_i, H_j)} is its own gather list (r < H_i, from the
+// family's smoothing-length pass over the active set) joined with the particles whose support H_j
+// holds it: one query of every particle's support into a grid of the active particles finds those,
+// where a second tree walk per active particle would search the whole set. The join is a counting
+// sort by active slot followed by a sort and unique per slot, so the lists are the same for any
+// number of threads.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "solvers/common/neighbours.hpp"
+
+namespace hb {
+
+struct ActivePairs {
+  std::vector<std::uint32_t> off;  // the list of active[k] is nb[off[k] .. off[k+1])
+  std::vector<NeighbourEntry> nb;
+  std::vector<std::uint32_t> slot;  // position of a particle in the active set (valid for active ones)
+  CellGrid grid;                    // of the active particles
+  std::vector<Vec3> xa;
+  std::vector<std::vector<std::pair<std::uint32_t, NeighbourEntry>>> scatter;  // per thread
+
+  // parts / glen: the gather lists of the smoothing-length pass, thread t's part holding those of slots
+  // [na t/nth, na (t+1)/nth) back to back, glen[k + 1] the length of slot k's; support(j): the support
+  // radius particle j's own sums use now; threads: for the query of all n particles (1 = serial).
+  template <class Support>
+  void build(const ParticleDomain& dom, const std::vector<Vec3>& x, const std::vector<std::uint32_t>& active,
+             const std::vector<std::vector<NeighbourEntry>>& parts, const std::vector<std::uint32_t>& glen, int nth,
+             int threads, bool parallel_sort, Support&& support) {
+    const std::size_t n = x.size(), na = active.size();
+    std::vector<const NeighbourEntry*> gp(na);
+    for (int t = 0; t < nth; ++t) {
+      std::size_t pos = 0;
+      for (std::size_t k = na * t / nth; k < na * (t + 1) / nth; ++k) {
+        gp[k] = parts[t].data() + pos;
+        pos += glen[k + 1];
+      }
+    }
+    xa.resize(na);
+    double hs = 0;
+    for (std::size_t k = 0; k < na; ++k) {
+      xa[k] = x[active[k]];
+      hs += support(active[k]);
+    }
+    grid.build(dom, xa, 0.6 * hs / double(na));
+    if (int(scatter.size()) < threads) scatter.resize(threads);
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      auto& out = scatter[t];
+      out.clear();
+      for (std::size_t j = n * t / nt; j < n * (t + 1) / nt; ++j)
+        grid.gather(x[j], support(j), [&](std::uint32_t k, std::uint8_t code) {
+          if (active[k] == j && code == 0) return;
+          out.push_back({k, pack_neighbour(std::uint32_t(j), ParticleDomain::inverse(code))});
+        });
+    }
+    std::vector<std::uint32_t> cnt(na + 1, 0);
+    for (const auto& part : scatter)
+      for (const auto& e : part) ++cnt[e.first + 1];
+    for (std::size_t k = 0; k < na; ++k) cnt[k + 1] += cnt[k] + glen[k + 1];
+    off.assign(cnt.begin(), cnt.end());
+    nb.resize(off[na]);
+    std::vector<std::uint32_t> fill(na);
+    for (std::size_t k = 0; k < na; ++k) {
+      std::copy(gp[k], gp[k] + glen[k + 1], nb.begin() + off[k]);
+      fill[k] = off[k] + glen[k + 1];
+    }
+    for (const auto& part : scatter)
+      for (const auto& e : part) nb[fill[e.first]++] = e.second;
+    std::vector<std::uint32_t> len(na);
+#pragma omp parallel for schedule(dynamic, 64) if (parallel_sort)
+    for (std::size_t k = 0; k < na; ++k) {
+      auto b = nb.begin() + off[k], e = nb.begin() + off[k + 1];
+      std::sort(b, e);
+      len[k] = std::uint32_t(std::unique(b, e) - b);
+    }
+    std::uint32_t w = 0;
+    for (std::size_t k = 0; k < na; ++k) {
+      const std::uint32_t b = off[k];
+      off[k] = w;
+      std::copy(nb.begin() + b, nb.begin() + b + len[k], nb.begin() + w);
+      w += len[k];
+    }
+    off[na] = w;
+    nb.resize(w);
+  }
+
+  std::size_t bytes() const {
+    std::size_t s = 0;
+    for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
+    return s + grid.bytes() + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
+           xa.capacity() * sizeof(Vec3);
+  }
+};
+
+}  // namespace hb

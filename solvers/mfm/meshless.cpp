@@ -18,6 +18,7 @@
 #include "solvers/mfm/meshless_gradients.hpp"
 #include "solvers/mfm/meshless_fluxes.hpp"
 #include "solvers/mfm/meshless_step.hpp"
+#include "solvers/mfm/meshless_bins.hpp"
 #include "solvers/mfm/meshless_io.hpp"
 
 namespace hb::mfm {

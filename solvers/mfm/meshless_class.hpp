@@ -15,10 +15,12 @@
 #include "problems/ic_builders.hpp"
 #include "solvers/common/outflow_buffer.hpp"
 #include "problems/vocabulary/errors.hpp"
+#include "solvers/common/active_pairs.hpp"
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/particle_base.hpp"
 #include "solvers/common/smoothing_length.hpp"
+#include "solvers/common/time_bins.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/mfm/interactions.hpp"
 #include "solvers/step_clock.hpp"
@@ -160,10 +162,16 @@ class Meshless final : public ParticleBase {
     std::size_t bytes() const;
   };
 
-  void compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const;
+  // With `subset` (individual time steps: the active particles, meshless_bins.hpp) only those particles'
+  // entries are computed, w.goff holds their gather lengths by position in the subset, and the symmetric
+  // lists are left to the caller; the others' entries stay as they are.
+  void compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w,
+                        const std::vector<std::uint32_t>* subset = nullptr) const;
   void build_lists(int nth, Workspace& w) const;
   void primitives(Workspace& w) const;
-  void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w) const;
+  // With `subset`, the gradients of those particles from their lists in `pairs`.
+  void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
+                 const std::vector<std::uint32_t>* subset = nullptr, const ActivePairs* pairs = nullptr) const;
   void predict(double dt, Workspace& w) const;
   void fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w, Counters& cnt) const;
   PairFlux<Dim> pair_flux(const Pack& pa, const Pack& pb, std::uint8_t code, Counters& cnt) const;
@@ -230,6 +238,34 @@ class Meshless final : public ParticleBase {
   //   the pair taken in a fixed order, entering both particles with opposite signs (conservative).
   double nu_ = 0, chi_ = 0;
   void diffusion_fluxes(Workspace& w);
+
+  // Individual time steps (timestep=individual; meshless_bins.hpp): the interval's timeline, each
+  // particle's bin and step, the active set of the current tick and its symmetric lists, each
+  // particle's record of the start of its step (geometry, primitives, gradients), which its neighbours
+  // read predicted to the time they need while it is inactive, the fluxes it has received since (applied
+  // when its step ends) and the velocity it drifts with.
+  bool individual() const { return set_.timestep == TimeStepping::individual; }
+  double advance_individual(double t_stop);
+  void open_steps(Tick now, bool interval_start);
+  void close_steps(Tick now);
+  void active_fluxes(Tick now);
+  Pack predicted(const Pack& base, double h, const Vec3& x) const;
+  void fold_particle(std::size_t i);
+  double dt_limit(std::size_t i) const;
+  int mixed_slab(std::size_t i) const;       // option mixed_bins: the slab of particle i
+  using Cons = std::array<double, Dim + 2>;  // mass, momentum, energy
+  static constexpr std::size_t kPackReals = 10 + Dim * Dim + NQ + NQ * Dim;  // a Pack in a checkpoint
+  TimeLine tl_;
+  TimeBins bins_;
+  std::vector<std::uint32_t> active_;
+  std::vector<char> is_active_;
+  ActivePairs ap_;
+  std::vector<Pack> base_;
+  std::vector<Cons> acc_;
+  std::vector<Vec3> vdrift_;
+  std::vector<Cons> pair_amount_;  // per entry of ap_: the flux times the pair's step, if evaluated here
+  std::vector<double> pair_vsig_;  // its signal speed, < 0 where the partner evaluates the pair
+  std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
 };
 
 }  // namespace

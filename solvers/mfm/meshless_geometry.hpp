@@ -14,16 +14,17 @@ namespace {
 // The symmetric lists {j' : r < max(H_i, H_j)} are then the union of each gather list with its
 // transpose, which saves a second tree query.
 template <int Dim>
-void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w) const {
-  const std::size_t n = pos.size();
+void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<double>& H, Workspace& w,
+                                     const std::vector<std::uint32_t>* subset) const {
+  const std::size_t n = pos.size(), count = subset ? subset->size() : n;
   build_search_grid(w.grid, pos, H);
   w.omega.resize(n);
   w.vol.resize(n);
   w.cond.resize(n);
   w.pk.resize(n);
   std::vector<std::uint32_t>& gcount = w.goff;
-  gcount.assign(n + 1, 0);
-  const int nth = n < kParallelMin ? 1 : omp_get_max_threads();
+  gcount.assign(count + 1, 0);
+  const int nth = count < (subset ? kParallelMinActive : kParallelMin) ? 1 : omp_get_max_threads();
   std::vector<std::vector<NeighbourEntry>>& parts = w.parts;
   if (int(parts.size()) < nth) parts.resize(nth);
   std::int64_t ill = 0;
@@ -41,13 +42,14 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
     std::vector<double> rs;            // their distances
     std::vector<NeighbourEntry> kept;  // the gather list before sorting
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const std::size_t ib = n * t / nt, ie = n * (t + 1) / nt;
+    const std::size_t ib = count * t / nt, ie = count * (t + 1) / nt;
     std::vector<NeighbourEntry>& out = parts[t];
     // room for this step's entries with headroom (their number hardly changes between steps)
     if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
     if (out.capacity() == 0) out.reserve(std::size_t(double(ie - ib) * n_target_));  // first geometry
     out.clear();
-    for (std::size_t i = ib; i < ie; ++i) {
+    for (std::size_t slot = ib; slot < ie; ++slot) {
+      const std::size_t i = subset ? (*subset)[slot] : slot;
       const Vec3 xi = pos[i];
       double target = n_target_;
       double R = std::min(H_cap_, kSearchSlack * H[i]);
@@ -145,11 +147,11 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
       if (start + nk > out.capacity()) out.reserve(out.capacity() + out.capacity() / 8 + nk);
       out.resize(start + nk);
       sort_unique(kept.data(), nk, out.data() + start);
-      gcount[i + 1] = std::uint32_t(out.size() - start);
+      gcount[slot + 1] = std::uint32_t(out.size() - start);
     }
   }
   w.ill_count = ill;
-  build_lists(nth, w);
+  if (!subset) build_lists(nth, w);
 }
 
 // Symmetric neighbour lists (solvers/common/pair_lists.hpp) and, when pair fluxes are stored, the

@@ -45,24 +45,28 @@ void Meshless<Dim>::image_state(std::uint32_t j, std::uint8_t code, const Worksp
 // Least-squares gradients (H15 eq. 12) and the per-particle limiter; divergence and the largest
 // relative speed for the entropy switch.
 template <int Dim>
-void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w) const {
-  const std::size_t n = pos.size();
+void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
+                              const std::vector<std::uint32_t>* subset, const ActivePairs* pairs) const {
+  const std::size_t n = pos.size(), count = subset ? subset->size() : n;
 
   w.divv.resize(n);
   w.vrel2.resize(n);
   const bool limit = set_.limiter != SlopeLimiter::none;
   const Kernel kernel = kernel_;
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(dynamic, 256) if (count >= (subset ? kParallelMinActive : kParallelMin))
+  for (std::size_t slot = 0; slot < count; ++slot) {
+    const std::size_t i = subset ? (*subset)[slot] : slot;
+    const std::uint32_t* off = subset ? pairs->off.data() + slot : w.lists.off.data() + i;
+    const NeighbourEntry* nb = subset ? pairs->nb.data() : w.lists.nb.data();
     const Prim& qi = w.pk[i].w;
     const double hi = H[i], h2 = hi * hi, inv_h = 1 / hi, norm = kernel.norm(hi) / w.omega[i];
     const Mat<Dim>& B = w.pk[i].B;
     Grad g{};
     Prim qmax = qi, qmin = qi;
     double vrel2 = 0;
-    for (std::uint32_t k = w.lists.off[i]; k < w.lists.off[i + 1]; ++k) {
-      const std::uint32_t j = neighbour_index(w.lists.nb[k]);
-      const std::uint8_t code = neighbour_image(w.lists.nb[k]);
+    for (std::uint32_t k = off[0]; k < off[1]; ++k) {
+      const std::uint32_t j = neighbour_index(nb[k]);
+      const std::uint8_t code = neighbour_image(nb[k]);
       const Pack& pj = w.pk[j];
       const Vec3 d = dom_.displacement(pos[i], pj.x, code);
       double r2 = 0;

@@ -52,10 +52,17 @@ StepStats Meshless<Dim>::stats() const {
   st.counters["ill_conditioned"] = ws_.ill_count;
   st.counters["entropy_switch_uses"] = entropy_uses_;
   st.counters["outflow_removed"] = outflowed_;
-  std::size_t nnb = ws_.lists.nb.size();
+  std::size_t nnb = individual() ? ap_.nb.size() : ws_.lists.nb.size();
   st.counters["neighbour_entries"] = std::int64_t(nnb);
+  if (individual()) {
+    st.counters["active_updates"] = active_updates_;
+    st.counters["sync_points"] = sync_points_;
+    st.counters["woken"] = woken_;
+    st.time_bins = bins_.histogram();
+  }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  st.bytes = base_bytes() + ws_.bytes() + cap(p_) + cap(E_) + cap(xh_);
+  st.bytes = base_bytes() + ws_.bytes() + cap(p_) + cap(E_) + cap(xh_) + ap_.bytes() + cap(base_) + cap(acc_) +
+             cap(vdrift_) + cap(pair_amount_) + cap(pair_vsig_) + cap(active_) + cap(is_active_);
   return st;
 }
 
@@ -69,6 +76,34 @@ void Meshless<Dim>::save(Checkpoint& c) const {
             {cnt_.exact_fallbacks, cnt_.face_fallbacks, cnt_.sph_faces, entropy_uses_, wall_reflections_, outflowed_});
   put_vectors(c, pre + "p", p_);
   c.put(pre + "E", E_);
+  if (individual()) {
+    // everything a tick reads (meshless_bins.hpp): the timeline and bins, each particle's record of
+    // the start of its step, its accumulated fluxes, drift velocity, signal speed, div v and |dv|^2
+    c.put_string(pre + "timestep", "individual");
+    c.put(pre + "timeline", std::vector<double>{tl_.t_begin(), tl_.t_end(), double(tl_.now()), double(active_updates_),
+                                                double(sync_points_), double(woken_)});
+    if (!tl_.started() || tl_.at_end()) return;  // synchronised: the next interval starts afresh
+    c.put(pre + "bins", bins_.bins_as_reals());
+    c.put(pre + "bin_begin", bins_.begins_as_reals());
+    c.put(pre + "bin_end", bins_.ends_as_reals());
+    std::vector<double> r;
+    r.reserve(base_.size() * kPackReals);
+    for (const Pack& p : base_) {
+      for (int a = 0; a < 3; ++a) r.push_back(p.x[a]);
+      for (double v : {p.H, p.inv_h, p.area_k, p.sph_k, p.c, double(p.ill), double(p.smooth)}) r.push_back(v);
+      r.insert(r.end(), p.B.begin(), p.B.end());
+      r.insert(r.end(), p.w.begin(), p.w.end());
+      r.insert(r.end(), p.g.begin(), p.g.end());
+    }
+    c.put(pre + "step_start", r);
+    r.clear();
+    for (const Cons& a : acc_) r.insert(r.end(), a.begin(), a.end());
+    c.put(pre + "accumulated", r);
+    put_vectors(c, pre + "vdrift", vdrift_);
+    c.put(pre + "vsig", ws_.vsig);
+    c.put(pre + "divv", ws_.divv);
+    c.put(pre + "vrel2", ws_.vrel2);
+  }
 }
 
 template <int Dim>
@@ -84,6 +119,42 @@ void Meshless<Dim>::load(const Checkpoint& c) {
   outflowed_ = k[5];
   p_ = get_vectors(c, pre + "p", n);
   E_ = get_reals(c, pre + "E", n);
+  if (individual()) {
+    const auto tl = get_reals(c, pre + "timeline", 6);
+    tl_ = TimeLine{};
+    active_updates_ = std::int64_t(tl[3]);
+    sync_points_ = std::int64_t(tl[4]);
+    woken_ = std::int64_t(tl[5]);
+    if (!(tl[1] > tl[0]) || Tick(tl[2]) == TimeLine::kTicks) return;
+    tl_.start(tl[0], tl[1]);
+    tl_.set_now(Tick(tl[2]));
+    bins_.assign(get_reals(c, pre + "bins", n), get_reals(c, pre + "bin_begin", n), get_reals(c, pre + "bin_end", n));
+    const auto r = get_reals(c, pre + "step_start", n * kPackReals);
+    base_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* q = r.data() + kPackReals * i;
+      Pack& p = base_[i];
+      p.x = {q[0], q[1], q[2]};
+      p.H = q[3], p.inv_h = q[4], p.area_k = q[5], p.sph_k = q[6], p.c = q[7], p.ill = int(q[8]), p.smooth = int(q[9]);
+      q += 10;
+      std::copy(q, q + Dim * Dim, p.B.begin());
+      q += Dim * Dim;
+      std::copy(q, q + NQ, p.w.begin());
+      q += NQ;
+      std::copy(q, q + NQ * Dim, p.g.begin());
+    }
+    const auto a = get_reals(c, pre + "accumulated", n * (Dim + 2));
+    acc_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      std::copy(a.begin() + (Dim + 2) * i, a.begin() + (Dim + 2) * (i + 1), acc_[i].begin());
+    vdrift_ = get_vectors(c, pre + "vdrift", n);
+    ws_.vsig = get_reals(c, pre + "vsig", n);
+    ws_.divv = get_reals(c, pre + "divv", n);
+    ws_.vrel2 = get_reals(c, pre + "vrel2", n);
+    ws_.pk.resize(n);
+  } else if (c.has(pre + "timestep")) {
+    throw ConfigError(c.file, pre + "timestep", "a checkpoint of a run with timestep=global");
+  }
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ double Meshless<Dim>::next_dt(const Workspace& w) const {
     const double u = u_of(i);
     const double c = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u, 0.0));
     const double vs = std::max(w.vsig[i], 2 * c);
-    if (vs > 0) dt = std::min(dt, set_.cfl * H_[i] / vs);
+    if (vs > 0) dt = std::min(dt, std::ldexp(set_.cfl * H_[i] / vs, set_.mixed_bins > 0 ? -mixed_slab(i) : 0));
   }
   if (diffusion_) {
     // Delta t <= C Delta x^2 / D (effects.hpp), Delta x the smallest particle spacing V^{1/d}.
@@ -103,6 +103,11 @@ void Meshless<Dim>::remove_outflowed() {
   }
   if (keep == n) return;
   if (keep < 2) fail(0, "particles_left", double(keep));
+  if (ws_.vsig.size() == n) {  // the signal speeds the next interval's time bins start from (individual steps)
+    for (std::size_t i = 0; i < n; ++i)
+      if (new_index[i] != std::uint32_t(-1)) ws_.vsig[new_index[i]] = ws_.vsig[i];
+    ws_.vsig.resize(keep);
+  }
   outflowed_ += std::int64_t(n - keep);
   x_.resize(keep);
   p_.resize(keep);
@@ -232,6 +237,7 @@ void Meshless<Dim>::step(double dt) {
 template <int Dim>
 double Meshless<Dim>::advance(double t_stop) {
   if (!(t_ < t_stop)) return t_;
+  if (individual()) return advance_individual(t_stop);
   global_step(
       t_stop, [&](double dt) { step(dt); },
       [&] {

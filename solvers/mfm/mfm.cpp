@@ -55,6 +55,20 @@ OptionTable<Settings> make_table(FaceMotion motion) {
            "stored: each pair's flux computed once and kept for both particles (more memory); "
            "recomputed: computed identically from both sides; auto: stored in 1D/2D, recomputed "
            "in 3D (keeps 3D under 1 KiB per particle). Both give bit-identical results");
+  o.choice("timestep", &Settings::timestep,
+           {{"global", TimeStepping::global}, {"individual", TimeStepping::individual}},
+           "global: every particle on the smallest CFL step; individual: power-of-two time bins on an integer "
+           "timeline (solvers/common/time_bins.hpp), each pair's flux computed once at the smaller of its two "
+           "steps and applied to both (mass, momentum and energy conserved exactly), inactive particles' "
+           "primitives predicted from their last gradients, the limiter and wake-up of Saitoh & Makino 2009; "
+           "outputs synchronise. Hydro and the MFM scalar only so far");
+  o.boolean("timestep_limiter", &Settings::timestep_limiter,
+            "timestep=individual: the limiter (no step above 4x a neighbour's) and the wake-up of a neighbour of "
+            "a particle that takes a much smaller step (Saitoh & Makino 2009; Durier & Dalla Vecchia 2012); off "
+            "only to measure what they are for");
+  o.integer("mixed_bins", &Settings::mixed_bins, closed(0, 20),
+            "test device for time steps on smooth flows: the step limit of a particle in the k-th of "
+            "mixed_bins + 1 equal slabs along x is divided by 2^k (global steps take the smallest); 0 = off");
   return o;
 }
 

@@ -7,6 +7,7 @@
 
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/riemann.hpp"
+#include "solvers/common/time_bins.hpp"
 #include "solvers/options.hpp"
 
 namespace hb::mfm {
@@ -29,6 +30,9 @@ struct Settings {
   Masses masses = Masses::matched;
   double h_tolerance = 1e-4;
   int pair_storage = -1;  // -1 auto (1D/2D store pair fluxes, 3D recomputes), 0 off, 1 on
+  TimeStepping timestep = TimeStepping::global;
+  bool timestep_limiter = true;  // individual steps: the limiter and wake-up (off only to show they matter)
+  int mixed_bins = 0;  // test device: the step limit divided by 2^k in the k-th of mixed_bins + 1 slabs along x
 
   static Settings from(const SolverOptions& o, FaceMotion motion);
 };

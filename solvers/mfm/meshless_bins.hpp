@@ -1,0 +1,347 @@
+// The step with individual time steps (timestep=individual) for MFM and MFV, on the integer timeline
+// of solvers/common/time_bins.hpp, with conservative pair fluxes as SWIFT's implementation of the
+// meshless schemes exchanges them.
+//
+// A particle's step starts at a tick where it is active: its geometry (support, volume partition,
+// B matrix: H15 eqs. 7-18), primitives and least-squares gradients are computed at the current
+// positions, seeing each inactive neighbour at the state of the start of its own step predicted to
+// now (the MUSCL-Hancock time extrapolation: v -= h grad P / rho, rho *= exp(-h div v), P *=
+// exp(-gamma h div v)); its geometry and gradients are reused, not recomputed. Then every pair with an
+// active side gets one Riemann flux, integrated over the pair's step: from now to the earlier of the
+// two particles' step ends, i.e. the active particle's step against an inactive partner, the smaller of
+// the two between active ones (an inactive neighbour always has the longer step: a finer bin's
+// boundaries include every coarser one's). The face states are both particles' predicted to the
+// middle of that step, at positions drifted there. The flux times the step goes into an accumulator of
+// each particle, with opposite signs (one sign only for a wall's mirror image, whose face belongs to
+// the particle alone), and a particle's conserved state takes its accumulator when its step ends: mass,
+// momentum and energy are conserved to round-off, whatever the bins. Every pair is covered once over
+// time: it is evaluated at each tick where either side starts a step, up to the next such tick. One
+// exception: a particle woken by the limiter (below) ends its step early, and the pairs it shares with
+// inactive neighbours, already integrated to the old end, are integrated again from the new one (SWIFT
+// has the same overlap); the fluxes stay antisymmetric, so conservation holds, and the overlap is
+// limited to particles ahead of a steepening front.
+//
+// Positions drift with the velocity of the step's start and take the trapezoidal correction dt/2
+// (v_end - v_start) when the step ends, so a run whose particles all share one bin takes the global
+// scheme's x^{n+1} = x^n + dt (v^n + v^{n+1}) / 2.
+//
+// Bins: the largest power-of-two step not above C H_i / v_sig,i (v_sig from the particle's last
+// fluxes, or twice its sound speed), no larger than 4 times any neighbour's (Saitoh & Makino 2009); a
+// neighbour whose step is more than 4 times an active particle's new one is woken (Durier & Dalla
+// Vecchia 2012): its step is cut to the next boundary of the allowed bin (time_bins.hpp).
+//
+// Deterministic: the pair fluxes are pure functions of the pair, and the accumulators are summed in one
+// serial pass in the order of the active set and its sorted lists, so results do not depend on the
+// number of threads; everything a tick reads is in the checkpoint, so a restart is bit-identical.
+// Part of the one translation unit meshless.cpp, which includes it once, in its order.
+#pragma once
+#include "solvers/mfm/meshless_class.hpp"
+
+namespace hb::mfm {
+namespace {
+
+template <int Dim>
+int Meshless<Dim>::mixed_slab(std::size_t i) const {
+  const int k = int(std::floor((set_.mixed_bins + 1) * (x_[i][0] - dom_.lo[0]) / dom_.L[0]));
+  return std::clamp(k, 0, set_.mixed_bins);
+}
+
+template <int Dim>
+double Meshless<Dim>::dt_limit(std::size_t i) const {
+  const double u = u_of(i);
+  const double c = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u, 0.0));
+  const double vs = std::max(ws_.vsig[i], 2 * c);
+  const double dt = vs > 0 ? set_.cfl * H_[i] / vs : std::numeric_limits<double>::infinity();
+  return set_.mixed_bins > 0 ? std::ldexp(dt, -mixed_slab(i)) : dt;
+}
+
+// A particle's record predicted by h in time (file comment), placed at x.
+template <int Dim>
+typename Meshless<Dim>::Pack Meshless<Dim>::predicted(const Pack& base, double h, const Vec3& x) const {
+  Pack p = base;
+  p.x = x;
+  if (set_.order >= 2 && h != 0) {
+    const Grad& g = p.g;
+    const double rho = p.w[0];
+    double div = 0;
+    for (int a = 0; a < Dim; ++a) {
+      p.w[1 + a] -= h * g[(NQ - 1) * Dim + a] / rho;
+      div += g[(1 + a) * Dim + a];
+    }
+    p.w[0] *= std::exp(-h * div);
+    p.w[NQ - 1] *= std::exp(-gamma_ * h * div);
+    p.c = sound(p.w);
+  }
+  return p;
+}
+
+// Folds particle i back into the box after a drift; a reflection reverses its momentum, drift
+// velocity and pending momentum alike.
+template <int Dim>
+void Meshless<Dim>::fold_particle(std::size_t i) {
+  Vec3 sgn{1, 1, 1};
+  if (!dom_.fold(x_[i], &sgn, false)) return;
+  ++wall_reflections_;
+  for (int a = 0; a < Dim; ++a) {
+    p_[i][a] *= sgn[a];
+    vdrift_[i][a] *= sgn[a];
+    acc_[i][1 + a] *= sgn[a];
+  }
+}
+
+// The ends of the steps of the active particles: accumulated fluxes applied, the entropy switch
+// (as the global step), the trapezoidal position correction.
+template <int Dim>
+void Meshless<Dim>::close_steps(Tick now) {
+  std::int64_t switched = 0;
+  for (const std::uint32_t i : active_) {
+    const double dt = tl_.span(bins_.begin(i), now);
+    const double u0 = u_of(i);
+    Cons& d = acc_[i];
+    if (set_.motion == FaceMotion::mfv) m_[i] += d[0];
+    for (int a = 0; a < Dim; ++a) p_[i][a] += d[1 + a];
+    E_[i] += d[Dim + 1];
+    d = Cons{};
+    if (set_.entropy_switch) {
+      const double u = u_of(i);
+      const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u0, 0.0));
+      const bool cold = !(u > 0.005 * ws_.vrel2[i]);
+      const bool shocked = -ws_.divv[i] * H_[i] > 0.5 * c0;
+      if (cold && !shocked && u0 > 0) {
+        const double ua = u0 * std::exp(-(gamma_ - 1) * dt * ws_.divv[i]);
+        double v2 = 0;
+        for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
+        E_[i] = m_[i] * ua + 0.5 * v2 / m_[i];
+        ++switched;
+      }
+    }
+    for (int a = 0; a < Dim; ++a) {
+      const double v1 = p_[i][a] / m_[i];
+      x_[i][a] += 0.5 * dt * (v1 - vdrift_[i][a]);
+      vdrift_[i][a] = v1;
+    }
+    fold_particle(i);
+  }
+  entropy_uses_ += switched;
+}
+
+// The starts of the steps of the active particles (all of them at the interval's start): geometry,
+// lists, bins with the limiter and wake-up, the inactive neighbours predicted, gradients, fluxes.
+template <int Dim>
+void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
+  const std::size_t n = x_.size(), na = active_.size();
+  const double c0 = cpu_seconds();
+  compute_geometry(x_, H_, ws_, &active_);
+  const int nth = na < kParallelMinActive ? 1 : omp_get_max_threads();  // as compute_geometry chose
+  ap_.build(dom_, x_, active_, ws_.parts, ws_.goff, nth, n < kParallelMin ? 1 : omp_get_max_threads(),
+            na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
+#pragma omp parallel for schedule(static) if (na >= kParallelMinActive)
+  for (std::size_t k = 0; k < na; ++k) {
+    const std::uint32_t i = active_[k];
+    Prim& q = ws_.pk[i].w;
+    const double rho = m_[i] / ws_.vol[i];
+    q[0] = rho;
+    double v2 = 0;
+    for (int a = 0; a < Dim; ++a) {
+      q[1 + a] = p_[i][a] / m_[i];
+      v2 += q[1 + a] * q[1 + a];
+    }
+    q[NQ - 1] = (gamma_ - 1) * rho * (E_[i] / m_[i] - 0.5 * v2);
+    ws_.pk[i].c = std::sqrt(gamma_ * std::max(q[NQ - 1], 0.0) / rho);
+  }
+  // bins: the CFL bin, then the limiter over the lists until no bin changes (an active neighbour's
+  // new bin, an inactive one's current bin), then the wake-up of inactive neighbours
+  std::vector<int> b(na);
+  for (std::size_t k = 0; k < na; ++k) {
+    b[k] = tl_.bin_for(dt_limit(active_[k]));
+    if (b[k] < 0) fail(active_[k], "dt", dt_limit(active_[k]));
+  }
+  for (bool changed = set_.timestep_limiter; changed;) {
+    changed = false;
+    for (std::size_t k = 0; k < na; ++k)
+      for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
+        const std::uint32_t j = neighbour_index(ap_.nb[e]);
+        const int bj = is_active_[j] ? b[ap_.slot[j]] : bins_.bin(j);
+        if (b[k] < bj - TimeLine::kLimiterBins) b[k] = bj - TimeLine::kLimiterBins, changed = true;
+      }
+  }
+  for (std::size_t k = 0; k < na; ++k) bins_.start_step(active_[k], now, b[k]);
+  if (set_.timestep_limiter && !interval_start) {
+    std::vector<std::pair<std::uint32_t, int>> need;
+    for (std::size_t k = 0; k < na; ++k) {
+      const int bi = bins_.bin(active_[k]) - TimeLine::kLimiterBins;
+      for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
+        const std::uint32_t j = neighbour_index(ap_.nb[e]);
+        if (!is_active_[j] && bins_.bin(j) < bi) need.push_back({j, bi});
+      }
+    }
+    std::sort(need.begin(), need.end());
+    for (std::size_t q = 0; q < need.size(); ++q) {
+      if (q + 1 < need.size() && need[q + 1].first == need[q].first) continue;  // the largest bin of j
+      if (bins_.wake(need[q].first, now, need[q].second)) ++woken_;
+    }
+  }
+  // the inactive neighbours at their predicted state of now, once each
+  std::vector<std::uint32_t> seen;
+  for (std::uint32_t e = 0; e < ap_.nb.size(); ++e) {
+    const std::uint32_t j = neighbour_index(ap_.nb[e]);
+    if (!is_active_[j]) {
+      is_active_[j] = 2;  // marked as seen until the loop below
+      seen.push_back(j);
+    }
+  }
+  const double t_now = tl_.time(now);
+#pragma omp parallel for schedule(static) if (seen.size() >= kParallelMinActive)
+  for (std::size_t q = 0; q < seen.size(); ++q) {
+    const std::uint32_t j = seen[q];
+    ws_.pk[j] = predicted(base_[j], t_now - tl_.time(bins_.begin(j)), x_[j]);
+  }
+  for (const std::uint32_t j : seen) is_active_[j] = 0;
+  const double c1 = cpu_seconds();
+  sec_geometry_ += c1 - c0;
+  gradients(x_, H_, ws_, &active_, &ap_);
+  for (const std::uint32_t i : active_) base_[i] = ws_.pk[i];
+  const double c2 = cpu_seconds();
+  sec_gradients_ += c2 - c1;
+  active_fluxes(now);
+  sec_fluxes_ += cpu_seconds() - c2;
+}
+
+// One flux per pair with an active side (file comment), then the accumulators in one serial pass.
+template <int Dim>
+void Meshless<Dim>::active_fluxes(Tick now) {
+  const std::size_t na = active_.size(), ne = ap_.nb.size();
+  fit(pair_amount_, ne);
+  fit(pair_vsig_, ne);
+  std::int64_t ex = 0, ff = 0, sf = 0;
+#pragma omp parallel reduction(+ : ex, ff, sf) if (na >= kParallelMinActive)
+  {
+    Counters c;
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t k = 0; k < na; ++k) {
+      const std::uint32_t i = active_[k];
+      for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
+        const std::uint32_t j = neighbour_index(ap_.nb[e]);
+        const std::uint8_t code = neighbour_image(ap_.nb[e]);
+        const bool mirror = ParticleDomain::mirrored(code);
+        // between two active particles, the pair's owner evaluates it (as the global step's lists)
+        if (!mirror && is_active_[j] && !(i < j || (i == j && code < ParticleDomain::inverse(code)))) {
+          pair_vsig_[e] = -1;
+          continue;
+        }
+        // a mirror image's face is the particle's own: over its own step
+        const Tick end = mirror ? bins_.end(i) : std::min(bins_.end(i), bins_.end(j));
+        const double dt = tl_.span(now, end), h = 0.5 * dt;
+        Vec3 xa = x_[i], xb = x_[j];
+        for (int a = 0; a < Dim; ++a) {
+          xa[a] += h * vdrift_[i][a];
+          xb[a] += h * vdrift_[j][a];
+        }
+        // the lists hold the pairs within reach now; one that has drifted apart by the face's time
+        // has no face (both kernels vanish there)
+        const Vec3 d = dom_.displacement(xa, xb, code);
+        const double reach = std::max(ws_.pk[i].H, ws_.pk[j].H);
+        if (!(dot(d, d) < reach * reach)) {
+          pair_amount_[e] = Cons{};
+          pair_vsig_[e] = 0;
+          continue;
+        }
+        const Pack pa = predicted(ws_.pk[i], h, xa);
+        Pack pb = predicted(ws_.pk[j], h, xb);
+        if (xf_[code].mirror) transform_image(pb, code);
+        const PairFlux<Dim> f = pair_flux(pa, pb, code, c);
+        Cons& amt = pair_amount_[e];
+        amt[0] = dt * f.mass;
+        for (int a = 0; a < Dim; ++a) amt[1 + a] = dt * f.mom[a];
+        amt[Dim + 1] = dt * f.energy;
+        pair_vsig_[e] = f.vsig;
+      }
+    }
+    ex += c.exact_fallbacks;
+    ff += c.face_fallbacks;
+    sf += c.sph_faces;
+  }
+  cnt_.exact_fallbacks += ex;
+  cnt_.face_fallbacks += ff;
+  cnt_.sph_faces += sf;
+  for (const std::uint32_t i : active_) ws_.vsig[i] = 0;
+  for (std::size_t k = 0; k < na; ++k) {
+    const std::uint32_t i = active_[k];
+    for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
+      if (pair_vsig_[e] < 0) continue;
+      const std::uint32_t j = neighbour_index(ap_.nb[e]);
+      const Cons& amt = pair_amount_[e];
+      for (int q = 0; q < Dim + 2; ++q) acc_[i][q] -= amt[q];
+      ws_.vsig[i] = std::max(ws_.vsig[i], pair_vsig_[e]);
+      if (ParticleDomain::mirrored(neighbour_image(ap_.nb[e]))) continue;
+      for (int q = 0; q < Dim + 2; ++q) acc_[j][q] += amt[q];
+      ws_.vsig[j] = std::max(ws_.vsig[j], pair_vsig_[e]);
+    }
+  }
+}
+
+template <int Dim>
+double Meshless<Dim>::advance_individual(double t_stop) {
+  const std::size_t n = x_.size();
+  const double c0 = cpu_seconds();
+  if (!tl_.started() || tl_.at_end()) {
+    // a new interval: every particle starts a step at its tick 0
+    tl_.start(t_, t_stop);
+    bins_.resize(n);
+    acc_.assign(n, Cons{});
+    base_.resize(n);
+    vdrift_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) vdrift_[i][a] = a < Dim ? p_[i][a] / m_[i] : 0.0;
+    if (ws_.vsig.size() != n) throw std::logic_error("mfm: signal speeds out of step with the particles");
+    active_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) active_[i] = std::uint32_t(i);
+    is_active_.assign(n, 1);
+    ap_.slot.resize(n);
+    for (std::size_t i = 0; i < n; ++i) ap_.slot[i] = std::uint32_t(i);
+    sec_update_ += cpu_seconds() - c0;
+    open_steps(0, true);
+    updates_ += std::int64_t(n);
+    active_updates_ += std::int64_t(n);
+  } else if (t_stop != tl_.t_end()) {
+    throw std::logic_error("mfm: the end of a time-bin interval moved while the particles are out of step");
+  }
+  const double c1 = cpu_seconds();
+  const Tick now0 = tl_.now(), now = bins_.next_tick();
+  const double dt = tl_.span(now0, now);
+  tl_.set_now(now);
+  const double t_prev = t_;
+  t_ = tl_.time(now);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < Dim; ++a) x_[i][a] += dt * vdrift_[i][a];
+  for (std::size_t i = 0; i < n; ++i) fold_particle(i);
+  bins_.active_set(now, active_);
+  is_active_.assign(n, 0);
+  ap_.slot.resize(n);
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    is_active_[active_[k]] = 1;
+    ap_.slot[active_[k]] = std::uint32_t(k);
+  }
+  close_steps(now);
+  health_check();
+  sec_update_ += cpu_seconds() - c1;
+  const bool last = now == TimeLine::kTicks;
+  if (!last) {
+    open_steps(now, false);
+    updates_ += std::int64_t(active_.size());
+    active_updates_ += std::int64_t(active_.size());
+  }
+  ++steps_;
+  if (last) {
+    ++sync_points_;
+    dt_next_ = t_ - t_prev;
+    remove_outflowed();
+  } else {
+    dt_next_ = tl_.span(now, bins_.next_tick());
+  }
+  return t_;
+}
+
+}  // namespace
+}  // namespace hb::mfm

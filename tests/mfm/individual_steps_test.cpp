@@ -1,0 +1,140 @@
+// MFM and MFV with individual time steps (timestep=individual; solvers/mfm/meshless_bins.hpp, the
+// timeline of solvers/common/time_bins.hpp): what the bins must keep and what they must save.
+//  - Sedov 2D at 64^2 to t_end: every pair's flux is applied to both particles, so mass and momentum
+//    are conserved to round-off, and so is energy where the entropy switch (which replaces E by its
+//    adiabatic value, a deliberate non-conservation) is off; the density jump within 0.02 and the shock
+//    radius within half a mean spacing of the global-step run's (issue 22's bounds for Sedov 3D, here
+//    at the 2D size ctest affords). With the switch (the default) the energy error is measured, not
+//    bounded: 7.4e-8 (mfm) and 1.5e-7 (mfv) against 1.4e-9 and 4.3e-9 with global steps, from the
+//    few dozen particles ahead of the shock whose thermal energy the switch restores (27 uses
+//    against 951 small ones with global steps).
+//  - Without the limiter and wake-up, cold particles in the coarsest bin take the blast's fluxes at
+//    once: the energy error grows from 7e-8 to 0.39 (mfm), the test proves the limiter matters.
+//  - The active-update ratio over Sedov 3D at 16^3 (deterministic): at least 2.5x fewer element
+//    updates than global steps (measured mfm 4.57).
+//  - A smooth flow forced into mixed bins (option mixed_bins=3: the step limit divided by 1, 2, 4, 8 in
+//    four slabs along x): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step run's with the same
+//    limits (measured mfm 1.004x).
+//  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "harness/runner.hpp"
+#include "problems/vocabulary/errors.hpp"
+#include "tests/support/snapshot_checks.hpp"
+#include "tests/support/solvers.hpp"
+
+namespace hb {
+namespace {
+
+using testing_support::request;
+
+RunResult sedov_2d(const std::string& solver, std::vector<std::string> opts) {
+  RunRequest r = request(solver, "sedov_2d", 64, std::move(opts));
+  r.keep_snapshots_in_memory = true;
+  RunResult res = run(r);
+  EXPECT_EQ(res.status, "completed") << res.results.dump();
+  return res;
+}
+
+double summary(const RunResult& r, const char* key) { return r.results["summary"][key].get<double>(); }
+
+class MeshlessIndividualSteps : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MeshlessIndividualSteps, SedovConservesExactlyAndMatchesGlobalSteps) {
+  const std::string solver = GetParam();
+  const RunResult global = sedov_2d(solver, {"timestep=global"});
+  const RunResult bins = sedov_2d(solver, {"timestep=individual"});
+  const RunResult exact = sedov_2d(solver, {"timestep=individual", "entropy_switch=false"});
+  for (const RunResult* r : {&bins, &exact}) {
+    ASSERT_FALSE(r->snapshots.empty());
+    const Snapshot& b = r->snapshots.back();
+    long double P[3] = {0, 0, 0}, scale = 0, M = 0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      for (int d = 0; d < 3; ++d) P[d] += (long double)b.mass[i] * b.v[i][d];  // the blast starts at rest
+      scale += (long double)b.mass[i] * std::sqrt(b.v[i][0] * b.v[i][0] + b.v[i][1] * b.v[i][1]);
+      M += b.mass[i];
+    }
+    for (int d = 0; d < 3; ++d) EXPECT_LE(std::abs(double(P[d])), 1e-12 * double(scale)) << "axis " << d;
+    EXPECT_LE(summary(*r, "mass_rel_err"), 1e-14);
+  }
+  EXPECT_LE(summary(exact, "energy_rel_err"), 1e-13);
+  EXPECT_GT(bins.results["counters"]["woken"].get<std::int64_t>(), 0);
+  EXPECT_GT(bins.results["outputs"].back()["ideal_speedup"].get<double>(), 2.0);
+  EXPECT_NEAR(summary(bins, "density_jump"), summary(global, "density_jump"), 0.02);
+  EXPECT_NEAR(summary(bins, "shock_radius"), summary(global, "shock_radius"), 0.5 / 64);
+  for (const char* k : {"energy_rel_err", "density_jump", "shock_radius"}) {
+    ::testing::Test::RecordProperty(std::string(k) + "_global", std::to_string(summary(global, k)));
+    ::testing::Test::RecordProperty(std::string(k) + "_individual", std::to_string(summary(bins, k)));
+  }
+}
+
+TEST_P(MeshlessIndividualSteps, SedovAt16CubedTakesFewerUpdates) {
+  auto updates = [&](const std::string& ts) {
+    const RunResult r = run(request(GetParam(), "sedov", 16, {"timestep=" + ts}));
+    EXPECT_EQ(r.status, "completed");
+    return double(r.results["element_updates"].get<std::int64_t>());
+  };
+  const double ratio = updates("global") / updates("individual");
+  EXPECT_GE(ratio, 2.5);
+  ::testing::Test::RecordProperty("active_update_ratio", std::to_string(ratio));
+}
+
+TEST_P(MeshlessIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {
+  auto l1 = [&](const std::string& ts) {
+    const RunResult r = run(request(GetParam(), "sound_wave_2d", 32, {"timestep=" + ts, "mixed_bins=3"}));
+    EXPECT_EQ(r.status, "completed");
+    if (ts == "individual") {
+      int occupied = 0;
+      for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
+      EXPECT_GE(occupied, 3);
+    }
+    return summary(r, "l1_density");
+  };
+  const double global = l1("global"), bins = l1("individual");
+  EXPECT_LE(bins, 1.2 * global);
+  ::testing::Test::RecordProperty("l1_ratio", std::to_string(bins / global));
+}
+
+// 48^2 = 2304 particles: above the size at which the passes over all particles go parallel.
+TEST_P(MeshlessIndividualSteps, ThreadCountDoesNotChangeTheResult) {
+  const Scene sc = testing_support::load("sedov_2d", 48);
+  Snapshot ref;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    auto s = testing_support::make(GetParam(), sc, {"timestep=individual"});
+    for (int k = 0; k < 12; ++k) s->advance(0.01);
+    const Snapshot v = s->view();
+    if (threads == 1)
+      ref = v;
+    else
+      testing_support::expect_identical(ref, v);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+TEST_P(MeshlessIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
+  RunRequest base =
+      request(GetParam(), "sedov_2d", 24, {"timestep=individual"}, {"t_end=0.05", "outputs=[0.02, 0.05]"});
+  testing_support::expect_restart_bit_identical(base, 15, std::string("meshless_bins_") + GetParam());
+}
+
+TEST_P(MeshlessIndividualSteps, EffectsBeyondHydroAreRefused) {
+  EXPECT_THROW(run(request(GetParam(), "hydrostatic_box", 16, {"timestep=individual"})), ConfigError);
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, MeshlessIndividualSteps, ::testing::Values("mfm", "mfv"));
+
+TEST(MeshlessIndividualStepsLimiter, WithoutItColdParticlesTakeTheBlastAtOnce) {
+  const RunResult bins = sedov_2d("mfm", {"timestep=individual"});
+  RunRequest r = request("mfm", "sedov_2d", 64, {"timestep=individual", "timestep_limiter=false"});
+  const RunResult loose = run(r);
+  // either the run fails (negative thermal energy) or its energy error is far larger
+  if (loose.status == "completed") EXPECT_GT(summary(loose, "energy_rel_err"), 1e3 * summary(bins, "energy_rel_err"));
+  ::testing::Test::RecordProperty("status_no_limiter", loose.status);
+}
+
+}  // namespace
+}  // namespace hb

@@ -55,23 +55,29 @@ double Meshless<Dim>::dt_limit(std::size_t i) const {
   return set_.mixed_bins > 0 ? std::ldexp(dt, -mixed_slab(i)) : dt;
 }
 
-// A particle's record predicted by h in time (file comment), placed at x.
+// A particle's record predicted (file comment) by h_state from the time of its primitives (the start
+// of its step) and by h_geometry from the time of its geometry (the middle of its step), placed at x.
+// A record of the start of the step predicted by half the step is the global step's prediction.
 template <int Dim>
-typename Meshless<Dim>::Pack Meshless<Dim>::predicted(const Pack& base, double h, const Vec3& x) const {
+typename Meshless<Dim>::Pack Meshless<Dim>::predicted(const Pack& base, double h_state, double h_geometry,
+                                                      const Vec3& x) const {
   Pack p = base;
   p.x = x;
-  if (set_.order >= 2 && h != 0) {
-    const Grad& g = p.g;
-    const double rho = p.w[0];
-    double div = 0;
-    for (int a = 0; a < Dim; ++a) {
-      p.w[1 + a] -= h * g[(NQ - 1) * Dim + a] / rho;
-      div += g[(1 + a) * Dim + a];
-    }
-    p.w[0] *= std::exp(-h * div);
-    p.w[NQ - 1] *= std::exp(-gamma_ * h * div);
-    p.c = sound(p.w);
+  if (set_.order < 2) return p;
+  const Grad& g = p.g;
+  const double rho = p.w[0];
+  double div = 0;
+  for (int a = 0; a < Dim; ++a) {
+    p.w[1 + a] -= h_state * g[(NQ - 1) * Dim + a] / rho;
+    div += g[(1 + a) * Dim + a];
   }
+  p.w[NQ - 1] *= std::exp(-(gamma_ - 1) * h_state * div);
+  if (h_geometry != 0) {
+    const double f = std::exp(-h_geometry * div);
+    p.w[0] *= f;
+    p.w[NQ - 1] *= f;
+  }
+  p.c = sound(p.w);
   return p;
 }
 
@@ -125,19 +131,28 @@ void Meshless<Dim>::close_steps(Tick now) {
   entropy_uses_ += switched;
 }
 
-// The starts of the steps of the active particles (all of them at the interval's start): geometry,
-// lists, bins with the limiter and wake-up, the inactive neighbours predicted, gradients, fluxes.
+// The geometry of the active particles of one bin (`members`, with their slots in the active set) at
+// the middle of their step, positions drifted there; their gather lists appended to gathered_.
 template <int Dim>
-void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
-  const std::size_t n = x_.size(), na = active_.size();
-  const double c0 = cpu_seconds();
-  compute_geometry(x_, H_, ws_, &active_);
-  const int nth = na < kParallelMinActive ? 1 : omp_get_max_threads();  // as compute_geometry chose
-  ap_.build(dom_, x_, active_, ws_.parts, ws_.goff, nth, n < kParallelMin ? 1 : omp_get_max_threads(),
-            na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
-#pragma omp parallel for schedule(static) if (na >= kParallelMinActive)
-  for (std::size_t k = 0; k < na; ++k) {
-    const std::uint32_t i = active_[k];
+void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uint32_t>& members,
+                                   const std::vector<std::uint32_t>& slots) {
+  const std::size_t n = x_.size(), nm = members.size();
+  const double h = 0.5 * tl_.span(now, now + TimeLine::step_ticks(bin)), tg = tl_.time(now) + h;
+  group_positions(h);
+  compute_geometry(xg_, H_, ws_, &members);
+  const int nth = nm < kParallelMinActive ? 1 : omp_get_max_threads();  // as compute_geometry chose
+  for (int t = 0; t < nth; ++t) {
+    std::size_t pos = 0;
+    for (std::size_t m = nm * t / nth; m < nm * (t + 1) / nth; ++m) {
+      const std::uint32_t k = slots[m], len = ws_.goff[m + 1];
+      gathered_.start[k] = std::uint32_t(gathered_.flat.size());
+      gathered_.len[k] = len;
+      gathered_.flat.insert(gathered_.flat.end(), ws_.parts[t].begin() + pos, ws_.parts[t].begin() + pos + len);
+      pos += len;
+    }
+  }
+  for (const std::uint32_t i : members) {
+    t_geometry_[i] = tg;
     Prim& q = ws_.pk[i].w;
     const double rho = m_[i] / ws_.vol[i];
     q[0] = rho;
@@ -149,23 +164,101 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
     q[NQ - 1] = (gamma_ - 1) * rho * (E_[i] / m_[i] - 0.5 * v2);
     ws_.pk[i].c = std::sqrt(gamma_ * std::max(q[NQ - 1], 0.0) / rho);
   }
-  // bins: the CFL bin, then the limiter over the lists until no bin changes (an active neighbour's
-  // new bin, an inactive one's current bin), then the wake-up of inactive neighbours
-  std::vector<int> b(na);
-  for (std::size_t k = 0; k < na; ++k) {
-    b[k] = tl_.bin_for(dt_limit(active_[k]));
-    if (b[k] < 0) fail(active_[k], "dt", dt_limit(active_[k]));
+  (void)n;
+}
+
+// Every particle drifted by h from now (folded as the global step's half-step positions) into xg_.
+template <int Dim>
+void Meshless<Dim>::group_positions(double h) {
+  const std::size_t n = x_.size();
+  xg_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t j = 0; j < n; ++j) {
+    Vec3 y = x_[j];
+    for (int a = 0; a < Dim; ++a) y[a] += h * vdrift_[j][a];
+    dom_.fold(y, nullptr, true);
+    xg_[j] = y;
   }
+}
+
+// The groups of active particles by bin: (bin, slot) pairs sorted, so a group's members are in index order.
+inline std::vector<std::pair<int, std::uint32_t>> groups_by_bin(const std::vector<int>& b,
+                                                                const std::vector<std::uint32_t>& which) {
+  std::vector<std::pair<int, std::uint32_t>> g;
+  g.reserve(which.size());
+  for (const std::uint32_t k : which) g.push_back({b[k], k});
+  std::sort(g.begin(), g.end());
+  return g;
+}
+
+// The starts of the steps of the active particles (all of them at the interval's start): bins, the
+// geometry of each bin's particles at the middle of their step (the global step's half-step
+// geometry), lists, the limiter and wake-up (a particle the limiter moves to a smaller bin has its
+// geometry recomputed for it), the inactive neighbours predicted, gradients, fluxes.
+template <int Dim>
+void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
+  const std::size_t n = x_.size(), na = active_.size();
+  const double c0 = cpu_seconds();
+  const double t_now = tl_.time(now);
+  t_geometry_.resize(n);
+  gathered_.flat.clear();
+  gathered_.start.resize(na);
+  gathered_.len.resize(na);
+  std::vector<int> b(na);
+  std::vector<std::uint32_t> all(na);
+  for (std::size_t k = 0; k < na; ++k) {
+    const double dt = dt_limit(active_[k]);
+    b[k] = tl_.bin_for(dt);
+    if (b[k] < 0) fail(active_[k], "dt", dt);
+    b[k] = aligned_bin(now, b[k]);
+    all[k] = std::uint32_t(k);
+  }
+  auto geometry_of = [&](const std::vector<std::uint32_t>& which) {
+    const auto g = groups_by_bin(b, which);
+    std::vector<std::uint32_t> members, slots;
+    for (std::size_t q = 0; q < g.size();) {
+      std::size_t r = q;
+      members.clear();
+      slots.clear();
+      for (; r < g.size() && g[r].first == g[q].first; ++r) {
+        slots.push_back(g[r].second);
+        members.push_back(active_[g[r].second]);
+      }
+      group_geometry(now, g[q].first, members, slots);
+      q = r;
+    }
+  };
+  geometry_of(all);
+  // the symmetric lists, from the gather lists in slot order
+  gathered_.part.resize(1);
+  auto& part = gathered_.part[0];
+  part.clear();
+  gathered_.glen.assign(na + 1, 0);
+  for (std::size_t k = 0; k < na; ++k) {
+    part.insert(part.end(), gathered_.flat.begin() + gathered_.start[k],
+                gathered_.flat.begin() + gathered_.start[k] + gathered_.len[k]);
+    gathered_.glen[k + 1] = gathered_.len[k];
+  }
+  ap_.build(dom_, x_, active_, gathered_.part, gathered_.glen, 1, n < kParallelMin ? 1 : omp_get_max_threads(),
+            na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
+  // the limiter over the lists until no bin changes (an active neighbour's new bin, an inactive one's
+  // current bin); the particles it moves get their geometry again
+  const std::vector<int> b_cfl = b;
   for (bool changed = set_.timestep_limiter; changed;) {
     changed = false;
     for (std::size_t k = 0; k < na; ++k)
       for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
         const std::uint32_t j = neighbour_index(ap_.nb[e]);
         const int bj = is_active_[j] ? b[ap_.slot[j]] : bins_.bin(j);
-        if (b[k] < bj - TimeLine::kLimiterBins) b[k] = bj - TimeLine::kLimiterBins, changed = true;
+        if (b[k] < bj - TimeLine::kLimiterBins) b[k] = aligned_bin(now, bj - TimeLine::kLimiterBins), changed = true;
       }
   }
-  for (std::size_t k = 0; k < na; ++k) bins_.start_step(active_[k], now, b[k]);
+  std::vector<std::uint32_t> moved;
+  for (std::size_t k = 0; k < na; ++k) {
+    if (b[k] != b_cfl[k]) moved.push_back(std::uint32_t(k));
+    bins_.start_step(active_[k], now, b[k]);
+  }
+  if (!moved.empty()) geometry_of(moved);
   if (set_.timestep_limiter && !interval_start) {
     std::vector<std::pair<std::uint32_t, int>> need;
     for (std::size_t k = 0; k < na; ++k) {
@@ -181,25 +274,44 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
       if (bins_.wake(need[q].first, now, need[q].second)) ++woken_;
     }
   }
-  // the inactive neighbours at their predicted state of now, once each
-  std::vector<std::uint32_t> seen;
-  for (std::uint32_t e = 0; e < ap_.nb.size(); ++e) {
-    const std::uint32_t j = neighbour_index(ap_.nb[e]);
-    if (!is_active_[j]) {
-      is_active_[j] = 2;  // marked as seen until the loop below
-      seen.push_back(j);
-    }
-  }
-  const double t_now = tl_.time(now);
-#pragma omp parallel for schedule(static) if (seen.size() >= kParallelMinActive)
-  for (std::size_t q = 0; q < seen.size(); ++q) {
-    const std::uint32_t j = seen[q];
-    ws_.pk[j] = predicted(base_[j], t_now - tl_.time(bins_.begin(j)), x_[j]);
-  }
-  for (const std::uint32_t j : seen) is_active_[j] = 0;
   const double c1 = cpu_seconds();
   sec_geometry_ += c1 - c0;
-  gradients(x_, H_, ws_, &active_, &ap_);
+  // gradients, bin by bin at the geometry's time: the inactive neighbours predicted to it
+  {
+    std::vector<std::uint32_t> sorted(na);
+    for (std::size_t k = 0; k < na; ++k) sorted[k] = std::uint32_t(k);
+    const auto g = groups_by_bin(b, sorted);
+    std::vector<std::uint32_t> members, off, seen;
+    for (std::size_t q = 0; q < g.size();) {
+      std::size_t r = q;
+      members.clear();
+      off.assign(1, 0);
+      std::vector<NeighbourEntry>& nb = gathered_.part[0];  // reused: this group's lists back to back
+      nb.clear();
+      seen.clear();
+      for (; r < g.size() && g[r].first == g[q].first; ++r) {
+        const std::uint32_t k = g[r].second;
+        members.push_back(active_[k]);
+        const auto s0 = gathered_.flat.begin() + gathered_.start[k];
+        nb.insert(nb.end(), s0, s0 + gathered_.len[k]);
+        off.push_back(std::uint32_t(nb.size()));
+        for (auto e = s0; e != s0 + gathered_.len[k]; ++e) {
+          const std::uint32_t j = neighbour_index(*e);
+          if (!is_active_[j]) is_active_[j] = 2, seen.push_back(j);  // marked as seen until below
+        }
+      }
+      const double h = 0.5 * tl_.span(now, now + TimeLine::step_ticks(g[q].first)), tg = t_now + h;
+#pragma omp parallel for schedule(static) if (seen.size() >= kParallelMinActive)
+      for (std::size_t s = 0; s < seen.size(); ++s) {
+        const std::uint32_t j = seen[s];
+        ws_.pk[j] = predicted(base_[j], t_now - tl_.time(bins_.begin(j)), tg - t_geometry_[j], x_[j]);
+      }
+      for (const std::uint32_t j : seen) is_active_[j] = 0;
+      group_positions(h);
+      gradients(xg_, H_, ws_, &members, off.data(), nb.data());
+      q = r;
+    }
+  }
   for (const std::uint32_t i : active_) base_[i] = ws_.pk[i];
   const double c2 = cpu_seconds();
   sec_gradients_ += c2 - c1;
@@ -240,14 +352,15 @@ void Meshless<Dim>::active_fluxes(Tick now) {
         // the lists hold the pairs within reach now; one that has drifted apart by the face's time
         // has no face (both kernels vanish there)
         const Vec3 d = dom_.displacement(xa, xb, code);
-        const double reach = std::max(ws_.pk[i].H, ws_.pk[j].H);
+        const double reach = std::max(base_[i].H, base_[j].H);
         if (!(dot(d, d) < reach * reach)) {
           pair_amount_[e] = Cons{};
           pair_vsig_[e] = 0;
           continue;
         }
-        const Pack pa = predicted(ws_.pk[i], h, xa);
-        Pack pb = predicted(ws_.pk[j], h, xb);
+        const double tf = tl_.time(now) + h;  // the face's time
+        const Pack pa = predicted(base_[i], h, tf - t_geometry_[i], xa);
+        Pack pb = predicted(base_[j], tf - tl_.time(bins_.begin(j)), tf - t_geometry_[j], xb);
         if (xf_[code].mirror) transform_image(pb, code);
         const PairFlux<Dim> f = pair_flux(pa, pb, code, c);
         Cons& amt = pair_amount_[e];

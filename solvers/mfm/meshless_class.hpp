@@ -169,9 +169,10 @@ class Meshless final : public ParticleBase {
                         const std::vector<std::uint32_t>* subset = nullptr) const;
   void build_lists(int nth, Workspace& w) const;
   void primitives(Workspace& w) const;
-  // With `subset`, the gradients of those particles from their lists in `pairs`.
+  // With `subset`, the gradients of those particles, the list of subset[k] in sub_nb[sub_off[k] .. sub_off[k+1]).
   void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
-                 const std::vector<std::uint32_t>* subset = nullptr, const ActivePairs* pairs = nullptr) const;
+                 const std::vector<std::uint32_t>* subset = nullptr, const std::uint32_t* sub_off = nullptr,
+                 const NeighbourEntry* sub_nb = nullptr) const;
   void predict(double dt, Workspace& w) const;
   void fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w, Counters& cnt) const;
   PairFlux<Dim> pair_flux(const Pack& pa, const Pack& pb, std::uint8_t code, Counters& cnt) const;
@@ -247,9 +248,17 @@ class Meshless final : public ParticleBase {
   bool individual() const { return set_.timestep == TimeStepping::individual; }
   double advance_individual(double t_stop);
   void open_steps(Tick now, bool interval_start);
+  void group_geometry(Tick now, int bin, const std::vector<std::uint32_t>& members,
+                      const std::vector<std::uint32_t>& slots);
+  void group_positions(double h);
+  static int aligned_bin(Tick now, int bin) {  // as TimeBins::start_step places a step that starts now
+    bin = std::clamp(bin, 0, TimeLine::kMaxBin);
+    while (now % TimeLine::step_ticks(bin) != 0) ++bin;
+    return bin;
+  }
   void close_steps(Tick now);
   void active_fluxes(Tick now);
-  Pack predicted(const Pack& base, double h, const Vec3& x) const;
+  Pack predicted(const Pack& base, double h_state, double h_geometry, const Vec3& x) const;
   void fold_particle(std::size_t i);
   double dt_limit(std::size_t i) const;
   int mixed_slab(std::size_t i) const;       // option mixed_bins: the slab of particle i
@@ -261,10 +270,18 @@ class Meshless final : public ParticleBase {
   std::vector<char> is_active_;
   ActivePairs ap_;
   std::vector<Pack> base_;
+  std::vector<double> t_geometry_;  // the time of each particle's last geometry (the middle of its step)
   std::vector<Cons> acc_;
   std::vector<Vec3> vdrift_;
-  std::vector<Cons> pair_amount_;  // per entry of ap_: the flux times the pair's step, if evaluated here
-  std::vector<double> pair_vsig_;  // its signal speed, < 0 where the partner evaluates the pair
+  std::vector<Cons> pair_amount_;           // per entry of ap_: the flux times the pair's step, if evaluated here
+  std::vector<double> pair_vsig_;           // its signal speed, < 0 where the partner evaluates the pair
+  struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group
+    std::vector<NeighbourEntry> flat;       // appended group by group, member by member
+    std::vector<std::uint32_t> start, len;  // of active slot k's list in flat
+    std::vector<std::uint32_t> glen;        // len by slot, glen[k + 1], as ActivePairs::build reads
+    std::vector<std::vector<NeighbourEntry>> part;  // one part: the lists in slot order
+  } gathered_;
+  std::vector<Vec3> xg_;  // positions at a group's geometry time
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
 };
 

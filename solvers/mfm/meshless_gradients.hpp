@@ -46,7 +46,8 @@ void Meshless<Dim>::image_state(std::uint32_t j, std::uint8_t code, const Worksp
 // relative speed for the entropy switch.
 template <int Dim>
 void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
-                              const std::vector<std::uint32_t>* subset, const ActivePairs* pairs) const {
+                              const std::vector<std::uint32_t>* subset, const std::uint32_t* sub_off,
+                              const NeighbourEntry* sub_nb) const {
   const std::size_t n = pos.size(), count = subset ? subset->size() : n;
 
   w.divv.resize(n);
@@ -56,8 +57,8 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
 #pragma omp parallel for schedule(dynamic, 256) if (count >= (subset ? kParallelMinActive : kParallelMin))
   for (std::size_t slot = 0; slot < count; ++slot) {
     const std::size_t i = subset ? (*subset)[slot] : slot;
-    const std::uint32_t* off = subset ? pairs->off.data() + slot : w.lists.off.data() + i;
-    const NeighbourEntry* nb = subset ? pairs->nb.data() : w.lists.nb.data();
+    const std::uint32_t* off = subset ? sub_off + slot : w.lists.off.data() + i;
+    const NeighbourEntry* nb = subset ? sub_nb : w.lists.nb.data();
     const Prim& qi = w.pk[i].w;
     const double hi = H[i], h2 = hi * hi, inv_h = 1 / hi, norm = kernel.norm(hi) / w.omega[i];
     const Mat<Dim>& B = w.pk[i].B;
@@ -68,7 +69,7 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
       const std::uint32_t j = neighbour_index(nb[k]);
       const std::uint8_t code = neighbour_image(nb[k]);
       const Pack& pj = w.pk[j];
-      const Vec3 d = dom_.displacement(pos[i], pj.x, code);
+      const Vec3 d = dom_.displacement(pos[i], pos[j], code);
       double r2 = 0;
       for (int a = 0; a < Dim; ++a) r2 += d[a] * d[a];
       if (r2 >= h2) continue;

@@ -62,7 +62,8 @@ StepStats Meshless<Dim>::stats() const {
   }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(p_) + cap(E_) + cap(xh_) + ap_.bytes() + cap(base_) + cap(acc_) +
-             cap(vdrift_) + cap(pair_amount_) + cap(pair_vsig_) + cap(active_) + cap(is_active_);
+             cap(vdrift_) + cap(t_geometry_) + cap(xg_) + cap(gathered_.flat) + cap(pair_amount_) + cap(pair_vsig_) +
+             cap(active_) + cap(is_active_);
   return st;
 }
 
@@ -100,6 +101,7 @@ void Meshless<Dim>::save(Checkpoint& c) const {
     for (const Cons& a : acc_) r.insert(r.end(), a.begin(), a.end());
     c.put(pre + "accumulated", r);
     put_vectors(c, pre + "vdrift", vdrift_);
+    c.put(pre + "t_geometry", t_geometry_);
     c.put(pre + "vsig", ws_.vsig);
     c.put(pre + "divv", ws_.divv);
     c.put(pre + "vrel2", ws_.vrel2);
@@ -148,6 +150,7 @@ void Meshless<Dim>::load(const Checkpoint& c) {
     for (std::size_t i = 0; i < n; ++i)
       std::copy(a.begin() + (Dim + 2) * i, a.begin() + (Dim + 2) * (i + 1), acc_[i].begin());
     vdrift_ = get_vectors(c, pre + "vdrift", n);
+    t_geometry_ = get_reals(c, pre + "t_geometry", n);
     ws_.vsig = get_reals(c, pre + "vsig", n);
     ws_.divv = get_reals(c, pre + "divv", n);
     ws_.vrel2 = get_reals(c, pre + "vrel2", n);

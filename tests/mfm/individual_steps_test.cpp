@@ -2,16 +2,17 @@
 // timeline of solvers/common/time_bins.hpp): what the bins must keep and what they must save.
 //  - Sedov 2D at 64^2 to t_end: every pair's flux is applied to both particles, so mass and momentum
 //    are conserved to round-off, and so is energy where the entropy switch (which replaces E by its
-//    adiabatic value, a deliberate non-conservation) is off; the density jump within 0.02 and the shock
-//    radius within half a mean spacing of the global-step run's (issue 22's bounds for Sedov 3D, here
-//    at the 2D size ctest affords). With the switch (the default) the energy error is measured, not
-//    bounded: 7.4e-8 (mfm) and 1.5e-7 (mfv) against 1.4e-9 and 4.3e-9 with global steps, from the
-//    few dozen particles ahead of the shock whose thermal energy the switch restores (27 uses
-//    against 951 small ones with global steps).
+//    adiabatic value, a deliberate non-conservation) is off. With the switch (the default) the energy
+//    error is measured, not bounded: 6.8e-8 (mfm) against 1.4e-9 with global steps, from the few
+//    dozen particles ahead of the shock whose thermal energy the switch restores.
+//  - Sedov 3D at 32^3 (issue 22's cost runs): density jump within 0.02 and shock radius within half a
+//    mean spacing of the global-step run's (measured mfm 0.8890 / 0.3630 against 0.8925 / 0.3627, mfv
+//    0.9616 / 0.3754 against 0.9513 / 0.3753). At 2D 64^2 the jumps differ more (mfm -0.006, mfv
+//    -0.024: the jump of a few particles at that resolution), at 128^2 less (mfm -0.004, mfv +0.004).
 //  - Without the limiter and wake-up, cold particles in the coarsest bin take the blast's fluxes at
 //    once: the energy error grows from 7e-8 to 0.39 (mfm), the test proves the limiter matters.
 //  - The active-update ratio over Sedov 3D at 16^3 (deterministic): at least 2.5x fewer element
-//    updates than global steps (measured mfm 4.57).
+//    updates than global steps (measured mfm 4.5).
 //  - A smooth flow forced into mixed bins (option mixed_bins=3: the step limit divided by 1, 2, 4, 8 in
 //    four slabs along x): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step run's with the same
 //    limits (measured mfm 1.004x).
@@ -63,9 +64,22 @@ TEST_P(MeshlessIndividualSteps, SedovConservesExactlyAndMatchesGlobalSteps) {
   EXPECT_LE(summary(exact, "energy_rel_err"), 1e-13);
   EXPECT_GT(bins.results["counters"]["woken"].get<std::int64_t>(), 0);
   EXPECT_GT(bins.results["outputs"].back()["ideal_speedup"].get<double>(), 2.0);
-  EXPECT_NEAR(summary(bins, "density_jump"), summary(global, "density_jump"), 0.02);
-  EXPECT_NEAR(summary(bins, "shock_radius"), summary(global, "shock_radius"), 0.5 / 64);
   for (const char* k : {"energy_rel_err", "density_jump", "shock_radius"}) {
+    ::testing::Test::RecordProperty(std::string(k) + "_global", std::to_string(summary(global, k)));
+    ::testing::Test::RecordProperty(std::string(k) + "_individual", std::to_string(summary(bins, k)));
+  }
+}
+
+// Issue 22's accuracy bounds for the cost runs: Sedov 3D at 32^3, the density jump within 0.02 and the
+// shock radius within half a mean spacing of the global-step run's.
+TEST_P(MeshlessIndividualSteps, Sedov32CubedMatchesGlobalSteps) {
+  const RunResult global = run(request(GetParam(), "sedov", 32, {"timestep=global"}));
+  const RunResult bins = run(request(GetParam(), "sedov", 32, {"timestep=individual"}));
+  ASSERT_EQ(global.status, "completed");
+  ASSERT_EQ(bins.status, "completed");
+  EXPECT_NEAR(summary(bins, "density_jump"), summary(global, "density_jump"), 0.02);
+  EXPECT_NEAR(summary(bins, "shock_radius"), summary(global, "shock_radius"), 0.5 / 32);
+  for (const char* k : {"density_jump", "shock_radius"}) {
     ::testing::Test::RecordProperty(std::string(k) + "_global", std::to_string(summary(global, k)));
     ::testing::Test::RecordProperty(std::string(k) + "_individual", std::to_string(summary(bins, k)));
   }

@@ -11,6 +11,7 @@
 #include "harness/stability_matrix.hpp"
 #include "harness/sweep.hpp"
 #include "harness/thesis_table.hpp"
+#include "harness/timestep_table.hpp"
 #include "problems/vocabulary/errors.hpp"
 
 namespace hb {
@@ -167,6 +168,7 @@ ReportOutcome write_report(const std::string& dir) {
   doc.sections.push_back(thesis_table_section(c));
   doc.sections.push_back(accuracy_cost_section(c));
   doc.sections.push_back(stability_section(c));
+  doc.sections.push_back(timestep_section(c));
 
   DocSection figs;
   figs.title = "Thesis figures";

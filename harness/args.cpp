@@ -1,11 +1,45 @@
 #include "harness/args.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "problems/vocabulary/errors.hpp"
 
 namespace hb {
+
+namespace {
+
+// Levenshtein distance, for the flag a typo was probably meant to be.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return d[b.size()];
+}
+
+// "-n" -> "--n" (one dash for two, as other codes' short flags), else the flag within two edits.
+std::string nearest_flag(const std::string& f, const std::vector<FlagSpec>& flags) {
+  for (const auto& s : flags)
+    if (f.size() > 1 && f[1] != '-' && "-" + f == s.name) return s.name;
+  std::string best;
+  std::size_t bd = 3;
+  for (const auto& s : flags) {
+    const std::size_t d = edit_distance(f, s.name);
+    if (d < bd) bd = d, best = s.name;
+  }
+  return best;
+}
+
+}  // namespace
 
 Args::Args(const std::vector<std::string>& a, const std::vector<FlagSpec>& flags, std::size_t positionals,
            const std::string& help) {
@@ -21,7 +55,11 @@ Args::Args(const std::vector<std::string>& a, const std::vector<FlagSpec>& flags
     for (const auto& s : flags)
       if (f == s.name || (!s.alias.empty() && f == s.alias)) spec = &s;
     if (!spec) {
-      if (f.size() > 1 && f[0] == '-') throw ConfigError("command line", f, "unknown flag (" + help + ")");
+      if (f.size() > 1 && f[0] == '-') {
+        const std::string near = nearest_flag(f, flags);
+        throw ConfigError("command line", f,
+                          "unknown flag" + (near.empty() ? "" : "; did you mean " + near + "?") + " (" + help + ")");
+      }
       if (positionals_.size() >= positionals) throw ConfigError("command line", f, "unexpected argument");
       positionals_.push_back(a[i]);
       continue;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@ usage:
                  [--set key.path=value]... [--opt key=value]... [--out DIR]
                  [--checkpoint-every T] [--restart FILE] [--walltime HH:MM:SS]
                  [--no-snapshots] [--max-steps K] [--quiet] [--dry-run] [--replace]
+                 [--threads T] [--log-every K]
   hydrobench list [scenes|solvers|metrics]
   hydrobench reference riemann --gamma G --left RHO,V,P --right RHO,V,P --x0 X0 --t T --x A:B:N [--star]
   hydrobench reference sedov --dim D --gamma G --energy E --rho RHO --t T --r A:B:N
@@ -42,7 +44,7 @@ usage:
   hydrobench reference gresho --r A:B:N
   hydrobench sweep --tier quick|standard|thesis [--scenes a,b] [--solvers x,y] [--suite accuracy|stability|effects|ci|stability_ci]
                    [--jobs J] [--out DIR] [--resume] [--n N] [--ladder N1,N2,..] [--set key.path=value]...
-                   [--walltime HH:MM:SS] [--checkpoints K] [--seeds K1,K2,..] [--dry-run]
+                   [--walltime HH:MM:SS] [--checkpoints K] [--seeds K1,K2,..] [--threads T] [--dry-run]
   hydrobench report DIR                            # DIR/report.md, DIR/index.html, DIR/figures/ (PNG + data + .gp)
   hydrobench check RESULTS --baseline FILE         # exit 1 lists every metric worse than its tolerance
   hydrobench baseline update RESULTS --out FILE    # rewrite a baseline on purpose
@@ -56,6 +58,56 @@ Exit status: 0 done (or interrupted cleanly by --walltime / --max-steps), 1 chec
 2 bad input, 3 numerical failure, 4 I/O or resource failure (disk full, unwritable or locked
 --out, not enough memory), 5 interrupted by SIGTERM, SIGUSR1 or SIGINT (checkpoint written).
 )";
+
+// What each command's --help adds to its usage lines.
+const std::map<std::string, std::string> kCommandHelp = {
+    {"run",
+     R"(  --solver NAME        cartesian, voronoi, sph, mfm, mfv or exact (hydrobench list solvers: their options)
+  --tier T | --n N     the scene's resolution of tier T (default quick), or N elements along x
+  --set key.path=value override a scene value (parsed as JSON, else a string); repeatable
+  --opt key=value      a solver option (e.g. cfl=0.3, limiter=mc, order=1, timestep=individual); repeatable
+  --out DIR            results.json, snapshot_NNN.h5 at each output, checkpoint.h5 (DIR is locked while it runs)
+  --threads T          OpenMP threads (default: OMP_NUM_THREADS, else every core); recorded in results.json
+  --log-every K        when stderr is not a terminal: a log line every K steps (there is one every 30 s anyway)
+  --checkpoint-every T a checkpoint every T of simulated time; --restart FILE continues from one bit-identically
+  --walltime HH:MM:SS  stop cleanly before this wall time (checkpoint written, exit 0, status interrupted)
+  --max-steps K        stop after K steps (as --walltime); --no-snapshots: results.json only
+  --dry-run            check scene, solver and options and print the plan; nothing is written
+  --replace            remove another run's files in --out first; --quiet: no progress output
+)"},
+    {"sweep", R"(  --tier T             quick (make report), standard or thesis: N, ladders, seeds and solvers per tier
+  --scenes a,b         scenes (default: every scene of the suites); --suite S: one suite of suites.json
+  --solvers x,y        configuration labels, e.g. mfm,sph[kernel=quintic] (default: the tier's)
+  --jobs J             runs side by side; --threads T: OpenMP threads per run (default one each)
+  --out DIR            the sweep's directory (default reports/<tier>-<UTC stamp>); --resume continues it
+  --n N / --ladder ..  every run at N / these ladder resolutions (smoke tests)
+  --set key=value      passed to every run; --walltime: per-run limit; --checkpoints K: per run
+  --seeds K1,K2        IC seeds of the particle runs; --dry-run: the plan only, nothing runs
+)"},
+    {"report", "  DIR: a sweep directory (hydrobench sweep); writes DIR/report.md, DIR/index.html, DIR/report.json\n"},
+    {"check", "  RESULTS: a sweep's results.json; exit 1 lists every metric worse than the baseline's tolerance\n"},
+    {"baseline", "  rewrite a baseline from a sweep's results on purpose (the regression guard reads it)\n"},
+    {"list", "  scenes, solvers (with every option and its default) or metrics; all three without an argument\n"},
+    {"reference", "  the exact solutions the metrics use, as columns x rho v P (or r rho v P) on stdout\n"},
+};
+
+// The usage lines of one command (its lines of kUsage with their continuations) and its flags.
+std::string command_usage(const std::string& cmd, bool flags = true) {
+  std::istringstream in(kUsage);
+  std::string line, out = "usage:\n";
+  bool mine = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("  hydrobench ", 0) == 0)
+      mine = line.rfind("  hydrobench " + cmd + " ", 0) == 0 || line == "  hydrobench " + cmd;
+    else if (line.rfind("   ", 0) != 0)
+      mine = false;
+    if (mine) out += line + "\n";
+  }
+  const auto it = kCommandHelp.find(cmd);
+  if (!flags) return out + "(hydrobench " + cmd + " --help: every flag)\n";
+  if (it != kCommandHelp.end()) out += "\n" + it->second;
+  return out;
+}
 
 int cmd_run(const std::vector<std::string>& a) {
   for (auto& x : a)
@@ -75,8 +127,10 @@ int cmd_run(const std::vector<std::string>& a) {
                    {"--max-steps"},
                    {"--quiet", K::boolean},
                    {"--dry-run", K::boolean},
-                   {"--replace", K::boolean}},
-                  1, "see hydrobench --help");
+                   {"--replace", K::boolean},
+                   {"--threads"},
+                   {"--log-every"}},
+                  1, "see hydrobench run --help");
   RunRequest req;
   if (!args.positionals().empty()) req.scene = args.positionals()[0];
   req.solver = args.get("--solver").value_or("");
@@ -96,6 +150,8 @@ int cmd_run(const std::vector<std::string>& a) {
   req.progress = !args.has("--quiet");
   req.dry_run = args.has("--dry-run");
   req.replace = args.has("--replace");
+  if (auto v = args.get("--threads")) req.threads = (int)parse_count("threads", *v, 1, 4096);
+  if (auto v = args.get("--log-every")) req.log_every = parse_count("log-every", *v, 1, (1LL << 53));
   if (req.solver.empty() && req.restart.empty())
     throw ConfigError("command line", "solver", "--solver NAME (see hydrobench list solvers)");
   if (req.scene.empty() && req.restart.empty())
@@ -114,7 +170,7 @@ int cmd_run(const std::vector<std::string>& a) {
   }
   std::cout << R["scene"].get<std::string>() << " · " << R["label"].get<std::string>() << " · N=" << R["n"] << " · "
             << r.status << " · " << R["steps"] << " steps · " << R["cpu_seconds"].get<double>() << " CPU s · "
-            << R["updates_per_cpu_second"].get<double>() << " updates/CPU s\n";
+            << R["updates_per_cpu_second"].get<double>() << " updates/CPU s · " << R["threads"] << " thread(s)\n";
   if (r.status == "failed") std::cerr << "error: " << R["error"].get<std::string>() << "\n";
   if (r.status == "interrupted")
     std::cout << "  interrupted by " << R.value("interrupted_by", "") << " after " << R["outputs"].size()
@@ -177,6 +233,18 @@ int cmd_list(const std::vector<std::string>& a) {
   return 0;
 }
 
+int dispatch(const std::string& cmd, const std::vector<std::string>& rest) {
+  if (cmd == "run") return cmd_run(rest);
+  if (cmd == "list") return cmd_list(rest);
+  if (cmd == "reference") return reference_cli(rest, std::cout, std::cerr);
+  if (cmd == "sweep") return sweep_cli(rest);
+  if (cmd == "report") return report_cli(rest);
+  if (cmd == "check") return check_cli(rest);
+  if (cmd == "baseline") return baseline_cli(rest);
+  throw ConfigError("command line", cmd,
+                    "unknown command; expected run, list, reference, sweep, report, check or baseline (see --help)");
+}
+
 }  // namespace
 
 int cli_main(int argc, char** argv) {
@@ -184,9 +252,13 @@ int cli_main(int argc, char** argv) {
   // Messages are the harness' own: HDF5 would print its error stack for every failed call.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   try {
-    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    if (args.empty()) {  // a usage shown for an error goes to stderr
+      std::cerr << kUsage;
+      return kExitBadInput;
+    }
+    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
       std::cout << kUsage;
-      return args.empty() ? 2 : 0;
+      return 0;
     }
     if (args[0] == "--version") {
       std::cout << "hydrobench " << build::version << " (" << build::git_commit << ", " << build::compiler << ", "
@@ -195,20 +267,19 @@ int cli_main(int argc, char** argv) {
     }
     const std::string cmd = args[0];
     std::vector<std::string> rest(args.begin() + 1, args.end());
+    const bool known = kCommandHelp.count(cmd) > 0;
     for (auto& r : rest)
       if (r == "--help" || r == "-h") {
-        std::cout << kUsage;
+        std::cout << (known ? command_usage(cmd) : std::string(kUsage));
         return 0;
       }
-    if (cmd == "run") return cmd_run(rest);
-    if (cmd == "list") return cmd_list(rest);
-    if (cmd == "reference") return reference_cli(rest, std::cout, std::cerr);
-    if (cmd == "sweep") return sweep_cli(rest);
-    if (cmd == "report") return report_cli(rest);
-    if (cmd == "check") return check_cli(rest);
-    if (cmd == "baseline") return baseline_cli(rest);
-    throw ConfigError("command line", cmd,
-                      "unknown command; expected run, list, reference, sweep, report, check or baseline (see --help)");
+    try {
+      return dispatch(cmd, rest);
+    } catch (const ConfigError& e) {
+      if (e.file() != "command line" || !known) throw;
+      std::cerr << "hydrobench: error: " << e.what() << "\n" << command_usage(cmd, false);
+      return kExitBadInput;
+    }
   } catch (const ConfigError& e) {
     std::cerr << "hydrobench: error: " << e.what() << "\n";
     return kExitBadInput;

@@ -1,5 +1,6 @@
 #include "harness/runner.hpp"
 
+#include <omp.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -115,25 +116,39 @@ Snapshot get_snapshot(const Checkpoint& c, const std::string& p) {
   return s;
 }
 
+// On a terminal, one line rewritten in place; elsewhere (a batch job's log, a pipe) a plain line
+// every 30 s and, with --log-every K, every K steps, as Athena++'s cycle lines, so a cluster job's
+// log shows where the run is without waiting for its end.
 class Progress {
  public:
-  explicit Progress(bool on) : on_(on && isatty(STDERR_FILENO)) {}
-  void update(double t, double t_end, std::int64_t step, double dt, double elapsed) {
-    if (!on_) return;
+  Progress(bool on, std::int64_t every)
+      : tty_(on && isatty(STDERR_FILENO)), log_(on && !tty_), every_(every), last_log_(wall_seconds()) {}
+  void update(double t, double t_end, std::int64_t step, double dt, double elapsed, std::int64_t updates) {
+    if (!tty_ && !log_) return;
     const double now = wall_seconds();
-    if (now - last_ < 0.2) return;
-    last_ = now;
     const double eta = t > 0 ? elapsed * (t_end - t) / t : 0;
-    std::fprintf(stderr, "\r  t = %-10.5g / %-8.4g  step %-8lld  dt = %-10.3e  ETA %6.0f s   ", t, t_end,
-                 (long long)step, dt, eta);
+    if (tty_) {
+      if (now - last_ < 0.2) return;
+      last_ = now;
+      std::fprintf(stderr, "\r  t = %-10.5g / %-8.4g  step %-8lld  dt = %-10.3e  ETA %6.0f s   ", t, t_end,
+                   (long long)step, dt, eta);
+      return;
+    }
+    if (!((every_ > 0 && step % every_ == 0) || now - last_log_ >= 30)) return;
+    last_log_ = now;
+    std::fprintf(stderr, "step %lld  t = %.6g / %.6g  dt = %.4e  %.4g updates/s  elapsed %.0f s  ETA %.0f s\n",
+                 (long long)step, t, t_end, dt, elapsed > 0 ? updates / elapsed : 0.0, elapsed, eta);
+    std::fflush(stderr);
   }
+  bool active() const { return tty_ || log_; }
   void done() {
-    if (on_) std::fprintf(stderr, "\r%80s\r", "");
+    if (tty_) std::fprintf(stderr, "\r%80s\r", "");
   }
 
  private:
-  bool on_;
-  double last_ = 0;
+  bool tty_, log_;
+  std::int64_t every_;
+  double last_ = 0, last_log_ = 0;
 };
 
 }  // namespace
@@ -174,6 +189,7 @@ void request_interrupt(int signal) noexcept { g_interrupt = signal; }
 
 RunResult run(const RunRequest& req) {
   const double wall0 = wall_seconds();
+  if (req.threads > 0) omp_set_num_threads(req.threads);
   // ---- everything that can be wrong with the input is checked before anything is written ----
   Scene scene;
   json given_opts = parse_opts(req.opts);
@@ -282,7 +298,7 @@ RunResult run(const RunRequest& req) {
   std::string status = "completed", error;
   json failure = nullptr;
   const double cpu0 = cpu_seconds();
-  Progress progress(req.progress);
+  Progress progress(req.progress, req.log_every);
   std::int64_t steps_this_run = 0;
   double next_checkpoint = req.checkpoint_every > 0 ? req.checkpoint_every : 1e300;
   const std::string ckpt_path = req.out_dir.empty() ? "" : (fs::path(req.out_dir) / "checkpoint.h5").string();
@@ -339,8 +355,11 @@ RunResult run(const RunRequest& req) {
         // Checkpoints never shorten a step: a run with checkpoints takes the same steps as one without.
         solver->advance(t_out);
         ++steps_this_run;
-        progress.update(solver->time(), scene.t_end, solver->stats().steps, solver->stats().last_dt,
-                        wall_seconds() - wall0);
+        if (progress.active()) {  // stats() builds maps: not for runs that show no progress
+          const StepStats ps = solver->stats();
+          progress.update(solver->time(), scene.t_end, ps.steps, ps.last_dt, wall_seconds() - wall0,
+                          ps.element_updates);
+        }
         if (solver->time() >= next_checkpoint && solver->time() < t_out) {
           cpu_solver += cpu_seconds() - c0;
           write_ckpt();
@@ -436,6 +455,7 @@ RunResult run(const RunRequest& req) {
   R["phase_seconds"] = phases;
   R["counters"] = st.counters;
   R["time_stepping"] = st.time_bins.empty() ? "global" : "individual";
+  R["threads"] = omp_get_max_threads();  // the OpenMP threads the solver ran with (--threads, or OMP_NUM_THREADS)
   // Each effect's CPU seconds as the solver timed it (phase "effect:<name>"); hydro is the rest.
   double cpu_effects = 0;
   for (auto& e : scene.effects)

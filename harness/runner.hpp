@@ -23,7 +23,9 @@ struct RunRequest {
   std::string restart;            // checkpoint file to continue from
   bool replace = false;           // out_dir may hold another run's files: remove them first
   double walltime = 0;            // seconds; before the limit: clean checkpoint, status "interrupted"
-  bool progress = false;          // one-line progress display
+  bool progress = false;          // a progress line on a terminal; plain log lines otherwise
+  std::int64_t log_every = 0;     // > 0: a log line every this many steps (besides every 30 s), off a terminal
+  int threads = 0;                // OpenMP threads; 0 = OpenMP's default (OMP_NUM_THREADS or every core)
   bool keep_snapshots_in_memory = false;
   std::int64_t max_steps = 0;  // > 0: stop after this many steps (tests: "500 steps")
   bool dry_run = false;        // validate scene, solver and options, then stop (nothing written)

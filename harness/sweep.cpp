@@ -66,6 +66,7 @@ std::vector<std::string> child_args(const std::string& exe, const PlannedRun& r,
     if (r.seed >= 0) a.insert(a.end(), {"--set", "seed=" + std::to_string(r.seed)});
   }
   a.insert(a.end(), {"--out", dir.string(), "--quiet"});
+  if (opt.threads > 0) a.insert(a.end(), {"--threads", std::to_string(opt.threads)});
   if (!r.snapshots) a.push_back("--no-snapshots");
   if (!walltime.empty()) a.insert(a.end(), {"--walltime", walltime});
   if (r.checkpoint_every > 0) {
@@ -241,7 +242,8 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
     for (auto& c : plan.configs) unavailable += !c.available;
     log << "sweep " << opt.tier << ": " << plan.runs.size() << " runs, " << plan.scenes.size() << " scenes x "
         << plan.configs.size() - unavailable << " configurations (" << unavailable << " not available), " << opt.jobs
-        << " job(s) -> " << opt.out << "\n";
+        << " job(s)" << (opt.threads > 0 ? " x " + std::to_string(opt.threads) + " thread(s)" : "") << " -> " << opt.out
+        << "\n";
   }
 
   // OpenMP solvers get one thread each unless the user says otherwise: CPU seconds then compare
@@ -401,9 +403,10 @@ int sweep_cli(const std::vector<std::string>& a) {
                    {"--walltime"},
                    {"--seeds"},
                    {"--checkpoints"},
+                   {"--threads"},
                    {"--quiet", K::boolean},
                    {"--dry-run", K::boolean}},
-                  0, "see hydrobench --help");
+                  0, "see hydrobench sweep --help");
   SweepOptions opt;
   if (auto v = args.get("--tier")) opt.tier = *v;
   if (auto v = args.get("--scenes")) opt.scenes = split_labels(*v);
@@ -426,6 +429,7 @@ int sweep_cli(const std::vector<std::string>& a) {
   }
   if (auto v = args.get("--checkpoints")) opt.checkpoints = *v == "0" ? 0 : parse_positive("checkpoints", *v);
   opt.quiet = args.has("--quiet");
+  if (auto v = args.get("--threads")) opt.threads = parse_positive("threads", *v);
   const bool dry_run = args.has("--dry-run");
   if (dry_run) {
     // The plan only: what would run (largest first, with its relative cost) and what is skipped.

@@ -30,6 +30,7 @@ struct SweepOptions {
   int checkpoints = -1;           // per run (every t_end / K); -1: suites.json's checkpoints, 0: none
   std::vector<int> seeds;         // IC seeds of the particle solvers' runs; empty: the tier's
   bool quiet = false;
+  int threads = 0;  // > 0: every run gets --threads T (OpenMP); 0: one thread each (OMP_NUM_THREADS if set)
 };
 
 struct PlanConfig {

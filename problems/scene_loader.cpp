@@ -359,7 +359,18 @@ Scene load_scene(const SceneRequest& req) {
   std::string file;
   nlohmann::json j = load_scene_json(req.name_or_path, req.problems_dir, &file);
   apply_overrides(j, req.sets);
-  return parse_scene(j, file, req.tier, req.n);
+  try {
+    return parse_scene(j, file, req.tier, req.n);
+  } catch (const ConfigError& e) {
+    // A value the command line put there is the command line's error, not the scene file's: name
+    // the --set that wrote the key (or the object above it).
+    for (auto it = req.sets.rbegin(); it != req.sets.rend(); ++it) {
+      const std::string key = it->substr(0, it->find('='));
+      if (e.key() == key || e.key().rfind(key + ".", 0) == 0 || e.key().rfind(key + "[", 0) == 0)
+        throw ConfigError("command line", "--set " + *it, e.expected() + " (at " + e.key() + " of " + file + ")");
+    }
+    throw;
+  }
 }
 
 std::array<int, 3> Scene::grid_shape() const {

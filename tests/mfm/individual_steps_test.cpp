@@ -146,7 +146,9 @@ TEST(MeshlessIndividualStepsLimiter, WithoutItColdParticlesTakeTheBlastAtOnce) {
   RunRequest r = request("mfm", "sedov_2d", 64, {"timestep=individual", "timestep_limiter=false"});
   const RunResult loose = run(r);
   // either the run fails (negative thermal energy) or its energy error is far larger
-  if (loose.status == "completed") EXPECT_GT(summary(loose, "energy_rel_err"), 1e3 * summary(bins, "energy_rel_err"));
+  if (loose.status == "completed") {
+    EXPECT_GT(summary(loose, "energy_rel_err"), 1e3 * summary(bins, "energy_rel_err"));
+  }
   ::testing::Test::RecordProperty("status_no_limiter", loose.status);
 }
 

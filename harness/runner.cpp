@@ -24,6 +24,7 @@
 #include "harness/run_checks.hpp"
 #include "harness/run_dir.hpp"
 #include "harness/snapshot_io.hpp"
+#include "harness/xdmf.hpp"
 #include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
 #include "solvers/common/time_bins.hpp"
@@ -408,7 +409,31 @@ RunResult run(const RunRequest& req) {
         double box_size = 0;  // GADGET has one cubic box: the largest side contains the domain
         for (int a = 0; a < scene.dim; ++a) box_size = std::max(box_size, scene.box.length(a));
         write_snapshot((fs::path(req.out_dir) / name).string(), snap, box_size, params);
+        // The XDMF sidecar (ParaView, VisIt): the Cartesian mesh as a mesh, everything else as points.
+        char xdmf_name[64];
+        std::snprintf(xdmf_name, sizeof xdmf_name, "snapshot_%03zu.xdmf", next_out);
+        XdmfMesh mesh;
+        const auto shape = scene.grid_shape();
+        const bool grid = info.name == "cartesian" && snap.size() == std::size_t(shape[0]) * shape[1] * shape[2];
+        for (int a = 0; a < 3; ++a) {
+          mesh.n[a] = a < scene.dim ? shape[a] : 1;
+          mesh.lo[a] = a < scene.dim ? scene.box.lo[a] : 0.0;
+          mesh.dx[a] = a < scene.dim ? scene.box.length(a) / shape[a] : scene.box.length(0) / shape[0];
+        }
+        write_xdmf((fs::path(req.out_dir) / xdmf_name).string(), name, snap, grid ? &mesh : nullptr);
         o["snapshot"] = name;
+        o["xdmf"] = xdmf_name;
+        // the series: earlier outputs' sizes from their headers (a restart does not hold them)
+        std::vector<XdmfOutput> series;
+        for (auto& prev : R["outputs"])
+          if (prev.contains("snapshot")) {
+            const std::string f = prev["snapshot"].get<std::string>();
+            const SnapshotHeader hd = read_snapshot_header((fs::path(req.out_dir) / f).string());
+            series.push_back({f, std::size_t(hd.num_particles), hd.time});
+          }
+        series.push_back({name, snap.size(), snap.time});
+        write_file_atomic((fs::path(req.out_dir) / "snapshots.xdmf").string(),
+                          xdmf_series_text(series, grid ? &mesh : nullptr));
         cpu_io += cpu_seconds() - c0;
       }
       R["outputs"].push_back(o);

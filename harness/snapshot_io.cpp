@@ -384,6 +384,16 @@ void write_snapshot(const std::string& path, const Snapshot& s, double box_size,
       H5::Group p = f.createGroup("Parameters");
       write_parameters(p, flat);
     }
+    {
+      // The explicit connectivity of the XDMF sidecar's point set (harness/xdmf.hpp): 0..N-1.
+      H5::Group x = f.createGroup("Xdmf");
+      std::vector<std::uint64_t> vertices(N);
+      for (std::size_t i = 0; i < N; ++i) vertices[i] = i;
+      const hsize_t dims[2] = {N, 1};
+      H5::DataSpace sp(2, dims);
+      auto ds = x.createDataSet("Vertices", H5::PredType::STD_U64LE, sp);
+      if (N > 0) ds.write(vertices.data(), H5::PredType::NATIVE_UINT64);
+    }
     write_hdf5_image(image, path);
   } catch (const H5::Exception& e) {
     throw IoError("cannot write snapshot " + path + ": " + e.getDetailMsg());

@@ -15,6 +15,8 @@
 //                ASCII (non-ASCII characters escaped as \uXXXX and '\' as "\\"); integers int64,
 //                reals double, booleans int8 enums {FALSE, TRUE} (as h5py writes them); null,
 //                {} and [] as the strings "null", "{}", "[]".
+//   /Xdmf/Vertices  N x 1 uint64, 0..N-1: the point set's connectivity for the XDMF sidecar
+//                (harness/xdmf.hpp), which ParaView, VisIt and meshio read beside this file.
 //   No Code, Config or Constants groups or attributes (they make yt pick the SWIFT frontend).
 //
 // Coordinates are stored exactly as the solver has them (a box not starting at the origin, e.g. sod's

@@ -367,7 +367,7 @@ Scene load_scene(const SceneRequest& req) {
     for (auto it = req.sets.rbegin(); it != req.sets.rend(); ++it) {
       const std::string key = it->substr(0, it->find('='));
       if (e.key() == key || e.key().rfind(key + ".", 0) == 0 || e.key().rfind(key + "[", 0) == 0)
-        throw ConfigError("command line", "--set " + *it, e.expected() + " (at " + e.key() + " of " + file + ")");
+        throw ConfigError("command line", "--set " + *it, e.key() + ": " + e.expected() + " (in " + file + ")");
     }
     throw;
   }

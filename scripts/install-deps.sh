@@ -3,7 +3,8 @@
 # Without root it prints the exact apt-get command and stops (exit 1).
 set -eu
 PKGS="cmake make g++ pkg-config libcgal-dev libtbb-dev libhdf5-dev nlohmann-json3-dev \
-libgtest-dev libbenchmark-dev gnuplot-nox python3-yt python3-h5py python3-numpy"
+libgtest-dev libbenchmark-dev gnuplot-nox python3-yt python3-h5py python3-numpy \
+python3-paraview python3-meshio"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

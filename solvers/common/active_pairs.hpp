@@ -93,6 +93,57 @@ struct ActivePairs {
     nb.resize(w);
   }
 
+  // The same lists when every particle is active (the first tick of an interval): each gather list
+  // joined with its transpose (j in k's gather list puts k, through the inverse image, in j's), so the
+  // query of all n particles into a grid of all n, a second neighbour search, is not needed. The
+  // lists then hold the pairs within max(H_i, H_j) at the positions the gather lists were built at.
+  void build_all_active(std::size_t n, const std::vector<std::vector<NeighbourEntry>>& parts,
+                        const std::vector<std::uint32_t>& glen, int nth, bool parallel_sort) {
+    std::vector<const NeighbourEntry*> gp(n);
+    for (int t = 0; t < nth; ++t) {
+      std::size_t pos = 0;
+      for (std::size_t k = n * t / nth; k < n * (t + 1) / nth; ++k) {
+        gp[k] = parts[t].data() + pos;
+        pos += glen[k + 1];
+      }
+    }
+    slot.resize(n);
+    for (std::size_t k = 0; k < n; ++k) slot[k] = std::uint32_t(k);
+    std::vector<std::uint32_t> cnt(n + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      cnt[k + 1] += glen[k + 1];
+      for (const NeighbourEntry* e = gp[k]; e != gp[k] + glen[k + 1]; ++e) ++cnt[neighbour_index(*e) + 1];
+    }
+    for (std::size_t k = 0; k < n; ++k) cnt[k + 1] += cnt[k];
+    off.assign(cnt.begin(), cnt.end());
+    nb.resize(off[n]);
+    std::vector<std::uint32_t> fill(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::copy(gp[k], gp[k] + glen[k + 1], nb.begin() + off[k]);
+      fill[k] = off[k] + glen[k + 1];
+    }
+    for (std::size_t k = 0; k < n; ++k)
+      for (const NeighbourEntry* e = gp[k]; e != gp[k] + glen[k + 1]; ++e)
+        nb[fill[neighbour_index(*e)]++] =
+            pack_neighbour(std::uint32_t(k), ParticleDomain::inverse(neighbour_image(*e)));
+    std::vector<std::uint32_t> len(n);
+#pragma omp parallel for schedule(dynamic, 64) if (parallel_sort)
+    for (std::size_t k = 0; k < n; ++k) {
+      auto b = nb.begin() + off[k], e = nb.begin() + off[k + 1];
+      std::sort(b, e);
+      len[k] = std::uint32_t(std::unique(b, e) - b);
+    }
+    std::uint32_t w = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t b = off[k];
+      off[k] = w;
+      std::copy(nb.begin() + b, nb.begin() + b + len[k], nb.begin() + w);
+      w += len[k];
+    }
+    off[n] = w;
+    nb.resize(w);
+  }
+
   std::size_t bytes() const {
     std::size_t s = 0;
     for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);

@@ -239,8 +239,11 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
                 gathered_.flat.begin() + gathered_.start[k] + gathered_.len[k]);
     gathered_.glen[k + 1] = gathered_.len[k];
   }
-  ap_.build(dom_, x_, active_, gathered_.part, gathered_.glen, 1, n < kParallelMin ? 1 : omp_get_max_threads(),
-            na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
+  if (na == n)  // every particle active: the lists are the gather lists and their transpose
+    ap_.build_all_active(n, gathered_.part, gathered_.glen, 1, na >= kParallelMinActive);
+  else
+    ap_.build(dom_, x_, active_, gathered_.part, gathered_.glen, 1, n < kParallelMin ? 1 : omp_get_max_threads(),
+              na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
   // the limiter over the lists until no bin changes (an active neighbour's new bin, an inactive one's
   // current bin); the particles it moves get their geometry again
   const std::vector<int> b_cfl = b;
@@ -325,10 +328,25 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   const std::size_t na = active_.size(), ne = ap_.nb.size();
   fit(pair_amount_, ne);
   fit(pair_vsig_, ne);
+  // Each active particle's record at the middle of its own step, once: every pair in which it has
+  // the smaller step (all of them on an interval's first tick but those across bins) takes it from here.
+  fit(own_pk_, na);
+  auto at_face = [&](std::uint32_t i, double tf) {
+    Vec3 y = x_[i];
+    const double h = tf - tl_.time(now);
+    for (int a = 0; a < Dim; ++a) y[a] += h * vdrift_[i][a];
+    return predicted(base_[i], tf - tl_.time(bins_.begin(i)), tf - t_geometry_[i], y);
+  };
+#pragma omp parallel for schedule(static) if (na >= kParallelMinActive)
+  for (std::size_t k = 0; k < na; ++k) {
+    const std::uint32_t i = active_[k];
+    own_pk_[k] = at_face(i, tl_.time(now) + 0.5 * tl_.span(now, bins_.end(i)));
+  }
   std::int64_t ex = 0, ff = 0, sf = 0;
 #pragma omp parallel reduction(+ : ex, ff, sf) if (na >= kParallelMinActive)
   {
     Counters c;
+    Pack scratch;
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];
@@ -359,8 +377,8 @@ void Meshless<Dim>::active_fluxes(Tick now) {
           continue;
         }
         const double tf = tl_.time(now) + h;  // the face's time
-        const Pack pa = predicted(base_[i], h, tf - t_geometry_[i], xa);
-        Pack pb = predicted(base_[j], tf - tl_.time(bins_.begin(j)), tf - t_geometry_[j], xb);
+        const Pack& pa = end == bins_.end(i) ? own_pk_[k] : (scratch = at_face(i, tf));
+        Pack pb = is_active_[j] && end == bins_.end(j) ? own_pk_[ap_.slot[j]] : at_face(j, tf);
         if (xf_[code].mirror) transform_image(pb, code);
         const PairFlux<Dim> f = pair_flux(pa, pb, code, c);
         Cons& amt = pair_amount_[e];

@@ -275,6 +275,7 @@ class Meshless final : public ParticleBase {
   std::vector<Vec3> vdrift_;
   std::vector<Cons> pair_amount_;           // per entry of ap_: the flux times the pair's step, if evaluated here
   std::vector<double> pair_vsig_;           // its signal speed, < 0 where the partner evaluates the pair
+  std::vector<Pack> own_pk_;                // per active slot: its record predicted to the middle of its own step
   struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group
     std::vector<NeighbourEntry> flat;       // appended group by group, member by member
     std::vector<std::uint32_t> start, len;  // of active slot k's list in flat

@@ -406,9 +406,13 @@ RunResult run(const RunRequest& req) {
         char name[64];
         std::snprintf(name, sizeof name, "snapshot_%03zu.h5", next_out);
         json params = {{"scene", scene.effective}, {"solver", info.name}, {"options", opts.all()}};
-        double box_size = 0;  // GADGET has one cubic box: the largest side contains the domain
-        for (int a = 0; a < scene.dim; ++a) box_size = std::max(box_size, scene.box.length(a));
-        write_snapshot((fs::path(req.out_dir) / name).string(), snap, box_size, params);
+        SnapshotBox box;
+        box.periodic = scene.all_periodic();
+        for (int a = 0; a < 3; ++a) {
+          box.lo[a] = a < scene.dim ? scene.box.lo[a] : 0.0;
+          box.length[a] = a < scene.dim ? scene.box.length(a) : 0.0;
+        }
+        write_snapshot((fs::path(req.out_dir) / name).string(), snap, box, params);
         // The XDMF sidecar (ParaView, VisIt): the Cartesian mesh as a mesh, everything else as points.
         char xdmf_name[64];
         std::snprintf(xdmf_name, sizeof xdmf_name, "snapshot_%03zu.xdmf", next_out);

@@ -314,9 +314,19 @@ struct Reader {
   SnapshotHeader header() {
     auto h = group("Header");
     SnapshotHeader r;
-    r.box_size = attr<double>(h, "Header", "BoxSize", H5::PredType::NATIVE_DOUBLE, 1)[0];
+    // BoxSize: one number (GADGET) or one per axis (SWIFT); the box's largest side either way
+    const auto box = attr<double>(h, "Header", "BoxSize", H5::PredType::NATIVE_DOUBLE, 0);
+    if (box.empty() || box.size() > 3) throw ConfigError(path, "Header/BoxSize", "1 or 3 values");
+    r.box_size = *std::max_element(box.begin(), box.end());
     r.time = attr<double>(h, "Header", "Time", H5::PredType::NATIVE_DOUBLE, 1)[0];
-    r.dim = attr<std::int32_t>(h, "Header", "Dimension", H5::PredType::NATIVE_INT32, 1)[0];
+    // a 1D or 2D run is written as a thin 3D box (Dimension 3, for yt); its own dimension beside it
+    r.dim = attr<std::int32_t>(h, "Header", h.attrExists("HydrobenchDimension") ? "HydrobenchDimension" : "Dimension",
+                               H5::PredType::NATIVE_INT32, 1)[0];
+    if (h.attrExists("HydrobenchOrigin")) {
+      const auto o = attr<double>(h, "Header", "HydrobenchOrigin", H5::PredType::NATIVE_DOUBLE, 3);
+      r.origin = {o[0], o[1], o[2]};
+      r.shifted = true;
+    }
     const auto lo = attr<std::uint32_t>(h, "Header", "NumPart_ThisFile", H5::PredType::NATIVE_UINT32, 6);
     const auto hw = h.attrExists("NumPart_Total_HighWord")
                         ? attr<std::uint32_t>(h, "Header", "NumPart_Total_HighWord", H5::PredType::NATIVE_UINT32, 6)
@@ -335,7 +345,7 @@ json flatten_parameters(const json& parameters) {
   return out;
 }
 
-void write_snapshot(const std::string& path, const Snapshot& s, double box_size, const json& parameters) {
+void write_snapshot(const std::string& path, const Snapshot& s, const SnapshotBox& box, const json& parameters) {
   const std::size_t N = s.size();
   if (s.v.size() != N || s.volume.size() != N || s.mass.size() != N || s.rho.size() != N || s.P.size() != N ||
       s.u.size() != N || s.h.size() != N || s.id.size() != N)
@@ -346,12 +356,27 @@ void write_snapshot(const std::string& path, const Snapshot& s, double box_size,
   try {
     Hdf5Image image;  // built in memory, written atomically (hdf5_image.hpp)
     H5::H5File& f = image.file();
+    // The box as yt's SWIFT frontend takes it: [0, BoxSize] per axis. Axes the run does not have get
+    // the largest side, and the elements sit on their mid-plane, so yt's default slices cut through them.
+    double largest = 0;
+    for (int a = 0; a < s.dim; ++a) largest = std::max(largest, box.length[a]);
+    std::vector<double> sides(3);
+    for (int a = 0; a < 3; ++a) sides[a] = a < s.dim ? box.length[a] : largest;
+    std::vector<Vec3> stored(N);
+    for (std::size_t i = 0; i < N; ++i)
+      for (int a = 0; a < 3; ++a) stored[i][a] = a < s.dim ? s.x[i][a] - box.lo[a] : 0.5 * sides[a];
     {
       H5::Group h = f.createGroup("Header");
-      attr_double(h, "BoxSize", box_size);
+      attr_array(h, "BoxSize", H5::PredType::NATIVE_DOUBLE, sides);
+      attr_array(h, "HydrobenchOrigin", H5::PredType::NATIVE_DOUBLE,
+                 std::vector<double>{box.lo[0], box.lo[1], box.lo[2]});
       attr_double(h, "Time", s.time);
       attr_double(h, "Redshift", 0.0);
-      attr_int32(h, "Dimension", s.dim);
+      attr_double(h, "Scale-factor", 1.0);
+      attr_int32(h, "Dimension", 3);
+      attr_int32(h, "HydrobenchDimension", s.dim);
+      attr_string(h, "Code", "SWIFT");
+      attr_array(h, "Flag_Entropy_ICs", H5::PredType::NATIVE_INT32, std::vector<std::int32_t>(6, 0));
       std::vector<std::uint32_t> np(6, 0), hw(6, 0);
       np[0] = std::uint32_t(N & 0xFFFFFFFFull);
       hw[0] = std::uint32_t(std::uint64_t(N) >> 32);
@@ -367,7 +392,7 @@ void write_snapshot(const std::string& path, const Snapshot& s, double box_size,
     {
       H5::Group g = f.createGroup("PartType0");
       static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
-      write_dataset(g, "Coordinates", N ? s.x[0].data() : nullptr, N, 3);
+      write_dataset(g, "Coordinates", N ? stored[0].data() : nullptr, N, 3);
       write_dataset(g, "Velocities", N ? s.v[0].data() : nullptr, N, 3);
       write_dataset(g, "Masses", s.mass.data(), N, 1);
       write_dataset(g, "Density", s.rho.data(), N, 1);
@@ -383,6 +408,22 @@ void write_snapshot(const std::string& path, const Snapshot& s, double box_size,
     {
       H5::Group p = f.createGroup("Parameters");
       write_parameters(p, flat);
+    }
+    {
+      // SWIFT's groups yt reads: code units (cgs, all 1: the scenes are dimensionless, so rho = 1
+      // reads as 1 g/cm^3), periodicity, no cosmology.
+      H5::Group u = f.createGroup("Units");
+      for (const char* k : {"Unit length in cgs (U_L)", "Unit mass in cgs (U_M)", "Unit time in cgs (U_t)",
+                            "Unit current in cgs (U_I)", "Unit temperature in cgs (U_T)"})
+        attr_array(u, k, H5::PredType::NATIVE_DOUBLE, std::vector<double>{1.0});
+      H5::Group rp = f.createGroup("RuntimePars");
+      attr_int32(rp, "PeriodicBoundariesOn", box.periodic ? 1 : 0);
+      H5::Group pol = f.createGroup("Policy");
+      attr_int32(pol, "cosmological integration", 0);
+      H5::Group cosmo = f.createGroup("Cosmology");
+      attr_int32(cosmo, "Cosmological run", 0);
+      f.createGroup("HydroScheme");
+      f.createGroup("SubgridScheme");
     }
     {
       // The explicit connectivity of the XDMF sidecar's point set (harness/xdmf.hpp): 0..N-1.
@@ -415,7 +456,8 @@ Snapshot read_snapshot(const std::string& path) {
   s.resize(N);
   for (std::size_t i = 0; i < N; ++i)
     for (int a = 0; a < 3; ++a) {
-      s.x[i][a] = x[3 * i + a];
+      // a shifted file (HydrobenchOrigin): back to the scene's coordinates, unused axes 0
+      s.x[i][a] = !hd.shifted ? x[3 * i + a] : a < hd.dim ? x[3 * i + a] + hd.origin[a] : 0.0;
       s.v[i][a] = v[3 * i + a];
     }
   s.mass = r.dataset(g, "Masses", N, 1);

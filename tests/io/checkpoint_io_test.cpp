@@ -126,7 +126,7 @@ TEST(CheckpointIo, GarbageTruncatedAndForeignFilesAreConfigErrors) {
   // A valid HDF5 file that is not a checkpoint (a snapshot).
   Snapshot s;
   s.resize(3);
-  write_snapshot(dir.file("snap.hdf5"), s, 1.0, {});
+  write_snapshot(dir.file("snap.hdf5"), s, SnapshotBox{}, {});
   expect_config_error(dir.file("snap.hdf5"), "snapshot instead of checkpoint");
 }
 

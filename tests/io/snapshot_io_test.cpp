@@ -50,6 +50,13 @@ Snapshot random_snapshot(std::size_t n, int dim, std::uint64_t seed) {
 
 using hb::testing_support::expect_identical;
 
+// A cubic box of side L from the origin (SnapshotBox: Coordinates are stored relative to lo).
+SnapshotBox cube(double L) {
+  SnapshotBox b;
+  b.length = {L, L, L};
+  return b;
+}
+
 nlohmann::json sample_parameters() {
   return nlohmann::json::parse(R"({
     "scene": "gresho", "dimension": 2, "gamma": 1.4, "t_end": 3, "seed": 12345678901,
@@ -65,7 +72,7 @@ TEST(SnapshotIo, RoundTripEveryFieldBitIdentical) {
   for (int dim = 1; dim <= 3; ++dim) {
     const Snapshot s = random_snapshot(257, dim, 42 + dim);
     const std::string path = dir.file("snap_" + std::to_string(dim) + ".hdf5");
-    write_snapshot(path, s, 20.0, sample_parameters());
+    write_snapshot(path, s, cube(20.0), sample_parameters());
     const Snapshot r = read_snapshot(path);
     ASSERT_EQ(r.size(), s.size());
     expect_identical(s, r);
@@ -81,36 +88,55 @@ TEST(SnapshotIo, EmptySnapshotRoundTrips) {
   Snapshot s;
   s.dim = 2;
   s.time = 1.5;
-  write_snapshot(dir.file("empty.hdf5"), s, 1.0, nlohmann::json::object());
+  write_snapshot(dir.file("empty.hdf5"), s, cube(1.0), nlohmann::json::object());
   const Snapshot r = read_snapshot(dir.file("empty.hdf5"));
   EXPECT_EQ(r.size(), 0u);
   EXPECT_EQ(r.dim, 2);
   EXPECT_EQ(r.time, 1.5);
 }
 
-TEST(SnapshotIo, GadgetLayoutAsYtExpects) {
+TEST(SnapshotIo, SwiftLayoutAsYtExpects) {
   ScratchDir dir;
   const Snapshot s = random_snapshot(100, 2, 7);
   const std::string path = dir.file("layout.hdf5");
-  write_snapshot(path, s, 1.0, sample_parameters());
+  SnapshotBox box;
+  box.lo = {-10, -20, 0};
+  box.length = {20, 40, 0};
+  box.periodic = true;
+  write_snapshot(path, s, box, sample_parameters());
   H5::H5File f(path, H5F_ACC_RDONLY);
-  for (const char* g : {"Header", "PartType0", "Parameters"}) EXPECT_TRUE(f.nameExists(g)) << g;
-  for (const char* g : {"Code", "Config", "Constants", "Units", "FOF", "Group", "Subhalo"})
-    EXPECT_FALSE(f.nameExists(g)) << g << " would change how yt reads the file";
+  for (const char* g : {"Header", "PartType0", "Parameters", "Units", "RuntimePars", "Policy", "Cosmology",
+                        "HydroScheme", "SubgridScheme"})
+    EXPECT_TRUE(f.nameExists(g)) << g << ": yt's SWIFT frontend opens it";
   H5::Group h = f.openGroup("Header");
-  EXPECT_FALSE(h.attrExists("Code"));
-  auto scalar = [&](const char* name) {
-    auto a = h.openAttribute(name);
-    EXPECT_EQ(a.getSpace().getSimpleExtentType(), H5S_SCALAR) << name;
-    double v = 0;
-    a.read(H5::PredType::NATIVE_DOUBLE, &v);
+  {
+    auto a = h.openAttribute("Code");
+    EXPECT_EQ(a.getTypeClass(), H5T_STRING);
+    EXPECT_FALSE(a.getStrType().isVariableStr()) << "yt decodes Code as bytes";
+    std::string v;
+    a.read(a.getStrType(), v);
+    EXPECT_EQ(std::string(v.c_str()), "SWIFT");
+  }
+  auto values = [&](H5::Group& g, const char* name, std::size_t n) {
+    auto a = g.openAttribute(name);
+    EXPECT_EQ((std::size_t)a.getSpace().getSimpleExtentNpoints(), n) << name;
+    std::vector<double> v(n);
+    a.read(H5::PredType::NATIVE_DOUBLE, v.data());
     return v;
   };
-  EXPECT_EQ(scalar("BoxSize"), 1.0);
-  EXPECT_EQ(scalar("Time"), s.time);
-  EXPECT_EQ(scalar("Redshift"), 0.0);
-  EXPECT_EQ(scalar("Dimension"), 2.0);
-  EXPECT_EQ(scalar("NumFilesPerSnapshot"), 1.0);
+  EXPECT_EQ(values(h, "BoxSize", 3), (std::vector<double>{20, 40, 40}));  // the unused axis: the largest side
+  EXPECT_EQ(values(h, "HydrobenchOrigin", 3), (std::vector<double>{-10, -20, 0}));
+  EXPECT_EQ(values(h, "Time", 1)[0], s.time);
+  EXPECT_EQ(values(h, "Redshift", 1)[0], 0.0);
+  EXPECT_EQ(values(h, "Dimension", 1)[0], 3.0);
+  EXPECT_EQ(values(h, "HydrobenchDimension", 1)[0], 2.0);
+  EXPECT_EQ(values(h, "NumFilesPerSnapshot", 1)[0], 1.0);
+  H5::Group u = f.openGroup("Units");
+  for (const char* k : {"Unit length in cgs (U_L)", "Unit mass in cgs (U_M)", "Unit time in cgs (U_t)",
+                        "Unit temperature in cgs (U_T)"})
+    EXPECT_EQ(values(u, k, 1)[0], 1.0) << k;
+  H5::Group rp = f.openGroup("RuntimePars");
+  EXPECT_EQ(values(rp, "PeriodicBoundariesOn", 1)[0], 1.0);
   for (const char* name : {"NumPart_ThisFile", "NumPart_Total", "NumPart_Total_HighWord", "MassTable"}) {
     auto a = h.openAttribute(name);
     ASSERT_EQ(a.getSpace().getSimpleExtentNpoints(), 6) << name;
@@ -119,6 +145,24 @@ TEST(SnapshotIo, GadgetLayoutAsYtExpects) {
     const bool count = std::strncmp(name, "NumPart_T", 9) == 0 && std::strcmp(name, "NumPart_Total_HighWord") != 0;
     EXPECT_EQ(v[0], count ? 100.0 : 0.0) << name;
     for (int k = 1; k < 6; ++k) EXPECT_EQ(v[k], 0.0) << name;
+  }
+  // Coordinates relative to the origin; the unused axis at its mid-plane.
+  {
+    std::vector<double> x(300);
+    f.openGroup("PartType0").openDataSet("Coordinates").read(x.data(), H5::PredType::NATIVE_DOUBLE);
+    for (std::size_t i = 0; i < 100; ++i) {
+      EXPECT_EQ(x[3 * i], s.x[i][0] + 10) << i;
+      EXPECT_EQ(x[3 * i + 1], s.x[i][1] + 20) << i;
+      EXPECT_EQ(x[3 * i + 2], 20.0) << i;
+    }
+  }
+  // read back in the scene's coordinates: within an ulp of the corner
+  const Snapshot r = read_snapshot(path);
+  EXPECT_EQ(r.dim, 2);
+  for (std::size_t i = 0; i < 100; ++i) {
+    EXPECT_NEAR(r.x[i][0], s.x[i][0], 4e-15) << i;
+    EXPECT_NEAR(r.x[i][1], s.x[i][1], 8e-15) << i;
+    EXPECT_EQ(r.x[i][2], 0.0) << i;
   }
   H5::Group p0 = f.openGroup("PartType0");
   for (const char* name : {"Coordinates", "Velocities"}) {
@@ -158,7 +202,7 @@ TEST(SnapshotIo, GadgetLayoutAsYtExpects) {
 TEST(SnapshotIo, ParametersFlattenedAndReadBack) {
   ScratchDir dir;
   const auto params = sample_parameters();
-  write_snapshot(dir.file("p.hdf5"), random_snapshot(4, 2, 1), 1.0, params);
+  write_snapshot(dir.file("p.hdf5"), random_snapshot(4, 2, 1), cube(1.0), params);
   const auto flat = read_snapshot_parameters(dir.file("p.hdf5"));
   EXPECT_EQ(flat.at("scene"), "gresho");
   EXPECT_EQ(flat.at("dimension"), 2);
@@ -181,20 +225,20 @@ TEST(SnapshotIo, ParametersFlattenedAndReadBack) {
 TEST(SnapshotIo, WriteIsAtomicAndLeavesNoTemporary) {
   ScratchDir dir;
   const std::string path = dir.file("snap.hdf5");
-  write_snapshot(path, random_snapshot(10, 3, 3), 1.0, {});
+  write_snapshot(path, random_snapshot(10, 3, 3), cube(1.0), {});
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"snap.hdf5"});
   // Overwriting replaces the file as a whole.
-  write_snapshot(path, random_snapshot(20, 3, 4), 1.0, {});
+  write_snapshot(path, random_snapshot(20, 3, 4), cube(1.0), {});
   EXPECT_EQ(read_snapshot(path).size(), 20u);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"snap.hdf5"});
   // A rejected snapshot leaves nothing behind and does not touch the old file.
   Snapshot bad = random_snapshot(5, 3, 5);
   bad.rho.pop_back();
-  EXPECT_THROW(write_snapshot(path, bad, 1.0, {}), std::invalid_argument);
+  EXPECT_THROW(write_snapshot(path, bad, cube(1.0), {}), std::invalid_argument);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"snap.hdf5"});
   EXPECT_EQ(read_snapshot(path).size(), 20u);
   // An unwritable directory: an error, no file.
-  EXPECT_THROW(write_snapshot(dir.file("no/such/dir/snap.hdf5"), random_snapshot(3, 1, 1), 1.0, {}),
+  EXPECT_THROW(write_snapshot(dir.file("no/such/dir/snap.hdf5"), random_snapshot(3, 1, 1), cube(1.0), {}),
                std::runtime_error);
 }
 
@@ -205,7 +249,7 @@ TEST(SnapshotIo, BadFilesGiveConfigError) {
   EXPECT_THROW(read_snapshot(dir.file("text.hdf5")), ConfigError);
   {  // HDF5, but without /PartType0/Density
     const std::string path = dir.file("partial.hdf5");
-    write_snapshot(path, random_snapshot(8, 1, 2), 1.0, {});
+    write_snapshot(path, random_snapshot(8, 1, 2), cube(1.0), {});
     H5::H5File f(path, H5F_ACC_RDWR);
     f.openGroup("PartType0").unlink("Density");
     f.close();
@@ -219,7 +263,7 @@ TEST(SnapshotIo, BadFilesGiveConfigError) {
   }
   {  // truncated
     const std::string path = dir.file("trunc.hdf5");
-    write_snapshot(path, random_snapshot(1000, 3, 2), 1.0, {});
+    write_snapshot(path, random_snapshot(1000, 3, 2), cube(1.0), {});
     const std::string bytes = hb::testing::slurp(path);
     hb::testing::spit(path, bytes.substr(0, bytes.size() / 2));
     EXPECT_THROW(read_snapshot(path), ConfigError);

@@ -1,5 +1,8 @@
 // yt (Debian's python3-yt, run by /usr/bin/python3, not whatever python3 is first on PATH) opens our
-// snapshots with its gadget_hdf5 frontend and sees the particle count and total mass we wrote.
+// snapshots with a bare yt.load(path) (issue 24 item 1): its SWIFT frontend, the particle count and
+// total mass we wrote, densities in g/cm^3 equal to ours (code units declared as cgs), the scene's
+// box as the domain [0, L] with every particle inside, and a 2D run's default slice with data in
+// every pixel.
 // Skipped only when /usr/bin/python3 or its yt module is absent (scripts/install-deps.sh installs
 // python3-yt).
 #include <gtest/gtest.h>
@@ -12,6 +15,8 @@
 #include <random>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "harness/snapshot_io.hpp"
 #include "io_test_util.hpp"
 
@@ -19,6 +24,7 @@ namespace hb {
 namespace {
 
 using hb::testing::ScratchDir;
+using json = nlohmann::json;
 
 constexpr const char* kPython = "/usr/bin/python3";
 
@@ -50,9 +56,9 @@ YtView load_with_yt(const ScratchDir& dir, const std::string& snapshot, const st
        << load_args
        << ")\n"
           "ad = ds.all_data()\n"
-          "m = ad['PartType0', 'Masses'].to_value('code_mass')\n"
-          "h = ad['PartType0', 'SmoothingLength'].to_value('code_length')\n"
-          "ids = ad['PartType0', 'ParticleIDs']\n"
+          "m = ad['PartType0', 'particle_mass'].to_value('code_mass')\n"
+          "h = ad['PartType0', 'smoothing_length'].to_value('code_length')\n"
+          "ids = ad['PartType0', 'particle_index']\n"
           "with open(sys.argv[2], 'w') as f:\n"
           "    f.write('%s\\n%d\\n%.17g\\n%.17g\\n%.17g\\n%.17g\\n%d\\n' % (type(ds).__name__, len(m), m.sum(),\n"
           "            m.max(), float(ds.current_time.to_value('code_time')), h.sum(), int(ids.max())))\n";
@@ -63,6 +69,39 @@ YtView load_with_yt(const ScratchDir& dir, const std::string& snapshot, const st
   std::ifstream in(out);
   in >> v.frontend >> v.count >> v.mass >> v.mass_max >> v.time >> v.hsml_sum >> v.id_max;
   return v;
+}
+
+// What yt makes of a snapshot's domain: edges, every particle inside, densities and their unit and
+// (slice) the default z slice's pixels holding a finite, positive density.
+json domain_with_yt(const ScratchDir& dir, const std::string& snapshot, bool slice) {
+  const std::string script = dir.file("domain.py"), out = dir.file("domain.json"), log = dir.file("domain.log");
+  {
+    std::ofstream py(script);
+    py << "import json, sys\n"
+          "import numpy as np\n"
+          "import yt\n"
+          "yt.set_log_level(40)\n"
+          "ds = yt.load(sys.argv[1])\n"
+          "ad = ds.all_data()\n"
+          "p = ad['PartType0', 'Coordinates'].to_value('code_length')\n"
+          "le = ds.domain_left_edge.to_value('code_length')\n"
+          "re = ds.domain_right_edge.to_value('code_length')\n"
+          "rho = ad['gas', 'density']\n"
+          "r = {'frontend': type(ds).__name__, 'left': [float(x) for x in le],\n"
+          "     'width': [float(x) for x in ds.domain_width.to_value('code_length')],\n"
+          "     'inside': bool(((p >= le) & (p <= re)).all()), 'density_unit': str(rho.units),\n"
+          "     'density': [float(x) for x in rho.to_value('g/cm**3')]}\n"
+          "if sys.argv[3] == '1':\n"
+          "    a = np.array(yt.SlicePlot(ds, 'z', ('gas', 'density')).frb[('gas', 'density')])\n"
+          "    r['slice_pixels'] = int(a.size)\n"
+          "    r['slice_filled'] = int((np.isfinite(a) & (a > 0)).sum())\n"
+          "json.dump(r, open(sys.argv[2], 'w'))\n";
+  }
+  const int rc = run(std::string(kPython) + " " + script + " " + snapshot + " " + out + " " + (slice ? "1" : "0") +
+                     " >" + log + " 2>&1");
+  EXPECT_EQ(rc, 0) << "yt failed:\n" << hb::testing::slurp(log);
+  std::ifstream in(out);
+  return rc == 0 ? json::parse(in) : json::object();
 }
 
 Snapshot lattice_snapshot(int nx, int ny, double t) {
@@ -88,7 +127,7 @@ Snapshot lattice_snapshot(int nx, int ny, double t) {
   return s;
 }
 
-TEST(SnapshotYt, YtOpensSnapshotWithGadgetFrontend) {
+TEST(SnapshotYt, YtOpensSnapshotWithSwiftFrontend) {
   ScratchDir dir;
   // yt is a required dependency (scripts/install-deps.sh installs python3-yt): missing is a failure.
   if (!yt_available(dir)) FAIL() << kPython << " with yt not available (apt-get install python3-yt)";
@@ -98,10 +137,13 @@ TEST(SnapshotYt, YtOpensSnapshotWithGadgetFrontend) {
                            {"gamma", 1.4},
                            {"box", {{"lo", {0, 0}}, {"hi", {1, 1}}}},
                            {"description", "Gresho–Chan vortex, γ = 1.4"}};
-  write_snapshot(path, s, 1.0, params);
+  SnapshotBox box;
+  box.length = {1, 1, 0};
+  box.periodic = true;
+  write_snapshot(path, s, box, params);
   const YtView v = load_with_yt(dir, path);
   const double mass = std::accumulate(s.mass.begin(), s.mass.end(), 0.0);
-  EXPECT_EQ(v.frontend, "GadgetHDF5Dataset");
+  EXPECT_EQ(v.frontend, "SwiftDataset");
   EXPECT_EQ(v.count, (long long)s.size());
   EXPECT_NEAR(v.mass, mass, 1e-12 * mass);
   EXPECT_EQ(v.mass_max, *std::max_element(s.mass.begin(), s.mass.end()));
@@ -128,11 +170,46 @@ TEST(SnapshotYt, YtOpens1DBoxAwayFromOrigin) {
     s.volume[i] = s.mass[i] / s.rho[i];
     s.id[i] = i;
   }
-  write_snapshot(dir.file("sod.hdf5"), s, 20.0, {{"scene", "sod"}});
-  const YtView v = load_with_yt(dir, dir.file("sod.hdf5"), ", bounding_box=[[-10, 10], [-10, 10], [-10, 10]]");
-  EXPECT_EQ(v.frontend, "GadgetHDF5Dataset");
+  SnapshotBox box;
+  box.lo = {-10, 0, 0};
+  box.length = {20, 0, 0};
+  write_snapshot(dir.file("sod.hdf5"), s, box, {{"scene", "sod"}});
+  const YtView v = load_with_yt(dir, dir.file("sod.hdf5"));  // no bounding_box: the file's own domain
+  EXPECT_EQ(v.frontend, "SwiftDataset");
   EXPECT_EQ(v.count, 320);
   EXPECT_NEAR(v.mass, 12.5, 1e-12);
+  const json d = domain_with_yt(dir, dir.file("sod.hdf5"), false);
+  EXPECT_EQ(d["left"], json({0.0, 0.0, 0.0}));
+  EXPECT_EQ(d["width"], json({20.0, 20.0, 20.0}));
+  EXPECT_TRUE(d["inside"].get<bool>());
+  EXPECT_EQ(d["density_unit"], "g/cm**3");
+  for (int i = 0; i < 320; i += 37) EXPECT_EQ(d["density"][i].get<double>(), s.rho[i]) << i;
+}
+
+// A real 2D run (gresho, mfm) and a 2D mesh (cartesian): bare yt.load, values, domain, a default
+// slice with data everywhere.
+TEST(SnapshotYt, YtSlicesA2DRunWithDataInEveryPixel) {
+  ScratchDir dir;
+  if (!yt_available(dir)) FAIL() << kPython << " with yt not available (apt-get install python3-yt)";
+  for (const char* solver : {"mfm", "cartesian"}) {
+    const std::string out = dir.file(std::string("run_") + solver);
+    ASSERT_EQ(
+        run(std::string(HB_BINARY_DIR) + "/hydrobench run blob_2d --solver " + solver +
+            " --n 16 --set t_end=0.1 --set outputs=[0.1] --quiet --out " + out + " > " + dir.file("run.log") + " 2>&1"),
+        0);
+    const std::string snap = out + "/snapshot_000.h5";
+    const Snapshot s = read_snapshot(snap);
+    const json d = domain_with_yt(dir, snap, true);
+    EXPECT_EQ(d["frontend"], "SwiftDataset") << solver;
+    EXPECT_EQ(d["left"], json({0.0, 0.0, 0.0})) << solver;
+    EXPECT_EQ(d["width"], json({10.0, 30.0, 30.0})) << solver;  // blob_2d: [0, 10] x [0, 30]
+    EXPECT_TRUE(d["inside"].get<bool>()) << solver;
+    EXPECT_EQ(d["density_unit"], "g/cm**3") << solver;
+    ASSERT_EQ(d["density"].size(), s.size()) << solver;
+    for (std::size_t i = 0; i < s.size(); i += 97) EXPECT_EQ(d["density"][i].get<double>(), s.rho[i]) << solver;
+    EXPECT_EQ(d["slice_pixels"].get<long long>(), 800 * 800) << solver;
+    EXPECT_EQ(d["slice_filled"].get<long long>(), d["slice_pixels"].get<long long>()) << solver;
+  }
 }
 
 }  // namespace

@@ -123,7 +123,7 @@ std::vector<std::string> run_files_in(const std::string& dir) {
   std::error_code ec;
   for (auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (n == "results.json" || n == "checkpoint.h5" || n == "snapshots.xdmf" || (n.rfind("snapshot_", 0) == 0 && (n.ends_with(".h5") || n.ends_with(".xdmf"))))
+    if (n == "results.json" || n == "checkpoint.h5" || n == "snapshots.xdmf" || (n.rfind("snapshot_", 0) == 0 && (n.ends_with(".h5") || n.ends_with(".xdmf") || n.ends_with(".athdf"))))
       v.push_back(n);
   }
   std::sort(v.begin(), v.end());

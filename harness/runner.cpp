@@ -24,6 +24,7 @@
 #include "harness/run_checks.hpp"
 #include "harness/run_dir.hpp"
 #include "harness/snapshot_io.hpp"
+#include "harness/athdf.hpp"
 #include "harness/xdmf.hpp"
 #include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
@@ -427,6 +428,12 @@ RunResult run(const RunRequest& req) {
         write_xdmf((fs::path(req.out_dir) / xdmf_name).string(), name, snap, grid ? &mesh : nullptr);
         o["snapshot"] = name;
         o["xdmf"] = xdmf_name;
+        if (grid) {  // the mesh also as Athena++ writes it (yt's athena_pp frontend, athena_read.py)
+          char athdf_name[64];
+          std::snprintf(athdf_name, sizeof athdf_name, "snapshot_%03zu.athdf", next_out);
+          write_athdf((fs::path(req.out_dir) / athdf_name).string(), snap, mesh, solver->stats().steps);
+          o["athdf"] = athdf_name;
+        }
         // the series: earlier outputs' sizes from their headers (a restart does not hold them)
         std::vector<XdmfOutput> series;
         for (auto& prev : R["outputs"])

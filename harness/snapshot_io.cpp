@@ -270,7 +270,7 @@ struct Reader {
     try {
       return file.openGroup(name);
     } catch (const H5::Exception&) {
-      throw ConfigError(path, name, "group " + name + " (GADGET layout)");
+      throw ConfigError(path, name, "group " + name + " (SWIFT / GADGET layout)");
     }
   }
   template <class T>

@@ -1,4 +1,4 @@
-// HDF5 snapshots: bit-identical round trip of every field, the GADGET layout yt needs, /Parameters
+// HDF5 snapshots: bit-identical round trip of every field, the SWIFT layout yt needs, /Parameters
 // flattening, atomic writes, and clear errors for bad files.
 #include <H5Cpp.h>
 #include <gtest/gtest.h>

@@ -212,5 +212,64 @@ TEST(SnapshotYt, YtSlicesA2DRunWithDataInEveryPixel) {
   }
 }
 
+// The Cartesian mesh also as Athena++'s .athdf: yt's athena_pp frontend takes the true domain
+// (sod's [-10, 10]) and the cells, which equal the snapshot's cell by cell, in 1D, 2D and 3D.
+TEST(SnapshotYt, YtOpensTheMeshAsAthenaPlusPlusWritesIt) {
+  ScratchDir dir;
+  if (!yt_available(dir)) FAIL() << kPython << " with yt not available (apt-get install python3-yt)";
+  struct Case {
+    const char* scene;
+    int n;
+    std::vector<double> lo, hi;
+    std::vector<int> dims;
+  };
+  for (const Case& c : {Case{"sod", 32, {-10}, {10}, {32, 1, 1}}, Case{"gresho", 16, {0, 0}, {1, 1}, {16, 16, 1}},
+                        Case{"sedov", 8, {0, 0, 0}, {1, 1, 1}, {8, 8, 8}}}) {
+    const std::string out = dir.file(std::string("mesh_") + c.scene);
+    ASSERT_EQ(run(std::string(HB_BINARY_DIR) + "/hydrobench run " + c.scene + " --solver cartesian --n " +
+                  std::to_string(c.n) + " --quiet --out " + out + " > " + dir.file("run.log") + " 2>&1"),
+              0);
+    const std::string script = dir.file("athdf.py"), res = dir.file("athdf.json"), log = dir.file("athdf.log");
+    {
+      std::ofstream py(script);
+      py << "import json, sys\n"
+            "import numpy as np\n"
+            "import yt\n"
+            "yt.set_log_level(40)\n"
+            "ds = yt.load(sys.argv[1])\n"
+            "cg = ds.covering_grid(0, ds.domain_left_edge, ds.domain_dimensions)\n"
+            "rho = np.array(cg['athena_pp', 'rho']).transpose(2, 1, 0).ravel()\n"
+            "json.dump({'frontend': type(ds).__name__, 'dimensionality': int(ds.dimensionality),\n"
+            "           'left': [float(x) for x in ds.domain_left_edge.to_value('code_length')],\n"
+            "           'right': [float(x) for x in ds.domain_right_edge.to_value('code_length')],\n"
+            "           'dims': [int(x) for x in ds.domain_dimensions], 'rho': [float(x) for x in rho],\n"
+            "           'time': float(ds.current_time.to_value('code_time'))}, open(sys.argv[2], 'w'))\n";
+    }
+    const json R = [&] {
+      std::ifstream in(out + "/results.json");
+      return json::parse(in);
+    }();
+    const json& last = R["outputs"].back();
+    ASSERT_TRUE(last.contains("athdf")) << c.scene;
+    ASSERT_EQ(run(std::string(kPython) + " " + script + " " + out + "/" + last["athdf"].get<std::string>() + " " + res +
+                  " > " + log + " 2>&1"),
+              0)
+        << hb::testing::slurp(log);
+    std::ifstream in(res);
+    const json d = json::parse(in);
+    const Snapshot s = read_snapshot(out + "/" + last["snapshot"].get<std::string>());
+    EXPECT_EQ(d["frontend"], "AthenaPPDataset") << c.scene;
+    EXPECT_EQ(d["dimensionality"].get<std::size_t>(), c.lo.size()) << c.scene;
+    for (std::size_t a = 0; a < c.lo.size(); ++a) {
+      EXPECT_DOUBLE_EQ(d["left"][a].get<double>(), c.lo[a]) << c.scene;
+      EXPECT_DOUBLE_EQ(d["right"][a].get<double>(), c.hi[a]) << c.scene;
+    }
+    EXPECT_EQ(d["dims"], json(c.dims)) << c.scene;
+    EXPECT_DOUBLE_EQ(d["time"].get<double>(), s.time) << c.scene;
+    ASSERT_EQ(d["rho"].size(), s.size()) << c.scene;
+    for (std::size_t i = 0; i < s.size(); ++i) ASSERT_EQ(d["rho"][i].get<double>(), s.rho[i]) << c.scene << " " << i;
+  }
+}
+
 }  // namespace
 }  // namespace hb

@@ -54,7 +54,10 @@ OptionTable<Settings> make_table(FaceMotion motion) {
   o.choice("pair_fluxes", &Settings::pair_storage, {{"auto", -1}, {"stored", 1}, {"recomputed", 0}},
            "stored: each pair's flux computed once and kept for both particles (more memory); "
            "recomputed: computed identically from both sides; auto: stored in 1D/2D, recomputed "
-           "in 3D (keeps 3D under 1 KiB per particle). Both give bit-identical results");
+           "in 3D (keeps 3D under 1 KiB per particle). Both give bit-identical results. With "
+           "timestep=individual it chooses for an interval's first tick (every particle active): auto "
+           "stores up to 1 GiB of pair amounts; the two ways agree (bit for bit but for a particle's pairs "
+           "with its own periodic images)");
   o.choice("timestep", &Settings::timestep,
            {{"global", TimeStepping::global}, {"individual", TimeStepping::individual}},
            "global: every particle on the smallest CFL step; individual: power-of-two time bins on an integer "

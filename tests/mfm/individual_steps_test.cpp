@@ -129,6 +129,38 @@ TEST_P(MeshlessIndividualSteps, ThreadCountDoesNotChangeTheResult) {
   omp_set_num_threads(omp_get_num_procs());
 }
 
+// An interval's first tick without stored pair amounts (pair_fluxes=recomputed; auto does this above
+// 1 GiB of them, e.g. sedov_thesis 128^3): each pair evaluated from both sides in its owner's
+// orientation. Conservation as with stored amounts and the same result: each accumulator sums in its
+// list's order either way (measured bit-identical here; a particle's pairs with its own periodic
+// images may sum in another order), and no dependence on the thread count.
+TEST_P(MeshlessIndividualSteps, FirstTickWithoutStoredAmountsConservesAndAgrees) {
+  const RunResult stored = sedov_2d(GetParam(), {"timestep=individual", "entropy_switch=false", "pair_fluxes=stored"});
+  const RunResult again =
+      sedov_2d(GetParam(), {"timestep=individual", "entropy_switch=false", "pair_fluxes=recomputed"});
+  EXPECT_LE(summary(again, "mass_rel_err"), 1e-14);
+  EXPECT_LE(summary(again, "energy_rel_err"), 1e-13);
+  EXPECT_LE(summary(again, "momentum_err"), 1e-12);
+  for (const char* k : {"density_jump", "shock_radius", "l1_density_profile"}) {
+    EXPECT_NEAR(summary(again, k), summary(stored, k), 1e-9 * std::abs(summary(stored, k))) << k;
+    ::testing::Test::RecordProperty(std::string(k) + "_difference",
+                                    std::to_string(summary(again, k) - summary(stored, k)));
+  }
+  const Scene sc = testing_support::load("sedov_2d", 48);
+  Snapshot ref;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    auto s = testing_support::make(GetParam(), sc, {"timestep=individual", "pair_fluxes=recomputed"});
+    for (int k = 0; k < 12; ++k) s->advance(0.01);
+    const Snapshot v = s->view();
+    if (threads == 1)
+      ref = v;
+    else
+      testing_support::expect_identical(ref, v);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
 TEST_P(MeshlessIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   RunRequest base =
       request(GetParam(), "sedov_2d", 24, {"timestep=individual"}, {"t_end=0.05", "outputs=[0.02, 0.05]"});

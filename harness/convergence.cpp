@@ -87,6 +87,7 @@ DocSection accuracy_cost_section(ReportContext& c) {
     const AccuracyMetric& m = mit->second;
     std::string plots;
     int lines = 0;
+    double ylo = 1e300, yhi = 0;  // the plotted errors' range
     std::string unavailable;
     for (auto& cfg : c.data.configs)
       if (!cfg.available) unavailable += (unavailable.empty() ? "" : ", ") + cfg.label;
@@ -138,6 +139,7 @@ DocSection accuracy_cost_section(ReportContext& c) {
           pc.push_back(p.cpu);
         }
       if (pe.empty()) continue;
+      for (double e : pe) ylo = std::min(ylo, e), yhi = std::max(yhi, e);
       const std::string file = "cost_" + file_safe(scene) + "_" + file_safe(cfg.label) + ".dat";
       write_columns(c.fig_path(file), "N " + m.metric + " cpu_seconds (" + cfg.label + ")", {pn, pe, pc});
       plots += std::string(lines ? ", " : "") + gp_quote(file) + " u 3:2 w lp lw 2 pt 7 t " + gp_quote(cfg.label) +
@@ -150,11 +152,15 @@ DocSection accuracy_cost_section(ReportContext& c) {
           {scene, m.metric, fmt_num(m.target), unavailable, "", "not available (not built yet)", "", "", "", ""});
     if (lines == 0) continue;
     std::string body = "set title " + gp_quote(scene + ": " + m.metric + " against CPU seconds through the ladder") +
-                       "\nset logscale xy\nset xlabel 'CPU seconds (one thread)'\nset ylabel " + gp_quote(m.metric) +
-                       "\nset key top right\nset format y '%.0e'\n";
-    if (m.target > 0)
+                       "\nset logscale xy\nset xlabel 'CPU seconds (one thread)'\nset ylabel " +
+                       gp_quote(metric_words(m.metric)) + "\nset key outside right top\nset format y '%.0e'\n";
+    if (m.target > 0) {
+      // the target line inside the plotted range, however far the errors are from it
+      ylo = std::min(ylo, m.target), yhi = std::max(yhi, m.target);
+      body += "set yrange [" + fmt_num(ylo / 2, 3) + ":" + fmt_num(yhi * 2, 3) + "]\n";
       body += "set arrow from graph 0, first " + fmt_num(m.target) + " to graph 1, first " + fmt_num(m.target) +
               " nohead dt 2 lc rgb 'gray'\n";
+    }
     body += "plot " + plots;
     figs.push_back(c.draw(
         "cost_" + scene,

@@ -164,9 +164,10 @@ void sedov_slice_figures(ReportContext& c, DocSection& s) {
       const std::string body = palette() + "set title " +
                                gp_quote(scene + " · " + r->label + " · N=" + std::to_string(r->n) +
                                         " · log10 u · t=" + fmt_num(fr[0].t, 3)) +
-                               "\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\nset xrange [" + fmt_num(img.x0) +
-                               ":" + fmt_num(img.x1) + "]\nset yrange [" + fmt_num(img.y0) + ":" + fmt_num(img.y1) +
-                               "]\nplot " + gp_quote(base + ".dat") + " u 1:2:3 with image notitle";
+                               "\nset size ratio -1\nset xlabel 'position x'\nset ylabel 'position y'\nset cblabel "
+                               "'log10 specific internal energy u'\nset xrange [" +
+                               fmt_num(img.x0) + ":" + fmt_num(img.x1) + "]\nset yrange [" + fmt_num(img.y0) + ":" +
+                               fmt_num(img.y1) + "]\nplot " + gp_quote(base + ".dat") + " u 1:2:3 with image notitle";
       figs.push_back(c.draw(base, caption + ", t=" + fmt_num(fr[0].t, 3), body, 800, 700));
     }
   }
@@ -189,7 +190,8 @@ void khi_image_figures(ReportContext& c, DocSection& s) {
     const std::string base = "khi_rho_" + file_safe(r->label);
     std::string body = palette() + "set multiplot layout 1," + std::to_string(fr.size()) + " title " +
                        gp_quote("kelvin_helmholtz · " + r->label + " · N=" + std::to_string(r->n)) +
-                       "\nset size ratio -1\nunset key\nset cbrange [0.9:2.1]\nset xrange [0:1]\nset yrange [0:1]\n";
+                       "\nset size ratio -1\nunset key\nset cbrange [0.9:2.1]\nset xrange [0:1]\nset yrange [0:1]\n"
+                       "set xlabel 'position x'\nset ylabel 'position y'\nset cblabel 'density'\n";
     std::string times;
     for (std::size_t k = 0; k < fr.size(); ++k) {
       const Snapshot& snap = fr[k].snap;
@@ -244,7 +246,9 @@ void blob_slice_figures(ReportContext& c, DocSection& s) {
       const std::string base = file_safe(scene) + "_rho_slice_" + file_safe(r->label);
       std::string body = palette() + "set multiplot layout " + std::to_string(fr.size()) + ",1 title " +
                          gp_quote(scene + " · " + r->label + " · N=" + std::to_string(r->n)) +
-                         "\nset size ratio -1\nunset key\nset logscale cb\nset cbrange [0.8:12]\n";
+                         "\nset size ratio -1\nunset key\nset logscale cb\nset cbrange [0.8:12]\n"
+                         "set xlabel 'position along the wind'\nset ylabel 'position across it'\nset cblabel "
+                         "'density'\n";
       std::string times;
       for (std::size_t k = 0; k < fr.size(); ++k) {
         const Snapshot& snap = fr[k].snap;

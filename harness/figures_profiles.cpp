@@ -111,8 +111,8 @@ void sod_figures(ReportContext& c, DocSection& s) {
                     {ex_x, ex_rho, ex_P, ex_v, ex_A});
       exact_plot = gp_quote(base + "_exact.dat");
     }
-    std::string body =
-        "set multiplot layout 2,2 title " + gp_quote(title_of(*r, L.t)) + "\nset key top right\nset xlabel 'x'\n";
+    std::string body = "set multiplot layout 2,2 title " + gp_quote(title_of(*r, L.t)) +
+                       "\nset key top right\nset xlabel 'position x'\n";
     const char* names[] = {"density", "pressure", "velocity v_x", "entropy P/rho^gamma"};
     for (int q = 0; q < 4; ++q) {
       body += "set ylabel " + gp_quote(names[q]) + "\nplot ";
@@ -151,7 +151,7 @@ void gresho_figures(ReportContext& c, DocSection& s) {
     const std::string base = "gresho_" + file_safe(r->label);
     write_columns(c.fig_path(base + ".dat"), "r v_phi (" + r->label + ")", {rr, vphi});
     std::string body = "set title " + gp_quote(title_of(*r, L.t)) +
-                       "\nset xlabel 'r'\nset ylabel 'v_phi'\nset xrange [0:0.5]\n"
+                       "\nset xlabel 'radius r'\nset ylabel 'azimuthal velocity v_phi'\nset xrange [0:0.5]\n"
                        "set yrange [-0.1:1.1]\nset key top right\nplot ";
     if (auto ex = L.scene->initial->exact(*L.scene)) {
       std::vector<double> er, ev;
@@ -196,7 +196,7 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
                     {rr, rho});
       const double rmax = 0.5 * L.scene->box.length(0);
       std::string body = "set title " + gp_quote(title_of(*r, L.t)) +
-                         "\nset xlabel 'r'\nset ylabel 'density'\nset xrange [0:" + fmt_num(rmax) +
+                         "\nset xlabel 'radius r'\nset ylabel 'density'\nset xrange [0:" + fmt_num(rmax) +
                          "]\nset key top left\nplot ";
       if (auto ex = L.scene->initial->exact(*L.scene)) {
         std::vector<double> er, erho;

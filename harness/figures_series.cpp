@@ -60,7 +60,7 @@ void blob_survival_figure(ReportContext& c, DocSection& s) {
     if (series.empty()) continue;
     const std::string body =
         "set title " + gp_quote(scene + ": surviving cloud fraction") +
-        "\nset xlabel 't / tau_KH'\nset ylabel 'surviving fraction'\nset yrange [0:1.1]\nset key top right\n"
+        "\nset xlabel 'time t / tau_KH'\nset ylabel 'surviving fraction'\nset yrange [0:1.1]\nset key top right\n"
         "set arrow from graph 0, first 0.5 to graph 1, first 0.5 nohead dt 2 lc rgb 'gray'\nplot " +
         plot_lines(series);
     s.figures({c.draw(file_safe(scene) + "_surviving_fraction",
@@ -82,8 +82,8 @@ void khi_mode_figure(ReportContext& c, DocSection& s) {
   write_columns(c.fig_path("khi_mode_reference.dat"), "t M (McNally et al. 2012 converged value at t = 1.5)",
                 {{1.5}, {0.1479}});
   const std::string body =
-      "set title 'kelvin_helmholtz: mode amplitude (McNally et al. 2012 eqs. 6-9)'\nset xlabel 't'\n"
-      "set ylabel 'M'\nset logscale y\nset key bottom right\nplot " +
+      "set title 'kelvin_helmholtz: mode amplitude (McNally et al. 2012 eqs. 6-9)'\nset xlabel 'time t'\n"
+      "set ylabel 'mode amplitude M'\nset logscale y\nset key bottom right\nplot " +
       plot_lines(series) +
       ", 'khi_mode_reference.dat' u 1:2 w p pt 6 ps 2 lw 2 lc rgb 'black' t 'McNally M(1.5) = 0.1479'";
   s.figures({c.draw("khi_mode_amplitude",
@@ -101,8 +101,8 @@ void effect_series_figure(ReportContext& c, DocSection& s, const std::string& sc
     if (write_series(c, *r, metric, 1, file)) series.push_back({r->label + " N=" + std::to_string(r->n), file});
   }
   if (series.empty()) return;
-  const std::string body = "set title " + gp_quote(scene + ": " + ylabel) + "\nset xlabel 't'\nset ylabel " +
-                           gp_quote(ylabel) + "\nset key top left\nplot " + plot_lines(series);
+  const std::string body = "set title " + gp_quote(scene + ": " + ylabel) + "\nset xlabel 'time t'\nset ylabel " +
+                           gp_quote(metric_words(ylabel)) + "\nset key top left\nplot " + plot_lines(series);
   s.figures({c.draw(file_safe(scene) + "_" + metric, caption, body)});
 }
 

@@ -113,4 +113,30 @@ std::string fmt_num(double x, int digits) {
   return buf;
 }
 
+std::string metric_words(const std::string& metric) {
+  static const std::pair<const char*, const char*> known[] = {
+      {"l1_density", "L1 error of density"},
+      {"l1_vphi", "L1 error of azimuthal velocity v_phi"},
+      {"l1_vphi_r05", "L1 error of v_phi within r < 0.5"},
+      {"l1_density_profile", "L1 error of the radial density profile"},
+      {"l1_rel_density", "relative L1 error of density"},
+      {"l1_internal_energy", "L1 error of specific internal energy"},
+      {"mode_amplitude_rel_err", "relative error of the KHI mode amplitude"},
+      {"shock_radius_rel_err", "relative error of the shock radius"},
+      {"density_jump", "density jump (normalised)"},
+      {"vphi_peak_retention", "v_phi peak retention (normalised)"},
+      {"surviving_fraction", "surviving cloud mass fraction"},
+  };
+  for (auto& [k, v] : known)
+    if (metric == k) return v;
+  if (metric.find('_') == std::string::npos) return metric;
+  std::string w = metric;
+  for (char& ch : w)
+    if (ch == '_') ch = ' ';
+  if (w.rfind("l1 ", 0) == 0) w = "L1 error of " + w.substr(3);
+  const auto rel = w.find(" rel err");
+  if (rel != std::string::npos) w = "relative error of " + w.substr(0, rel);
+  return w;
+}
+
 }  // namespace hb

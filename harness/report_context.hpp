@@ -49,6 +49,10 @@ std::unique_ptr<Scene> scene_of(const nlohmann::json& full_results);
 // receives that output's time.
 std::string snapshot_at(const ReportContext& c, const RunRef& r, double t, double* time_out = nullptr);
 
+// A metric's name in words for an axis ("l1_density" -> "L1 error of density"); a name that is
+// already words (no '_') as it is.
+std::string metric_words(const std::string& metric);
+
 // Number formatting for tables: 4 significant digits, exponent for small/large magnitudes.
 std::string fmt_num(double x, int digits = 4);
 

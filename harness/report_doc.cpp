@@ -1,8 +1,10 @@
 #include "harness/report_doc.hpp"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace hb {
 
@@ -164,50 +166,100 @@ std::string render_markdown(const Doc& doc) {
   return o.str();
 }
 
+namespace {
+
+// "0.0123", "-4.5e-08", "1.2x", "≤ 3.4", "~5", "—", "" and "n/a" read as numbers (or gaps) in a column.
+bool numeric_cell(const std::string& c) {
+  if (c.empty() || c == "—" || c == "·" || c == "n/a") return true;
+  const std::string_view v(c);
+  std::size_t i = 0;
+  for (const std::string_view pre : {std::string_view("≤ "), std::string_view("~"), std::string_view("> ")})
+    if (v.substr(0, pre.size()) == pre) i = pre.size();
+  bool digit = false;
+  for (; i < c.size(); ++i) {
+    const char ch = c[i];
+    if (std::isdigit((unsigned char)ch))
+      digit = true;
+    else if (!(ch == '.' || ch == '-' || ch == '+' || ch == 'e' || ch == 'x' || ch == '%' || ch == ' ' || ch == '/'))
+      return false;
+  }
+  return digit;
+}
+
+// "Global vs individual time steps" -> "global-vs-individual-time-steps": a section's link target.
+std::string anchor(const std::string& title) {
+  std::string a;
+  for (unsigned char ch : title) {
+    if (std::isalnum(ch))
+      a += char(std::tolower(ch));
+    else if (!a.empty() && a.back() != '-')
+      a += '-';
+  }
+  while (!a.empty() && a.back() == '-') a.pop_back();
+  return a;
+}
+
+}  // namespace
+
 std::string render_html(const Doc& doc, const std::string& base_dir) {
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(doc.title)
     << "</title>\n"
-    << "<style>body{font-family:sans-serif;max-width:1400px;margin:1em auto;padding:0 1em;color:#222}"
-       "table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:13px}"
-       "th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}"
-       "td:first-child,th:first-child{text-align:left}"
-       "figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:680px}"
-       "figure img{max-width:100%}figcaption{font-size:12px}.missing{color:#a00}"
+    // The page uses the width: figures two a row at 1920 px, one at 800 px; a wide table scrolls in
+    // its own box instead of widening the page; text columns left-aligned, numbers right-aligned.
+    << "<style>body{font-family:sans-serif;margin:1em 2em;color:#222}"
+       "p,li,figcaption,.hdr{overflow-wrap:anywhere;max-width:110em}"
+       ".tw{overflow-x:auto;max-width:100%;margin:0.5em 0 1.5em}"
+       "table{border-collapse:collapse;font-size:13px;width:max-content}"
+       "th,td{border:1px solid #bbb;padding:2px 6px;text-align:left;vertical-align:top;max-width:40em}"
+       "th{background:#eee}"
+       "td.num{text-align:right;white-space:nowrap}"
+       ".figs{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,820px),1fr));gap:1em;"
+       "margin:0.5em 0 1.5em}"
+       "figure{margin:0;min-width:0}figure img{width:100%;height:auto;display:block}"
+       "figcaption{font-size:12px}.missing{color:#a00}"
        ".hdr{font-family:monospace;font-size:13px}</style></head><body>\n";
   o << "<h1>" << html_escape(doc.title) << "</h1>\n<div class=\"hdr\">\n";
   for (auto& l : doc.header_lines) o << html_inline(l) << "<br>\n";
   o << "</div>\n";
   for (auto& sec : doc.sections) {
-    o << "<h2>" << html_escape(sec.title) << "</h2>\n";
+    o << "<h2 id=\"" << anchor(sec.title) << "\">" << html_escape(sec.title) << "</h2>\n";
     for (auto& b : sec.blocks) {
       switch (b.kind) {
         case DocBlock::Kind::paragraph:
           o << "<p>" << html_inline(b.text) << "</p>\n";
           break;
         case DocBlock::Kind::list:
+          // a long list (the runs a budget skipped) folded, so it does not push the tables off the page
+          if (b.items.size() > 12) o << "<details><summary>" << b.items.size() << " entries</summary>\n";
           o << "<ul>\n";
           for (auto& i : b.items) o << "<li>" << html_inline(i) << "</li>\n";
           o << "</ul>\n";
+          if (b.items.size() > 12) o << "</details>\n";
           break;
         case DocBlock::Kind::table: {
           const auto& t = b.table;
           if (!t.caption.empty()) o << "<p>" << html_inline(t.caption) << "</p>\n";
           if (t.header.empty()) break;
-          o << "<table><tr>";
+          // a column of numbers (and gaps) is right-aligned; any other column is text
+          std::vector<bool> numeric(t.header.size(), true);
+          for (auto& r : t.rows)
+            for (std::size_t i = 0; i < t.header.size(); ++i)
+              if (i < r.size() && !numeric_cell(r[i])) numeric[i] = false;
+          o << "<div class=\"tw\"><table><tr>";
           for (auto& h : t.header) o << "<th>" << html_inline(h) << "</th>";
           o << "</tr>\n";
           for (auto& r : t.rows) {
             o << "<tr>";
             for (std::size_t i = 0; i < t.header.size(); ++i)
-              o << "<td>" << html_inline(i < r.size() ? r[i] : "") << "</td>";
+              o << (numeric[i] ? "<td class=\"num\">" : "<td>") << html_inline(i < r.size() ? r[i] : "") << "</td>";
             o << "</tr>\n";
           }
-          o << "</table>\n";
+          o << "</table></div>\n";
           break;
         }
         case DocBlock::Kind::figure:
-          o << "<div>\n";
+          o << "<div class=\"figs\">\n";
           for (auto& f : b.figures) {
             if (f.missing) {
               o << "<p class=\"missing\">Figure not drawn: " << html_inline(f.caption) << " — " << html_inline(f.why)

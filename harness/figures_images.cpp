@@ -211,6 +211,52 @@ void khi_image_figures(ReportContext& c, DocSection& s) {
   s.figures(figs);
 }
 
+// Solvers side by side (thesis Figs. 5.5-5.6 compare the methods at one time): one panel grid per
+// output time that every configuration reached, one colour scale, the colour bar labelled.
+void khi_time_grid_figures(ReportContext& c, DocSection& s) {
+  struct Column {
+    const RunRef* r;
+    std::vector<Frame> fr;
+  };
+  std::vector<Column> cols;
+  std::unique_ptr<Scene> sc;
+  for (const RunRef* r : c.image_runs("kelvin_helmholtz")) {
+    std::string why;
+    auto fr = frames_at(c, *r, {2.1, 4.2, 8.4}, &why);
+    auto scr = scene_of(full_results(c, *r));
+    if (fr.empty() || !scr) continue;
+    if (!sc) sc = std::move(scr);
+    cols.push_back({r, std::move(fr)});
+  }
+  if (cols.size() < 2) return;
+  std::vector<DocFigure> figs;
+  for (const Frame& f0 : cols[0].fr) {
+    const double t = f0.t;
+    std::vector<std::pair<const RunRef*, const Snapshot*>> panels;
+    for (const Column& col : cols)
+      for (const Frame& f : col.fr)
+        if (std::abs(f.t - t) <= 1e-9 * std::max(1.0, t)) panels.push_back({col.r, &f.snap});
+    if (panels.size() < 2) continue;
+    const int ncol = std::min<int>(4, int(panels.size())), nrow = (int(panels.size()) + ncol - 1) / ncol;
+    const std::string base = "khi_rho_grid_t" + fmt_num(t, 3);
+    std::string body = palette() + "set multiplot layout " + std::to_string(nrow) + "," + std::to_string(ncol) +
+                       " title " + gp_quote("kelvin_helmholtz density at t = " + fmt_num(t, 3)) +
+                       "\nset size ratio -1\nunset key\nset cbrange [0.9:2.1]\nset xrange [0:1]\nset yrange [0:1]\n"
+                       "set xlabel 'position x'\nset ylabel 'position y'\nset cblabel 'density'\n";
+    for (auto& [r, snap] : panels) {
+      const Raster img = slice(*sc, *snap, Plane{0, 1, -1, 0}, [&](std::size_t i) { return snap->rho[i]; });
+      const std::string dat = base + "_" + file_safe(r->label) + ".dat";
+      write_raster(c.fig_path(dat), img, "x y rho (" + r->label + ", t = " + fmt_num(t) + ")");
+      body += "set title " + gp_quote(r->label + " N=" + std::to_string(r->n)) + "\nplot " + gp_quote(dat) +
+              " u 1:2:3 with image\n";
+    }
+    body += "unset multiplot";
+    figs.push_back(c.draw(base, "KHI density at t = " + fmt_num(t, 3) + ", every configuration side by side", body,
+                          360 * ncol + 120, 330 * nrow + 60));
+  }
+  s.figures(figs);
+}
+
 namespace {
 double tau_kh_of(const json& R) {
   if (R.contains("scene_effective") && R["scene_effective"].contains("metrics"))

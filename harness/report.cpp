@@ -175,10 +175,12 @@ ReportOutcome write_report(const std::string& dir) {
   figs.paragraph(
       "Kimmig 2018 Figs. 5.1-5.7 redrawn from each configuration's tier run, exact solution in red where one exists. "
       "Data (.dat) and gnuplot scripts (.gp) sit beside each PNG in figures/.");
+  comparison_figures(c, figs);
   gresho_figures(c, figs);
   sod_figures(c, figs);
   sedov_profile_figures(c, figs);
   sedov_slice_figures(c, figs);
+  khi_time_grid_figures(c, figs);
   khi_image_figures(c, figs);
   khi_mode_figure(c, figs);
   blob_slice_figures(c, figs);

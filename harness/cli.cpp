@@ -17,6 +17,7 @@
 #include "harness/metrics.hpp"
 #include "harness/paths.hpp"
 #include "harness/args.hpp"
+#include "harness/cost_model.hpp"
 #include "harness/reference_cli.hpp"
 #include "harness/registry.hpp"
 #include "harness/runner.hpp"
@@ -44,8 +45,10 @@ usage:
   hydrobench reference gresho --r A:B:N
   hydrobench sweep --tier quick|standard|thesis [--scenes a,b] [--solvers x,y] [--suite accuracy|stability|effects|ci|stability_ci]
                    [--jobs J] [--out DIR] [--resume] [--n N] [--ladder N1,N2,..] [--set key.path=value]...
-                   [--walltime HH:MM:SS] [--checkpoints K] [--seeds K1,K2,..] [--threads T] [--dry-run]
+                   [--walltime HH:MM:SS] [--checkpoints K] [--seeds K1,K2,..] [--threads T]
+                   [--dry-run [--calibration FILE]]
   hydrobench report DIR                            # DIR/report.md, DIR/index.html, DIR/figures/ (PNG + data + .gp)
+  hydrobench calibrate SWEEP_DIR... --out FILE     # the cost model's calibration from finished runs
   hydrobench check RESULTS --baseline FILE         # exit 1 lists every metric worse than its tolerance
   hydrobench baseline update RESULTS --out FILE    # rewrite a baseline on purpose
   hydrobench --help | --version
@@ -82,11 +85,17 @@ const std::map<std::string, std::string> kCommandHelp = {
   --out DIR            the sweep's directory (default reports/<tier>-<UTC stamp>); --resume continues it
   --n N / --ladder ..  every run at N / these ladder resolutions (smoke tests)
   --set key=value      passed to every run; --walltime: per-run limit; --checkpoints K: per run
-  --seeds K1,K2        IC seeds of the particle runs; --dry-run: the plan only, nothing runs
+  --seeds K1,K2        IC seeds of the particle runs
+  --dry-run            the plan only, nothing runs: each run's predicted CPU s and memory, the total and
+                       the wall time on the jobs x threads given, from the cost model's calibration
+                       (--calibration FILE, default problems/suites/calibration.json)
 )"},
     {"report", "  DIR: a sweep directory (hydrobench sweep); writes DIR/report.md, DIR/index.html, DIR/report.json\n"},
     {"check", "  RESULTS: a sweep's results.json; exit 1 lists every metric worse than the baseline's tolerance\n"},
     {"baseline", "  rewrite a baseline from a sweep's results on purpose (the regression guard reads it)\n"},
+    {"calibrate",
+     "  SWEEP_DIR...: finished runs (steps, CPU s, peak RSS) that `sweep --dry-run` predicts from; the\n"
+     "  committed calibration is problems/suites/calibration.json\n"},
     {"list", "  scenes, solvers (with every option and its default) or metrics; all three without an argument\n"},
     {"reference", "  the exact solutions the metrics use, as columns x rho v P (or r rho v P) on stdout\n"},
 };
@@ -241,8 +250,10 @@ int dispatch(const std::string& cmd, const std::vector<std::string>& rest) {
   if (cmd == "report") return report_cli(rest);
   if (cmd == "check") return check_cli(rest);
   if (cmd == "baseline") return baseline_cli(rest);
-  throw ConfigError("command line", cmd,
-                    "unknown command; expected run, list, reference, sweep, report, check or baseline (see --help)");
+  if (cmd == "calibrate") return calibrate_cli(rest);
+  throw ConfigError(
+      "command line", cmd,
+      "unknown command; expected run, list, reference, sweep, report, check, baseline or calibrate (see --help)");
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
 #include "harness/report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
 
 #include "harness/atomic_file.hpp"
 #include "harness/convergence.hpp"
+#include "harness/cost_model.hpp"
 #include "harness/report_context.hpp"
 #include "harness/report_figures.hpp"
 #include "harness/stability_matrix.hpp"
@@ -108,10 +111,24 @@ DocSection summary_section(const SweepData& d) {
 DocSection runs_section(const SweepData& d) {
   DocSection s;
   s.title = "Every run";
+  // The cost model (harness/cost_model.hpp) checked on this sweep: each run predicted from the others
+  // (its own scene, configuration and N left out).
+  const CostModel model = CostModel::from_results(d.merged);
+  std::vector<double> errors;
+  double total_pred = 0, total_meas = 0;
   DocTable t;
-  t.header = {
-      "scene",       "configuration",         "N", "roles", "status", "steps", "CPU s", "wall s", "updates / CPU s",
-      "peak RSS MB", "solver bytes / element"};
+  t.header = {"scene",
+              "configuration",
+              "N",
+              "roles",
+              "status",
+              "steps",
+              "CPU s",
+              "wall s",
+              "updates / CPU s",
+              "peak RSS MB",
+              "solver bytes / element",
+              "predicted CPU s (held out)"};
   for (auto& r : d.runs) {
     std::string roles;
     for (auto& x : r.roles) roles += (roles.empty() ? "" : "+") + x;
@@ -120,15 +137,36 @@ DocSection runs_section(const SweepData& d) {
       continue;
     }
     const json& R = *r.results;
+    const double cpu = R.value("cpu_seconds", 0.0);
+    const CostPrediction p =
+        model.predict(r.scene, r.label, R.value("dimension", 0), r.n, R.value("elements", 0.0), r.n);
+    if (r.status == "completed" && cpu >= 2 && std::isfinite(p.cpu)) {  // runs under 2 s: noise
+      errors.push_back(std::abs(p.cpu / cpu - 1));
+      total_pred += p.cpu;
+      total_meas += cpu;
+    }
     t.rows.push_back({r.scene, r.label, std::to_string(r.n) + (r.seed >= 0 ? " seed " + std::to_string(r.seed) : ""),
-                      roles, r.status, std::to_string(R.value("steps", 0LL)), fmt_num(R.value("cpu_seconds", 0.0), 3),
+                      roles, r.status, std::to_string(R.value("steps", 0LL)), fmt_num(cpu, 3),
                       fmt_num(R.value("wall_seconds", 0.0), 3), fmt_num(R.value("updates_per_cpu_second", 0.0), 3),
                       fmt_num(R.value("peak_rss_bytes", 0.0) / 1048576.0, 3),
-                      fmt_num(R.value("bytes_per_element", 0.0), 3)});
+                      fmt_num(R.value("bytes_per_element", 0.0), 3), std::isfinite(p.cpu) ? fmt_num(p.cpu, 3) : "—"});
+  }
+  std::string model_line;
+  if (!errors.empty()) {
+    std::sort(errors.begin(), errors.end());
+    const double med = errors.size() % 2 ? errors[errors.size() / 2]
+                                         : 0.5 * (errors[errors.size() / 2 - 1] + errors[errors.size() / 2]);
+    model_line =
+        " Predicted CPU s: the cost model (`sweep --dry-run`) with this run's own scene, configuration and N "
+        "left out; over the " +
+        std::to_string(errors.size()) + " completed runs of 2 CPU s or more, median error " + fmt_num(100 * med, 3) +
+        "%, total " + fmt_num(total_pred, 4) + " against " + fmt_num(total_meas, 4) + " CPU s (" +
+        fmt_num(100 * (total_pred / total_meas - 1), 3) + "%).";
   }
   t.caption =
       "CPU s: the solver's own CPU time (metrics and I/O excluded), one thread; wall time on a shared machine is "
-      "noisy.";
+      "noisy." +
+      model_line;
   s.table(t);
   return s;
 }

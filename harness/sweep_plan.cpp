@@ -315,6 +315,8 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
           // Cells (or particles) times steps, with steps ~ N by the CFL condition.
           const double scale = std::pow(double(n) / ps.n, ps.dim);
           r.cost = f.elements * scale * n * (c.config.solver == "exact" ? 1e-3 : 1.0);
+          r.elements = f.elements * scale;
+          r.dim = ps.dim;
           if (checkpoints > 0 && c.config.solver != "exact") r.checkpoint_every = f.t_end / checkpoints;
           plan.runs.push_back(r);
         }

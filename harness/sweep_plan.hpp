@@ -59,7 +59,9 @@ struct PlannedRun {
   bool snapshots = false;          // only tier runs keep snapshots (the figures read them)
   std::string dir;                 // relative to the sweep directory: <scene>/<label>/n<N>[_seed<k>]
   double cost = 0;                 // elements x N: relative cost estimate for ordering and the ETA
-  double checkpoint_every = 0;     // > 0: --checkpoint-every (simulated time), so --resume can restart
+  double elements = 0;             // cells or particles at n (the cost model's input)
+  int dim = 0;
+  double checkpoint_every = 0;  // > 0: --checkpoint-every (simulated time), so --resume can restart
 };
 
 struct SweepPlan {

@@ -34,16 +34,6 @@ void binned(const std::vector<double>& q, const std::vector<double>& v, double l
     }
 }
 
-Vec3 centre_of(const Scene& s) {
-  Vec3 c{0, 0, 0};
-  const json& ic = s.effective.contains("initial") ? s.effective["initial"] : json::object();
-  if (ic.contains("centre") && ic["centre"].is_array())
-    for (int a = 0; a < s.dim && a < (int)ic["centre"].size(); ++a) c[a] = ic["centre"][a].get<double>();
-  else
-    for (int a = 0; a < s.dim; ++a) c[a] = 0.5 * (s.box.lo[a] + s.box.hi[a]);
-  return c;
-}
-
 enum class Profile { along_x_density, radial_vphi, radial_density };
 
 // One figure: every tier run of `scene` binned along x or r, and the exact solution.

@@ -20,8 +20,6 @@ Vec3 periodic_offset(const Scene& scene, const Vec3& x, const Vec3& centre) {
   return d;
 }
 
-namespace {
-
 Vec3 centre_of(const Scene& s) {
   Vec3 c{0, 0, 0};
   const json& ic = s.effective.contains("initial") ? s.effective["initial"] : json::object();
@@ -31,6 +29,8 @@ Vec3 centre_of(const Scene& s) {
     for (int a = 0; a < s.dim; ++a) c[a] = 0.5 * (s.box.lo[a] + s.box.hi[a]);
   return c;
 }
+
+namespace {
 
 // Every k-th element so a scatter plot stays below ~200k points (3D thesis tiers have millions).
 std::size_t stride_for(std::size_t n) { return n > 200000 ? (n + 199999) / 200000 : 1; }

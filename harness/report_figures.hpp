@@ -26,6 +26,8 @@ void khi_mode_figure(ReportContext& c, DocSection& s);
 // rho(r) as bin means against the exact solution; the KHI mode amplitude against the reference curve.
 void comparison_figures(ReportContext& c, DocSection& s);
 
+// The scene's initial.centre, else the box's middle.
+Vec3 centre_of(const Scene& s);
 // Minimum-image offset x - centre along each periodic axis of the scene.
 Vec3 periodic_offset(const Scene& scene, const Vec3& x, const Vec3& centre);
 

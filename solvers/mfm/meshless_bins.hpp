@@ -108,19 +108,7 @@ void Meshless<Dim>::close_steps(Tick now) {
     for (int a = 0; a < Dim; ++a) p_[i][a] += d[1 + a];
     E_[i] += d[Dim + 1];
     d = Cons{};
-    if (set_.entropy_switch) {
-      const double u = u_of(i);
-      const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u0, 0.0));
-      const bool cold = !(u > 0.005 * ws_.vrel2[i]);
-      const bool shocked = -ws_.divv[i] * H_[i] > 0.5 * c0;
-      if (cold && !shocked && u0 > 0) {
-        const double ua = u0 * std::exp(-(gamma_ - 1) * dt * ws_.divv[i]);
-        double v2 = 0;
-        for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
-        E_[i] = m_[i] * ua + 0.5 * v2 / m_[i];
-        ++switched;
-      }
-    }
+    if (set_.entropy_switch) switched += apply_entropy_switch(i, u0, dt);
     for (int a = 0; a < Dim; ++a) {
       const double v1 = p_[i][a] / m_[i];
       x_[i][a] += 0.5 * dt * (v1 - vdrift_[i][a]);

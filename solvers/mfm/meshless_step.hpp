@@ -35,6 +35,24 @@ void Meshless<Dim>::signal_speeds(const std::vector<Vec3>& pos, Workspace& w) co
   }
 }
 
+// Dual energy (H15 §2.5): the thermal energy E - KE is unreliable where it is a small fraction of
+// the local kinetic energy; there, unless the flow is shocked (supersonic compression over the
+// kernel), particle i takes the adiabatic value u0 exp(-(gamma-1) dt div v) from the start of its
+// step. Returns whether it did.
+template <int Dim>
+bool Meshless<Dim>::apply_entropy_switch(std::size_t i, double u0, double dt) {
+  const double u = u_of(i);
+  const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u0, 0.0));
+  const bool cold = !(u > 0.005 * ws_.vrel2[i]);
+  const bool shocked = -ws_.divv[i] * H_[i] > 0.5 * c0;
+  if (!(cold && !shocked && u0 > 0)) return false;
+  const double ua = u0 * std::exp(-(gamma_ - 1) * dt * ws_.divv[i]);
+  double v2 = 0;
+  for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
+  E_[i] = m_[i] * ua + 0.5 * v2 / m_[i];
+  return true;
+}
+
 template <int Dim>
 double Meshless<Dim>::next_dt(const Workspace& w) const {
   double dt = std::numeric_limits<double>::infinity();
@@ -192,22 +210,7 @@ void Meshless<Dim>::step(double dt) {
     if (set_.motion == FaceMotion::mfv) m_[i] += dt * ws_.dm[i];
     for (int a = 0; a < Dim; ++a) p_[i][a] += dt * ws_.dp[i][a];
     E_[i] += dt * ws_.dE[i];
-    if (set_.entropy_switch) {
-      // dual energy (H15 §2.5): thermal energy from E - KE is unreliable where it is a small
-      // fraction of the local kinetic energy; there, unless the flow is shocked (supersonic
-      // compression over the kernel), take the adiabatic value u0 exp(-(gamma-1) dt div v).
-      const double u = u_of(i);
-      const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u0, 0.0));
-      const bool cold = !(u > 0.005 * ws_.vrel2[i]);
-      const bool shocked = -ws_.divv[i] * H_[i] > 0.5 * c0;
-      if (cold && !shocked && u0 > 0) {
-        const double ua = u0 * std::exp(-(gamma_ - 1) * dt * ws_.divv[i]);
-        double v2 = 0;
-        for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
-        E_[i] = m_[i] * ua + 0.5 * v2 / m_[i];
-        ++switched;
-      }
-    }
+    if (set_.entropy_switch) switched += apply_entropy_switch(i, u0, dt);
     Vec3 y = x_[i];
     for (int a = 0; a < Dim; ++a) y[a] += dt * 0.5 * (v0[a] + p_[i][a] / m_[i]);
     x_[i] = y;

@@ -147,14 +147,18 @@ Suite parse_suite(const std::string& name, const json& j, const std::string& fil
 
 }  // namespace
 
+bool SuitesFile::headline(const std::string& scene) const {
+  return std::find(headline_scenes.begin(), headline_scenes.end(), scene) != headline_scenes.end();
+}
+
 SuitesFile load_suites(const std::string& path) {
   const json j = read_json_file(path);
   if (!j.is_object()) throw ConfigError(path, "", "expected a JSON object");
   SuitesFile f;
   f.path = path;
-  static const std::set<std::string> known = {"description",      "source",           "suites",        "default_suites",
-                                              "solvers",          "particle_solvers", "seeds",         "run_walltime",
-                                              "accuracy_metrics", "budget",           "scene_solvers", "checkpoints"};
+  static const std::set<std::string> known = {
+      "description",  "source",           "suites", "default_suites", "solvers",     "particle_solvers", "seeds",
+      "run_walltime", "accuracy_metrics", "budget", "scene_solvers",  "checkpoints", "headline_scenes"};
   for (auto& [k, v] : j.items())
     if (!known.count(k)) throw ConfigError(path, k, "unknown key");
   if (!j.contains("suites") || !j["suites"].is_object()) throw ConfigError(path, "suites", "expected {name: suite}");
@@ -185,6 +189,7 @@ SuitesFile load_suites(const std::string& path) {
               }
             });
   if (j.contains("particle_solvers")) f.particle_solvers = strings(j["particle_solvers"], path, "particle_solvers");
+  if (j.contains("headline_scenes")) f.headline_scenes = strings(j["headline_scenes"], path, "headline_scenes");
   if (j.contains("seeds")) {
     for (auto& [tier, list] : j["seeds"].items()) {
       check_tier(tier, path, "seeds." + tier);

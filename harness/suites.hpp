@@ -61,6 +61,10 @@ struct SuitesFile {
   // tier -> solver -> largest element count a run may have: keeps a tier within its time budget
   // as slow solvers land (runs above it are skipped with the reason, visible in the report).
   std::map<std::string, std::map<std::string, double>> max_elements;
+  // The thesis table's headline scenes (issue 25): every configuration of a tier runs them whatever
+  // its budget, so the default report compares the four families where the thesis does.
+  std::vector<std::string> headline_scenes;
+  bool headline(const std::string& scene) const;
   const Suite* find(const std::string& name) const;
   std::string suite_of(const std::string& scene) const;  // first suite listing the scene, "" if none
 };

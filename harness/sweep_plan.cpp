@@ -294,7 +294,7 @@ SweepPlan plan_sweep(const SweepOptions& opt, const SuitesFile& suites) {
       const std::size_t first_run = plan.runs.size();
       for (int n : ns) {
         const double elements = f.elements * std::pow(double(n) / ps.n, ps.dim);
-        if (cap > 0 && elements > cap * (1 + 1e-9)) {
+        if (cap > 0 && elements > cap * (1 + 1e-9) && !suites.headline(w.scene)) {
           plan.skipped.push_back(w.scene + " / " + c.config.label + " / N=" + std::to_string(n) + ": " +
                                  std::to_string((long long)std::llround(elements)) + " elements, over the " + opt.tier +
                                  " tier's budget for " + c.config.solver + " (max_elements " +

@@ -95,6 +95,31 @@ TEST(SweepPlan, QuickTierAsTheIssueAsks) {
   for (std::size_t i = 1; i < p.runs.size(); ++i) EXPECT_GE(p.runs[i - 1].cost, p.runs[i].cost);
 }
 
+// Issue 25: the default report compares the four families where the thesis does, so the quick tier
+// runs every configuration on every headline scene at the tier's N (the budget skips only others).
+TEST(SweepPlan, QuickTierRunsEveryConfigurationOnEveryHeadlineScene) {
+  SweepOptions o;
+  const SuitesFile f = load_suites();
+  const SweepPlan p = plan_sweep(o, f);
+  ASSERT_EQ(f.headline_scenes.size(), 8u);
+  for (const std::string& sc : f.headline_scenes) {
+    ASSERT_NE(scene(p, sc), nullptr) << sc;
+    for (auto& c : p.configs) {
+      if (!c.available || !c.only_scenes.empty()) continue;
+      if (c.config.solver == "exact" && !scene(p, sc)->has_exact) continue;
+      bool tier_run = false;
+      for (auto& r : p.runs)
+        tier_run = tier_run || (r.scene == sc && r.config.label == c.config.label && r.n == scene(p, sc)->n);
+      EXPECT_TRUE(tier_run) << sc << " / " << c.config.label;
+    }
+  }
+  // the budget still applies elsewhere
+  bool skipped_other = false;
+  for (auto& x : p.skipped)
+    skipped_other = skipped_other || x.find("over the quick tier's budget") != std::string::npos;
+  EXPECT_TRUE(skipped_other);
+}
+
 TEST(SweepPlan, StandardTierAddsTheThreeDimensionalBlob) {
   SweepOptions o;
   o.tier = "standard";
@@ -128,6 +153,7 @@ TEST(SweepPlan, BadInputIsRejectedBeforeAnythingRuns) {
 TEST(SweepPlan, BudgetSkipsRunsAboveTheSolversElementCap) {
   SuitesFile f = load_suites();
   f.max_elements["quick"]["exact"] = 1000;  // 32^2 = 1024 is over, 16^2 and 1D runs are not
+  f.headline_scenes.clear();                // gresho is one, which the budget does not skip
   SweepOptions o;
   o.scenes = {"gresho", "sod_toro1"};
   o.solvers = {"exact"};
@@ -242,6 +268,7 @@ TEST(Convergence, FitsAndCostToReach) {
 TEST(SweepPlan, LargestRunUnderTheBudgetWritesTheImagesWhenTheTierRunIsSkipped) {
   SuitesFile f = load_suites();
   f.max_elements["quick"]["exact"] = 1000;  // gresho at the tier's 32^2 is over; 16^2 fits
+  f.headline_scenes.clear();                // gresho is a headline scene, which the budget does not skip
   SweepOptions o;
   o.scenes = {"gresho", "sod_toro1"};
   o.solvers = {"exact"};

@@ -20,4 +20,10 @@ namespace hb {
 // x-fastest order. Written atomically.
 void write_athdf(const std::string& path, const Snapshot& s, const XdmfMesh& mesh, long long cycle);
 
+// Its XDMF sidecar (`<athdf>.xdmf`, as Athena++ writes one): the uniform mesh as a 3DCoRectMesh (a 2D
+// or 1D run one cell thick) and each variable of "prim" as a hyperslab of the one meshblock. Read by
+// ParaView's XDMF Reader (the XDMF 2 one; its Xdmf3 readers do not take hyperslab attributes: open
+// snapshot_NNN.xdmf with those).
+void write_athdf_xdmf(const std::string& path, const std::string& athdf_name, const XdmfMesh& mesh, double time);
+
 }  // namespace hb

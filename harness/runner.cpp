@@ -432,6 +432,8 @@ RunResult run(const RunRequest& req) {
           char athdf_name[64];
           std::snprintf(athdf_name, sizeof athdf_name, "snapshot_%03zu.athdf", next_out);
           write_athdf((fs::path(req.out_dir) / athdf_name).string(), snap, mesh, solver->stats().steps);
+          write_athdf_xdmf((fs::path(req.out_dir) / (std::string(athdf_name) + ".xdmf")).string(), athdf_name, mesh,
+                           snap.time);
           o["athdf"] = athdf_name;
         }
         // the series: earlier outputs' sizes from their headers (a restart does not hold them)

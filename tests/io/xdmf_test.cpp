@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "harness/snapshot_io.hpp"
@@ -106,6 +107,34 @@ TEST(Xdmf, ParaViewReadsTheCartesianMeshIn1D2D3D) {
   check_mesh(dir, "sod", 32, 1);
   check_mesh(dir, "gresho", 16, 2);
   check_mesh(dir, "sedov", 8, 3);
+}
+
+// The .athdf's own sidecar (Athena++ writes one beside each file): ParaView's XDMF Reader gives the
+// scene's box and the cells of the snapshot, cell by cell.
+TEST(Xdmf, ParaViewReadsTheAthdfSidecar) {
+  if (!have_pvpython()) GTEST_SKIP() << "pvpython (python3-paraview) not installed";
+  ScratchDir dir;
+  for (auto [scene, n, dim] : {std::tuple{"sod", 32, 1}, std::tuple{"gresho", 16, 2}, std::tuple{"sedov", 8, 3}}) {
+    const std::string out = run(dir, scene, "cartesian", n);
+    const json R = read_json(out + "/results.json");
+    const json& last = R["outputs"].back();
+    const std::string res = dir.file(std::string(scene) + "_athdf.json");
+    const std::string cmd = "pvpython " + script("athdf_xdmf_check.py") + " " + out + "/" +
+                            last["athdf"].get<std::string>() + ".xdmf " + res + " > " + dir.file("pv.log") + " 2>&1";
+    ASSERT_EQ(sh(cmd), 0) << cmd;
+    const json pv = read_json(res);
+    const Snapshot s = read_snapshot(out + "/" + last["snapshot"].get<std::string>());
+    ASSERT_EQ(pv["cells"].get<std::size_t>(), s.size()) << scene;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      ASSERT_EQ(pv["rho"][i].get<double>(), s.rho[i]) << scene << " cell " << i;
+      for (int a = 0; a < dim; ++a) ASSERT_NEAR(pv["centres"][i][a].get<double>(), s.x[i][a], 1e-9) << scene;
+    }
+    const json box = R["scene_effective"]["box"];
+    for (int a = 0; a < dim; ++a) {
+      EXPECT_NEAR(pv["bounds"][2 * a].get<double>(), box["lo"][a].get<double>(), 1e-12) << scene;
+      EXPECT_NEAR(pv["bounds"][2 * a + 1].get<double>(), box["hi"][a].get<double>(), 1e-12) << scene;
+    }
+  }
 }
 
 TEST(Xdmf, MeshioReadsParticlesAndGenerators) {

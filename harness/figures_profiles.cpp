@@ -112,7 +112,7 @@ void sod_figures(ReportContext& c, DocSection& s) {
       exact_plot = gp_quote(base + "_exact.dat");
     }
     std::string body = "set multiplot layout 2,2 title " + gp_quote(title_of(*r, L.t)) +
-                       "\nset key top right\nset xlabel 'position x'\n";
+                       "\nset key outside right top\nset xlabel 'position x'\n";
     const char* names[] = {"density", "pressure", "velocity v_x", "entropy P/rho^gamma"};
     for (int q = 0; q < 4; ++q) {
       body += "set ylabel " + gp_quote(names[q]) + "\nplot ";
@@ -152,7 +152,7 @@ void gresho_figures(ReportContext& c, DocSection& s) {
     write_columns(c.fig_path(base + ".dat"), "r v_phi (" + r->label + ")", {rr, vphi});
     std::string body = "set title " + gp_quote(title_of(*r, L.t)) +
                        "\nset xlabel 'radius r'\nset ylabel 'azimuthal velocity v_phi'\nset xrange [0:0.5]\n"
-                       "set yrange [-0.1:1.1]\nset key top right\nplot ";
+                       "set yrange [-0.1:1.1]\nset key outside right top\nplot ";
     if (auto ex = L.scene->initial->exact(*L.scene)) {
       std::vector<double> er, ev;
       for (int k = 0; k <= 500; ++k) {
@@ -197,7 +197,7 @@ void sedov_profile_figures(ReportContext& c, DocSection& s) {
       const double rmax = 0.5 * L.scene->box.length(0);
       std::string body = "set title " + gp_quote(title_of(*r, L.t)) +
                          "\nset xlabel 'radius r'\nset ylabel 'density'\nset xrange [0:" + fmt_num(rmax) +
-                         "]\nset key top left\nplot ";
+                         "]\nset key outside right top\nplot ";
       if (auto ex = L.scene->initial->exact(*L.scene)) {
         std::vector<double> er, erho;
         for (int j = 0; j <= 800; ++j) {

@@ -60,7 +60,7 @@ void blob_survival_figure(ReportContext& c, DocSection& s) {
     if (series.empty()) continue;
     const std::string body =
         "set title " + gp_quote(scene + ": surviving cloud fraction") +
-        "\nset xlabel 'time t / tau_KH'\nset ylabel 'surviving fraction'\nset yrange [0:1.1]\nset key top right\n"
+        "\nset xlabel 'time t / tau_KH'\nset ylabel 'surviving fraction'\nset yrange [0:1.1]\nset key outside right top\n"
         "set arrow from graph 0, first 0.5 to graph 1, first 0.5 nohead dt 2 lc rgb 'gray'\nplot " +
         plot_lines(series);
     s.figures({c.draw(file_safe(scene) + "_surviving_fraction",
@@ -83,7 +83,7 @@ void khi_mode_figure(ReportContext& c, DocSection& s) {
                 {{1.5}, {0.1479}});
   const std::string body =
       "set title 'kelvin_helmholtz: mode amplitude (McNally et al. 2012 eqs. 6-9)'\nset xlabel 'time t'\n"
-      "set ylabel 'mode amplitude M'\nset logscale y\nset key bottom right\nplot " +
+      "set ylabel 'mode amplitude M'\nset logscale y\nset key outside right top\nplot " +
       plot_lines(series) +
       ", 'khi_mode_reference.dat' u 1:2 w p pt 6 ps 2 lw 2 lc rgb 'black' t 'McNally M(1.5) = 0.1479'";
   s.figures({c.draw("khi_mode_amplitude",
@@ -102,7 +102,7 @@ void effect_series_figure(ReportContext& c, DocSection& s, const std::string& sc
   }
   if (series.empty()) return;
   const std::string body = "set title " + gp_quote(scene + ": " + ylabel) + "\nset xlabel 'time t'\nset ylabel " +
-                           gp_quote(metric_words(ylabel)) + "\nset key top left\nplot " + plot_lines(series);
+                           gp_quote(metric_words(ylabel)) + "\nset key outside right top\nplot " + plot_lines(series);
   s.figures({c.draw(file_safe(scene) + "_" + metric, caption, body)});
 }
 

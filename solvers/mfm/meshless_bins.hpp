@@ -362,6 +362,11 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     return ParticleDomain::mirrored(code) || i < j || (i == j && code < ParticleDomain::inverse(code));
   };
   std::int64_t ex = 0, ff = 0, sf = 0;
+  auto add_counts = [&] {
+    cnt_.exact_fallbacks += ex;
+    cnt_.face_fallbacks += ff;
+    cnt_.sph_faces += sf;
+  };
   // Stored amounts take 48 bytes an entry: with pair_fluxes=auto, beyond 1 GiB of them (about 22 M
   // entries, a 3D glass of 500 k particles) an interval's first tick, where every particle is active,
   // does without them; pair_fluxes=stored / recomputed choose one way always.
@@ -399,9 +404,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
       ff += c.face_fallbacks;
       sf += c.sph_faces;
     }
-    cnt_.exact_fallbacks += ex;
-    cnt_.face_fallbacks += ff;
-    cnt_.sph_faces += sf;
+    add_counts();
     return;
   }
   // Some particles inactive: one evaluation per pair, stored, then the accumulators in one serial
@@ -430,9 +433,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     ff += c.face_fallbacks;
     sf += c.sph_faces;
   }
-  cnt_.exact_fallbacks += ex;
-  cnt_.face_fallbacks += ff;
-  cnt_.sph_faces += sf;
+  add_counts();
   for (const std::uint32_t i : active_) ws_.vsig[i] = 0;
   for (std::size_t k = 0; k < na; ++k) {
     const std::uint32_t i = active_[k];

@@ -112,13 +112,14 @@ TEST_P(MeshlessIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {
   ::testing::Test::RecordProperty("l1_ratio", std::to_string(bins / global));
 }
 
-// 48^2 = 2304 particles: above the size at which the passes over all particles go parallel.
-TEST_P(MeshlessIndividualSteps, ThreadCountDoesNotChangeTheResult) {
+// sedov_2d at 48^2 = 2304 particles (above the size at which the passes over all particles go
+// parallel), 12 intervals on one and on two threads: the same bits.
+void expect_thread_independent(const std::string& solver, const std::vector<std::string>& opts) {
   const Scene sc = testing_support::load("sedov_2d", 48);
   Snapshot ref;
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    auto s = testing_support::make(GetParam(), sc, {"timestep=individual"});
+    auto s = testing_support::make(solver, sc, opts);
     for (int k = 0; k < 12; ++k) s->advance(0.01);
     const Snapshot v = s->view();
     if (threads == 1)
@@ -127,6 +128,10 @@ TEST_P(MeshlessIndividualSteps, ThreadCountDoesNotChangeTheResult) {
       testing_support::expect_identical(ref, v);
   }
   omp_set_num_threads(omp_get_num_procs());
+}
+
+TEST_P(MeshlessIndividualSteps, ThreadCountDoesNotChangeTheResult) {
+  expect_thread_independent(GetParam(), {"timestep=individual"});
 }
 
 // An interval's first tick without stored pair amounts (pair_fluxes=recomputed; auto does this above
@@ -146,19 +151,7 @@ TEST_P(MeshlessIndividualSteps, FirstTickWithoutStoredAmountsConservesAndAgrees)
     ::testing::Test::RecordProperty(std::string(k) + "_difference",
                                     std::to_string(summary(again, k) - summary(stored, k)));
   }
-  const Scene sc = testing_support::load("sedov_2d", 48);
-  Snapshot ref;
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    auto s = testing_support::make(GetParam(), sc, {"timestep=individual", "pair_fluxes=recomputed"});
-    for (int k = 0; k < 12; ++k) s->advance(0.01);
-    const Snapshot v = s->view();
-    if (threads == 1)
-      ref = v;
-    else
-      testing_support::expect_identical(ref, v);
-  }
-  omp_set_num_threads(omp_get_num_procs());
+  expect_thread_independent(GetParam(), {"timestep=individual", "pair_fluxes=recomputed"});
 }
 
 TEST_P(MeshlessIndividualSteps, InterruptedAndRestartedIsBitIdentical) {

@@ -19,13 +19,12 @@
 #include "harness/atomic_file.hpp"
 #include "harness/checkpoint_io.hpp"
 #include "harness/metrics.hpp"
+#include "harness/output_files.hpp"
 #include "harness/paths.hpp"
 #include "harness/registry.hpp"
 #include "harness/run_checks.hpp"
 #include "harness/run_dir.hpp"
 #include "harness/snapshot_io.hpp"
-#include "harness/athdf.hpp"
-#include "harness/xdmf.hpp"
 #include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
 #include "solvers/common/time_bins.hpp"
@@ -404,49 +403,9 @@ RunResult run(const RunRequest& req) {
       cpu_metrics += cpu_seconds() - c0;
       if (!req.out_dir.empty() && req.snapshots) {
         c0 = cpu_seconds();
-        char name[64];
-        std::snprintf(name, sizeof name, "snapshot_%03zu.h5", next_out);
-        json params = {{"scene", scene.effective}, {"solver", info.name}, {"options", opts.all()}};
-        SnapshotBox box;
-        box.periodic = scene.all_periodic();
-        for (int a = 0; a < 3; ++a) {
-          box.lo[a] = a < scene.dim ? scene.box.lo[a] : 0.0;
-          box.length[a] = a < scene.dim ? scene.box.length(a) : 0.0;
-        }
-        write_snapshot((fs::path(req.out_dir) / name).string(), snap, box, params);
-        // The XDMF sidecar (ParaView, VisIt): the Cartesian mesh as a mesh, everything else as points.
-        char xdmf_name[64];
-        std::snprintf(xdmf_name, sizeof xdmf_name, "snapshot_%03zu.xdmf", next_out);
-        XdmfMesh mesh;
-        const auto shape = scene.grid_shape();
-        const bool grid = info.name == "cartesian" && snap.size() == std::size_t(shape[0]) * shape[1] * shape[2];
-        for (int a = 0; a < 3; ++a) {
-          mesh.n[a] = a < scene.dim ? shape[a] : 1;
-          mesh.lo[a] = a < scene.dim ? scene.box.lo[a] : 0.0;
-          mesh.dx[a] = a < scene.dim ? scene.box.length(a) / shape[a] : scene.box.length(0) / shape[0];
-        }
-        write_xdmf((fs::path(req.out_dir) / xdmf_name).string(), name, snap, grid ? &mesh : nullptr);
-        o["snapshot"] = name;
-        o["xdmf"] = xdmf_name;
-        if (grid) {  // the mesh also as Athena++ writes it (yt's athena_pp frontend, athena_read.py)
-          char athdf_name[64];
-          std::snprintf(athdf_name, sizeof athdf_name, "snapshot_%03zu.athdf", next_out);
-          write_athdf((fs::path(req.out_dir) / athdf_name).string(), snap, mesh, solver->stats().steps);
-          write_athdf_xdmf((fs::path(req.out_dir) / (std::string(athdf_name) + ".xdmf")).string(), athdf_name, mesh,
-                           snap.time);
-          o["athdf"] = athdf_name;
-        }
-        // the series: earlier outputs' sizes from their headers (a restart does not hold them)
-        std::vector<XdmfOutput> series;
-        for (auto& prev : R["outputs"])
-          if (prev.contains("snapshot")) {
-            const std::string f = prev["snapshot"].get<std::string>();
-            const SnapshotHeader hd = read_snapshot_header((fs::path(req.out_dir) / f).string());
-            series.push_back({f, std::size_t(hd.num_particles), hd.time});
-          }
-        series.push_back({name, snap.size(), snap.time});
-        write_file_atomic((fs::path(req.out_dir) / "snapshots.xdmf").string(),
-                          xdmf_series_text(series, grid ? &mesh : nullptr));
+        const json params = {{"scene", scene.effective}, {"solver", info.name}, {"options", opts.all()}};
+        write_output_files(req.out_dir, next_out, snap, scene, info.name, params, solver->stats().steps, R["outputs"],
+                           o);
         cpu_io += cpu_seconds() - c0;
       }
       R["outputs"].push_back(o);

@@ -8,24 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/support/command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Out {
-  int code;
-  std::string text;  // stdout + stderr
-};
+using Out = hydrobench_test::CommandOutput;
 
-Out hb(const std::string& args) {
-  const std::string cmd = std::string(HB_BINARY_DIR) + "/hydrobench " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string s;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) s += buf.data();
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, s};
-}
+Out hb(const std::string& args) { return hydrobench_test::hydrobench_command(args); }
 
 fs::path fresh_dir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("hb_cli_" + name + "_" + std::to_string(::getpid()));

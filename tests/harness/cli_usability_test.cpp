@@ -11,24 +11,17 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/support/command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Out {
-  int code;
-  std::string text;
-};
+using Out = hydrobench_test::CommandOutput;
 
 // redirect: appended to the command (e.g. "2>&1", "2>/dev/null"); stderr is never a terminal here.
 Out hb(const std::string& args, const std::string& redirect = "2>&1") {
-  const std::string cmd = std::string(HB_BINARY_DIR) + "/hydrobench " + args + " " + redirect;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string s;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) s += buf.data();
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, s};
+  return hydrobench_test::hydrobench_command(args, redirect);
 }
 
 fs::path fresh_dir(const std::string& name) {

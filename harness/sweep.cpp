@@ -354,7 +354,10 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   meta["finished"] = utc_stamp("%Y-%m-%dT%H:%M:%SZ");
   meta["wall_seconds"] = earlier_wall + sum.wall_seconds;
   write_file_atomic((out / "sweep.json").string(), meta.dump(1) + "\n");
-  merge_sweep(opt.out);
+  const json merged = merge_sweep(opt.out);
+  // The cost model refreshed from this sweep's finished runs: `sweep --dry-run --calibration
+  // DIR/calibration.json` predicts from them (harness/cost_model.hpp).
+  write_file_atomic((out / "calibration.json").string(), CostModel::from_results(merged).to_json().dump(1) + "\n");
   point_latest(out);
   return sum;
 }

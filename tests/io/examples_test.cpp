@@ -30,7 +30,7 @@ bool is_png(const std::string& p) {
 
 TEST(Examples, EveryPlotScriptRedrawsItsFigureFromARunDirectory) {
   if (sh("/usr/bin/python3 -c 'import matplotlib, h5py, scipy' > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "python3-matplotlib, python3-h5py or python3-scipy not installed";
+    FAIL() << "python3-matplotlib, python3-h5py or python3-scipy not installed (scripts/install-deps.sh installs them)";
   ScratchDir dir;
   const std::string hb = std::string(HB_BINARY_DIR) + "/hydrobench";
   struct Case {

@@ -3,8 +3,8 @@
 // and 3D as a structured grid whose cell data and cell centres equal the snapshot's Density and
 // Coordinates cell by cell, and the run's snapshots.xdmf as a time series with the output times;
 // python3-meshio reads the particle and moving-mesh point sets (explicit Polyvertex topology) with
-// every field equal to its HDF5 dataset. Skipped only where a reader is not installed
-// (scripts/install-deps.sh installs both).
+// every field equal to its HDF5 dataset. A reader missing is a failure: scripts/install-deps.sh
+// installs both, so CI runs these rather than skipping them.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -102,7 +102,7 @@ void check_points(const ScratchDir& dir, const std::string& scene, const std::st
 }
 
 TEST(Xdmf, ParaViewReadsTheCartesianMeshIn1D2D3D) {
-  if (!have_pvpython()) GTEST_SKIP() << "pvpython (python3-paraview) not installed";
+  if (!have_pvpython()) FAIL() << "pvpython not installed (scripts/install-deps.sh installs python3-paraview)";
   ScratchDir dir;
   check_mesh(dir, "sod", 32, 1);
   check_mesh(dir, "gresho", 16, 2);
@@ -112,7 +112,7 @@ TEST(Xdmf, ParaViewReadsTheCartesianMeshIn1D2D3D) {
 // The .athdf's own sidecar (Athena++ writes one beside each file): ParaView's XDMF Reader gives the
 // scene's box and the cells of the snapshot, cell by cell.
 TEST(Xdmf, ParaViewReadsTheAthdfSidecar) {
-  if (!have_pvpython()) GTEST_SKIP() << "pvpython (python3-paraview) not installed";
+  if (!have_pvpython()) FAIL() << "pvpython not installed (scripts/install-deps.sh installs python3-paraview)";
   ScratchDir dir;
   for (auto [scene, n, dim] : {std::tuple{"sod", 32, 1}, std::tuple{"gresho", 16, 2}, std::tuple{"sedov", 8, 3}}) {
     const std::string out = run(dir, scene, "cartesian", n);
@@ -138,7 +138,7 @@ TEST(Xdmf, ParaViewReadsTheAthdfSidecar) {
 }
 
 TEST(Xdmf, MeshioReadsParticlesAndGenerators) {
-  if (!have_meshio()) GTEST_SKIP() << "python3-meshio not installed";
+  if (!have_meshio()) FAIL() << "python3-meshio not installed (scripts/install-deps.sh installs it)";
   ScratchDir dir;
   check_points(dir, "gresho", "mfm", 16);
   check_points(dir, "gresho", "sph", 16);

@@ -2,7 +2,7 @@
 // (Debian's chromium, --no-sandbox as root) at 1920 and 800 px wide. Every image decodes
 // (naturalWidth > 0), nothing but a wide table's own scroll box extends past the window, the figures
 // sit two a row at 1920 px and one at 800 px; and every figure's gnuplot script labels both axes in
-// words. Skipped only where chromium is not installed (scripts/install-deps.sh installs it).
+// words. chromium missing is a failure (scripts/install-deps.sh installs it).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -71,7 +71,8 @@ json render(const fs::path& page, int width, const fs::path& dir) {
 }  // namespace
 
 TEST(ReportInABrowser, EveryImageLoadsNothingOverflowsAndFiguresUseTheWidth) {
-  if (sh("command -v chromium > /dev/null 2>&1") != 0) GTEST_SKIP() << "chromium not installed";
+  // a required dependency (scripts/install-deps.sh installs it): missing is a failure, not a skip
+  if (sh("command -v chromium > /dev/null 2>&1") != 0) FAIL() << "chromium not installed (apt-get install chromium)";
   const fs::path dir = test::fresh_dir("browser") / "sweep";
   SweepOptions o;
   o.tier = "quick";

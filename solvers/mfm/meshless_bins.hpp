@@ -141,16 +141,7 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
   }
   for (const std::uint32_t i : members) {
     t_geometry_[i] = tg;
-    Prim& q = ws_.pk[i].w;
-    const double rho = m_[i] / ws_.vol[i];
-    q[0] = rho;
-    double v2 = 0;
-    for (int a = 0; a < Dim; ++a) {
-      q[1 + a] = p_[i][a] / m_[i];
-      v2 += q[1 + a] * q[1 + a];
-    }
-    q[NQ - 1] = (gamma_ - 1) * rho * (E_[i] / m_[i] - 0.5 * v2);
-    ws_.pk[i].c = std::sqrt(gamma_ * std::max(q[NQ - 1], 0.0) / rho);
+    primitive_of(i, ws_.vol[i], ws_.pk[i]);
   }
   (void)n;
 }

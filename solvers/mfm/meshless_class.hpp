@@ -169,6 +169,7 @@ class Meshless final : public ParticleBase {
                         const std::vector<std::uint32_t>* subset = nullptr) const;
   void build_lists(int nth, Workspace& w) const;
   void primitives(Workspace& w) const;
+  void primitive_of(std::size_t i, double vol, Pack& pk) const;
   // With `subset`, the gradients of those particles, the list of subset[k] in sub_nb[sub_off[k] .. sub_off[k+1]).
   void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
                  const std::vector<std::uint32_t>* subset = nullptr, const std::uint32_t* sub_off = nullptr,

@@ -9,23 +9,27 @@ namespace {
 
 // ------------------------------------------------------------------------------------------------ primitives
 
+// Particle i's primitives (rho = m / V, v = p / m, P from E - KE) and sound speed into `pk`.
+template <int Dim>
+void Meshless<Dim>::primitive_of(std::size_t i, double vol, Pack& pk) const {
+  Prim& q = pk.w;
+  const double rho = m_[i] / vol;
+  q[0] = rho;
+  double v2 = 0;
+  for (int a = 0; a < Dim; ++a) {
+    q[1 + a] = p_[i][a] / m_[i];
+    v2 += q[1 + a] * q[1 + a];
+  }
+  q[NQ - 1] = (gamma_ - 1) * rho * (E_[i] / m_[i] - 0.5 * v2);
+  pk.c = std::sqrt(gamma_ * std::max(q[NQ - 1], 0.0) / rho);
+}
+
 template <int Dim>
 void Meshless<Dim>::primitives(Workspace& w) const {
   const std::size_t n = x_.size();
   w.pk.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    Prim& q = w.pk[i].w;
-    const double rho = m_[i] / w.vol[i];
-    q[0] = rho;
-    double v2 = 0;
-    for (int a = 0; a < Dim; ++a) {
-      q[1 + a] = p_[i][a] / m_[i];
-      v2 += q[1 + a] * q[1 + a];
-    }
-    q[NQ - 1] = (gamma_ - 1) * rho * (E_[i] / m_[i] - 0.5 * v2);
-    w.pk[i].c = std::sqrt(gamma_ * std::max(q[NQ - 1], 0.0) / rho);
-  }
+  for (std::size_t i = 0; i < n; ++i) primitive_of(i, w.vol[i], w.pk[i]);
 }
 
 template <int Dim>

@@ -75,22 +75,7 @@ struct ActivePairs {
     }
     for (const auto& part : scatter)
       for (const auto& e : part) nb[fill[e.first]++] = e.second;
-    std::vector<std::uint32_t> len(na);
-#pragma omp parallel for schedule(dynamic, 64) if (parallel_sort)
-    for (std::size_t k = 0; k < na; ++k) {
-      auto b = nb.begin() + off[k], e = nb.begin() + off[k + 1];
-      std::sort(b, e);
-      len[k] = std::uint32_t(std::unique(b, e) - b);
-    }
-    std::uint32_t w = 0;
-    for (std::size_t k = 0; k < na; ++k) {
-      const std::uint32_t b = off[k];
-      off[k] = w;
-      std::copy(nb.begin() + b, nb.begin() + b + len[k], nb.begin() + w);
-      w += len[k];
-    }
-    off[na] = w;
-    nb.resize(w);
+    sort_unique(na, parallel_sort);
   }
 
   // The same lists when every particle is active (the first tick of an interval): each gather list
@@ -126,22 +111,7 @@ struct ActivePairs {
       for (const NeighbourEntry* e = gp[k]; e != gp[k] + glen[k + 1]; ++e)
         nb[fill[neighbour_index(*e)]++] =
             pack_neighbour(std::uint32_t(k), ParticleDomain::inverse(neighbour_image(*e)));
-    std::vector<std::uint32_t> len(n);
-#pragma omp parallel for schedule(dynamic, 64) if (parallel_sort)
-    for (std::size_t k = 0; k < n; ++k) {
-      auto b = nb.begin() + off[k], e = nb.begin() + off[k + 1];
-      std::sort(b, e);
-      len[k] = std::uint32_t(std::unique(b, e) - b);
-    }
-    std::uint32_t w = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t b = off[k];
-      off[k] = w;
-      std::copy(nb.begin() + b, nb.begin() + b + len[k], nb.begin() + w);
-      w += len[k];
-    }
-    off[n] = w;
-    nb.resize(w);
+    sort_unique(n, parallel_sort);
   }
 
   std::size_t bytes() const {
@@ -149,6 +119,28 @@ struct ActivePairs {
     for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
     return s + grid.bytes() + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
            xa.capacity() * sizeof(Vec3);
+  }
+
+ private:
+  // Each list sorted, its repeats removed, the lists packed back to back: the same lists for any
+  // number of threads.
+  void sort_unique(std::size_t na, bool parallel_sort) {
+    std::vector<std::uint32_t> len(na);
+#pragma omp parallel for schedule(dynamic, 64) if (parallel_sort)
+    for (std::size_t k = 0; k < na; ++k) {
+      auto b = nb.begin() + off[k], e = nb.begin() + off[k + 1];
+      std::sort(b, e);
+      len[k] = std::uint32_t(std::unique(b, e) - b);
+    }
+    std::uint32_t w = 0;
+    for (std::size_t k = 0; k < na; ++k) {
+      const std::uint32_t b = off[k];
+      off[k] = w;
+      std::copy(nb.begin() + b, nb.begin() + b + len[k], nb.begin() + w);
+      w += len[k];
+    }
+    off[na] = w;
+    nb.resize(w);
   }
 };
 

@@ -89,6 +89,16 @@ endforeach()
 hb_library(hb_harness DIRS harness harness/metrics EXCLUDE "harness/main\\.cpp$"
            DEPS ${HB_SOLVER_LIBS} hb_core HDF5::HDF5)
 target_compile_definitions(hb_harness PUBLIC HB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# MPI (libopenmpi-dev) for `mpirun -n K hydrobench sweep` (harness/mpi_sweep.hpp); without it the
+# build works and a sweep under mpirun says it has no MPI.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(hb_harness PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(hb_harness PUBLIC HB_HAVE_MPI=1)
+  message(STATUS "MPI sweeps: ${MPI_CXX_LIBRARIES}")
+else()
+  message(STATUS "MPI sweeps: off (no MPI found; install libopenmpi-dev)")
+endif()
 
 add_executable(hydrobench harness/main.cpp)
 target_link_libraries(hydrobench PRIVATE hb_harness)

@@ -47,6 +47,7 @@ usage:
                    [--jobs J] [--out DIR] [--resume] [--n N] [--ladder N1,N2,..] [--set key.path=value]...
                    [--walltime HH:MM:SS] [--checkpoints K] [--seeds K1,K2,..] [--threads T]
                    [--dry-run [--calibration FILE]]
+  mpirun -n K hydrobench sweep ...                 # one sweep over K MPI ranks (docs/cluster.md)
   hydrobench report DIR                            # DIR/report.md, DIR/index.html, DIR/figures/ (PNG + data + .gp)
   hydrobench calibrate SWEEP_DIR... --out FILE     # the cost model's calibration from finished runs
   hydrobench check RESULTS --baseline FILE         # exit 1 lists every metric worse than its tolerance
@@ -82,6 +83,7 @@ const std::map<std::string, std::string> kCommandHelp = {
   --scenes a,b         scenes (default: every scene of the suites); --suite S: one suite of suites.json
   --solvers x,y        configuration labels, e.g. mfm,sph[kernel=quintic] (default: the tier's)
   --jobs J             runs side by side; --threads T: OpenMP threads per run (default one each)
+                       under mpirun -n K: one run per rank instead of --jobs (docs/cluster.md)
   --out DIR            the sweep's directory (default reports/<tier>-<UTC stamp>); --resume continues it
   --n N / --ladder ..  every run at N / these ladder resolutions (smoke tests)
   --set key=value      passed to every run; --walltime: per-run limit; --checkpoints K: per run

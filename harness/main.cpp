@@ -1,3 +1,7 @@
 #include "harness/cli.hpp"
+#include "harness/run_pool.hpp"
 
-int main(int argc, char** argv) { return hb::cli_main(argc, argv); }
+int main(int argc, char** argv) {
+  hb::die_with_parent();  // a sweep's run ends with its sweep (harness/run_pool.hpp)
+  return hb::cli_main(argc, argv);
+}

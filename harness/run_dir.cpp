@@ -5,11 +5,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <condition_variable>
+#include <ctime>
+#include <mutex>
+#include <thread>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 
 #include "problems/vocabulary/errors.hpp"
 
@@ -42,6 +47,16 @@ std::string start_time_of(long pid) {
   return "";
 }
 
+// A process that has exited but was not reaped (its parent died too, and nobody reaps orphans in a
+// container without an init) still answers kill(pid, 0): state Z in /proc/PID/stat.
+bool is_zombie(long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string s;
+  if (!std::getline(in, s)) return false;
+  const auto close = s.rfind(')');
+  return close != std::string::npos && close + 2 < s.size() && (s[close + 2] == 'Z' || s[close + 2] == 'X');
+}
+
 struct LockOwner {
   std::string host, start;
   long pid = -1;
@@ -54,10 +69,20 @@ LockOwner read_owner(const std::string& path) {
   return o;
 }
 
-bool owner_alive(const LockOwner& o) {
-  if (o.host != host_name()) return true;  // another machine's process: cannot tell, assume alive
+// A lock of another machine cannot be checked by pid, so its holder keeps its mtime fresh (the
+// heartbeat, every kHeartbeat); one not touched for kStaleAfter is from a job that died on its
+// node (a killed batch job on a shared file system), and a resumed sweep on another node takes it.
+bool heartbeat_fresh(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  return std::difftime(std::time(nullptr), st.st_mtime) < double(RunDirLock::kStaleAfter.count());
+}
+
+bool owner_alive(const LockOwner& o, const std::string& path) {
+  if (o.host != host_name()) return heartbeat_fresh(path);
   if (o.pid <= 0) return false;
   if (::kill((pid_t)o.pid, 0) != 0 && errno == ESRCH) return false;
+  if (is_zombie(o.pid)) return false;
   const std::string now = start_time_of(o.pid);
   return now.empty() || o.start.empty() || now == o.start;
 }
@@ -82,6 +107,7 @@ RunDirLock::RunDirLock(const std::string& dir) {
         throw IoError("cannot write the lock file " + path + ": " + std::strerror(e));
       }
       lock_path_ = path;
+      start_heartbeat();
       return;
     }
     if (errno != EEXIST) {
@@ -89,7 +115,7 @@ RunDirLock::RunDirLock(const std::string& dir) {
       throw IoError("cannot write to the run directory " + dir + " (lock file " + path + "): " + std::strerror(e));
     }
     const LockOwner o = read_owner(path);
-    if (owner_alive(o))
+    if (owner_alive(o, path))
       throw IoError("the run directory " + dir + " is in use by process " + std::to_string(o.pid) + " on " +
                     (o.host.empty() ? std::string("an unknown host") : o.host) + " (lock file " + path +
                     "); wait for it, or remove the lock file if that run is gone");
@@ -99,12 +125,46 @@ RunDirLock::RunDirLock(const std::string& dir) {
   throw IoError("cannot take the lock " + path + " (another run took it first)");
 }
 
-RunDirLock::RunDirLock(RunDirLock&& o) noexcept : lock_path_(std::move(o.lock_path_)) { o.lock_path_.clear(); }
+struct RunDirLock::Heartbeat {
+  std::mutex m;
+  std::condition_variable cv;
+  bool stop = false;
+  std::thread t;
+};
+
+RunDirLock::RunDirLock() = default;
+
+void RunDirLock::start_heartbeat() {
+  heartbeat_ = std::make_unique<Heartbeat>();
+  Heartbeat* h = heartbeat_.get();
+  const std::string path = lock_path_;
+  h->t = std::thread([h, path] {
+    std::unique_lock<std::mutex> l(h->m);
+    while (!h->cv.wait_for(l, kHeartbeat, [h] { return h->stop; })) ::utimensat(AT_FDCWD, path.c_str(), nullptr, 0);
+  });
+}
+
+void RunDirLock::stop_heartbeat() {
+  if (!heartbeat_) return;
+  {
+    std::lock_guard<std::mutex> l(heartbeat_->m);
+    heartbeat_->stop = true;
+  }
+  heartbeat_->cv.notify_all();
+  heartbeat_->t.join();
+  heartbeat_.reset();
+}
+
+RunDirLock::RunDirLock(RunDirLock&& o) noexcept
+    : lock_path_(std::move(o.lock_path_)), heartbeat_(std::move(o.heartbeat_)) {
+  o.lock_path_.clear();
+}
 
 RunDirLock& RunDirLock::operator=(RunDirLock&& o) noexcept {
   if (this != &o) {
     release();
     lock_path_ = std::move(o.lock_path_);
+    heartbeat_ = std::move(o.heartbeat_);
     o.lock_path_.clear();
   }
   return *this;
@@ -113,6 +173,7 @@ RunDirLock& RunDirLock::operator=(RunDirLock&& o) noexcept {
 RunDirLock::~RunDirLock() { release(); }
 
 void RunDirLock::release() {
+  stop_heartbeat();
   if (lock_path_.empty()) return;
   ::unlink(lock_path_.c_str());
   lock_path_.clear();

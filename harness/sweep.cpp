@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <ctime>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include "harness/cost_model.hpp"
 #include "problems/json_text.hpp"
 #include "harness/run_dir.hpp"
+#include "harness/run_pool.hpp"
 #include "harness/spawn.hpp"
 #include "harness/sweep_progress.hpp"
 #include "problems/vocabulary/errors.hpp"
@@ -173,6 +175,9 @@ json merge_sweep(const std::string& dir_s) {
       cpu += R.value("cpu_seconds", 0.0);
       run["results"] = std::move(R);
     }
+    // A run killed by a signal and started once more says so (see run_sweep).
+    const json attempts = read_json_or_null(dir / p["dir"].get<std::string>() / "attempts.json");
+    if (attempts.is_object()) run["retried_after"] = attempts.value("retried_after", "");
     ++counts[run["status"].get<std::string>()];
     m["runs"].push_back(std::move(run));
   }
@@ -186,11 +191,15 @@ namespace {
 volatile int g_sweep_signal = 0;
 }  // namespace
 
-SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
+SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log, RunPool* pool_in) {
   SweepOptions opt = opt_in;
   const SuitesFile suites = load_suites();
   const SweepPlan plan = plan_sweep(opt, suites);
   if (opt.jobs < 1) throw ConfigError("command line", "jobs", "expected an integer >= 1");
+  std::unique_ptr<RunPool> own_pool;
+  if (!pool_in) own_pool = local_pool(opt.jobs);
+  RunPool& pool = pool_in ? *pool_in : *own_pool;
+  opt.jobs = pool.slots();  // MPI: one run per rank
   if (opt.out.empty()) opt.out = "reports/" + opt.tier + "-" + utc_stamp("%Y%m%d-%H%M%S");
   const std::string exe = opt.exe.empty() ? self_executable() : opt.exe;
   std::string walltime = opt.walltime;
@@ -214,6 +223,7 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
                {"scenes", opt.scenes},
                {"solvers", opt.solvers},
                {"jobs", opt.jobs},
+               {"mpi_ranks", pool_in ? pool.slots() : 0},
                {"n", opt.n},
                {"sets", opt.sets},
                {"resume", opt.resume},
@@ -252,8 +262,9 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   std::map<std::string, std::string> env;
   if (!std::getenv("OMP_NUM_THREADS")) env["OMP_NUM_THREADS"] = "1";
 
-  std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
+  std::deque<std::size_t> retry;   // runs killed by a signal, to start once more before new ones
+  std::map<std::size_t, std::string> first_attempt;  // run -> how its first attempt ended
   auto account = [&](std::size_t i, const std::string& status, double cpu, bool calibrate) {
     const PlannedRun& r = plan.runs[i];
     if (status == "completed")
@@ -275,16 +286,57 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   auto finish = [&](std::size_t i, const ChildExit& e) {
     const PlannedRun& r = plan.runs[i];
     const fs::path dir = out / r.dir;
+    // Killed by a signal (the OOM killer, a node's trouble, an operator) and not by the sweep's own
+    // notice: the run is not at fault, so it gets one more attempt, from its checkpoint if it has
+    // one. A numerical failure (exit 3) is a result and is not retried.
+    if (e.signal != 0 && !g_sweep_signal && !first_attempt.count(i)) {
+      first_attempt[i] = e.describe();
+      write_file_atomic((dir / "attempts.json").string(),
+                        json{{"retried_after", e.describe()}, {"log", last_line(dir / "log.txt")}}.dump(1) + "\n");
+      retry.push_back(i);
+      if (!opt.quiet) log << describe(r) << ": " << e.describe() << "; starting it once more" << std::endl;
+      return;
+    }
     json R = read_json_or_null(dir / "results.json");
     // A results.json from before this attempt (resume of an interrupted run) does not count unless
     // the child wrote it: exit codes 0, 3 and 5 (a signal: checkpoint written) are the runner's own.
     if (R.is_null() || (e.exit_code != 0 && e.exit_code != 3 && e.exit_code != 5)) {
-      const std::string why =
+      std::string why =
           e.describe() + (last_line(dir / "log.txt").empty() ? "" : ": " + last_line(dir / "log.txt"));
+      if (first_attempt.count(i)) why += " (second attempt; the first: " + first_attempt[i] + ")";
       R = stub_results(r, opt.tier, why);
       write_file_atomic((dir / "results.json").string(), R.dump(1) + "\n");
     }
     account(i, R.value("status", "failed"), R.value("cpu_seconds", 0.0), true);
+  };
+  // Starts run i: from its checkpoint when resuming an unfinished run (or retrying a killed one).
+  auto launch = [&](std::size_t i, bool retrying) {
+    const PlannedRun& r = plan.runs[i];
+    const fs::path dir = out / r.dir;
+    fs::create_directories(dir, ec);
+    bool restart = false;
+    if (opt.resume && !retrying) {
+      const json R = read_json_or_null(dir / "results.json");
+      const std::string st = R.is_null() ? "" : R.value("status", "");
+      if (st == "completed" || st == "failed") {
+        ++sum.resumed;
+        account(i, st, R.value("cpu_seconds", 0.0), false);
+        return;
+      }
+      // "interrupted": the run's wall-time limit; no results.json at all: the sweep itself was
+      // killed (machine, session) while the run was going. Either way its checkpoint goes on.
+      restart = (st == "interrupted" || st.empty()) && fs::exists(dir / "checkpoint.h5");
+    }
+    if (retrying) restart = fs::exists(dir / "checkpoint.h5");
+    if (!retrying) fs::remove(dir / "attempts.json", ec);
+    fs::remove(dir / "log.txt", ec);
+    try {
+      pool.start(i, {child_args(exe, r, opt, walltime, dir, restart), (dir / "log.txt").string(), env});
+    } catch (const std::exception& e) {
+      const json R = stub_results(r, opt.tier, e.what());
+      write_file_atomic((dir / "results.json").string(), R.dump(1) + "\n");
+      account(i, "failed", 0, false);
+    }
   };
 
   // SIGTERM / SIGUSR1 / SIGINT (a batch scheduler's notice): no new runs; the signal goes on to
@@ -299,48 +351,24 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   sigaction(SIGUSR1, &sa, &old_usr1);
   sigaction(SIGINT, &sa, &old_int);
   bool forwarded = false;
-  while ((next < plan.runs.size() && !g_sweep_signal) || !running.empty()) {
+  auto more = [&] { return (next < plan.runs.size() || !retry.empty()) && !g_sweep_signal; };
+  while (more() || pool.busy() > 0) {
     if (g_sweep_signal && !forwarded) {
-      for (auto& [pid, i] : running) ::kill(pid, g_sweep_signal);
+      pool.forward(g_sweep_signal);
       forwarded = true;
     }
-    while (next < plan.runs.size() && int(running.size()) < opt.jobs && !g_sweep_signal) {
-      const std::size_t i = next++;
-      const PlannedRun& r = plan.runs[i];
-      const fs::path dir = out / r.dir;
-      fs::create_directories(dir, ec);
-      bool restart = false;
-      if (opt.resume) {
-        const json R = read_json_or_null(dir / "results.json");
-        const std::string st = R.is_null() ? "" : R.value("status", "");
-        if (st == "completed" || st == "failed") {
-          ++sum.resumed;
-          account(i, st, R.value("cpu_seconds", 0.0), false);
-          continue;
-        }
-        // "interrupted": the run's wall-time limit; no results.json at all: the sweep itself was
-        // killed (machine, session) while the run was going. Either way its checkpoint goes on.
-        restart = (st == "interrupted" || st.empty()) && fs::exists(dir / "checkpoint.h5");
-      }
-      fs::remove(dir / "log.txt", ec);
-      try {
-        const pid_t pid =
-            spawn_process(child_args(exe, r, opt, walltime, dir, restart), (dir / "log.txt").string(), env);
-        running[pid] = i;
-      } catch (const std::exception& e) {
-        const json R = stub_results(r, opt.tier, e.what());
-        write_file_atomic((dir / "results.json").string(), R.dump(1) + "\n");
-        account(i, "failed", 0, false);
+    while (more() && pool.busy() < pool.slots()) {
+      if (!retry.empty()) {
+        const std::size_t i = retry.front();
+        retry.pop_front();
+        launch(i, true);
+      } else {
+        launch(next++, false);
       }
     }
-    if (running.empty()) continue;
-    const ChildExit e = wait_any_child(&g_sweep_signal);
-    if (e.pid < 0) continue;  // a signal: forward it above
-    auto it = running.find(e.pid);
-    if (it == running.end()) continue;  // not one of ours
-    const std::size_t i = it->second;
-    running.erase(it);
-    finish(i, e);
+    if (pool.busy() == 0) continue;
+    const auto ended = pool.wait(forwarded ? nullptr : &g_sweep_signal);
+    if (ended) finish(ended->tag, ended->exit);
   }
 
   sigaction(SIGTERM, &old_term, nullptr);
@@ -348,7 +376,7 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   sigaction(SIGINT, &old_int, nullptr);
   sum.signal = g_sweep_signal;
   if (sum.signal && !opt.quiet)
-    log << "sweep interrupted by signal " << sum.signal << ": " << plan.runs.size() - next
+    log << "sweep interrupted by signal " << sum.signal << ": " << plan.runs.size() - next + retry.size()
         << " run(s) not started; continue with --resume\n";
   sum.wall_seconds = progress.elapsed();
   meta["finished"] = utc_stamp("%Y-%m-%dT%H:%M:%SZ");
@@ -360,137 +388,6 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log) {
   write_file_atomic((out / "calibration.json").string(), CostModel::from_results(merged).to_json().dump(1) + "\n");
   point_latest(out);
   return sum;
-}
-
-namespace {
-
-std::vector<int> parse_int_list(const std::string& flag, const std::string& v) {
-  std::vector<int> out;
-  std::stringstream ss(v);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
-    try {
-      std::size_t pos = 0;
-      const int n = std::stoi(item, &pos);
-      if (pos != item.size() || n < 1) throw 1;
-      out.push_back(n);
-    } catch (...) {
-      throw ConfigError("command line", flag, "expected comma-separated integers >= 1, got '" + v + "'");
-    }
-  }
-  return out;
-}
-
-int parse_positive(const std::string& flag, const std::string& v) {
-  const auto l = parse_int_list(flag, v);
-  if (l.size() != 1) throw ConfigError("command line", flag, "expected one integer >= 1, got '" + v + "'");
-  return l[0];
-}
-
-}  // namespace
-
-namespace {
-std::string fmt_seconds(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, x < 10 ? "%.2f" : "%.0f", x);
-  return b;
-}
-}  // namespace
-
-int sweep_cli(const std::vector<std::string>& a) {
-  using K = FlagSpec::Kind;
-  const Args args(a,
-                  {{"--tier"},
-                   {"--scenes"},
-                   {"--solvers"},
-                   {"--suite"},
-                   {"--jobs", K::value, "-j"},
-                   {"--out"},
-                   {"--resume", K::boolean},
-                   {"--n"},
-                   {"--ladder"},
-                   {"--set", K::repeated},
-                   {"--exe"},
-                   {"--walltime"},
-                   {"--seeds"},
-                   {"--checkpoints"},
-                   {"--threads"},
-                   {"--quiet", K::boolean},
-                   {"--dry-run", K::boolean},
-                   {"--calibration"}},
-                  0, "see hydrobench sweep --help");
-  SweepOptions opt;
-  if (auto v = args.get("--tier")) opt.tier = *v;
-  if (auto v = args.get("--scenes")) opt.scenes = split_labels(*v);
-  if (auto v = args.get("--solvers")) opt.solvers = split_labels(*v);
-  if (auto v = args.get("--suite")) opt.suite = *v;
-  if (auto v = args.get("--jobs")) opt.jobs = parse_positive("jobs", *v);
-  if (auto v = args.get("--out")) opt.out = *v;
-  opt.resume = args.has("--resume");
-  if (auto v = args.get("--n")) opt.n = parse_positive("n", *v);
-  if (auto v = args.get("--ladder")) {
-    opt.ladder_override = true;
-    opt.ladder = parse_int_list("ladder", *v);
-  }
-  opt.sets = args.all("--set");
-  if (auto v = args.get("--exe")) opt.exe = *v;
-  if (auto v = args.get("--walltime")) opt.walltime = *v;
-  if (auto v = args.get("--seeds")) {
-    opt.seeds.clear();
-    for (int k : parse_int_list("seeds", *v)) opt.seeds.push_back(k);
-  }
-  if (auto v = args.get("--checkpoints")) opt.checkpoints = *v == "0" ? 0 : parse_positive("checkpoints", *v);
-  opt.quiet = args.has("--quiet");
-  if (auto v = args.get("--threads")) opt.threads = parse_positive("threads", *v);
-  const bool dry_run = args.has("--dry-run");
-  if (dry_run) {
-    // The plan only: what would run (largest first, with its relative cost) and what is skipped.
-    // With the cost model's calibration (harness/cost_model.hpp): each run's CPU s and memory, the
-    // total, and the wall time on the jobs x threads asked for.
-    const SweepPlan plan = plan_sweep(opt, load_suites());
-    const std::string cal_path = args.get("--calibration").value_or(default_calibration_path());
-    const CostModel model = load_calibration(cal_path);
-    std::vector<double> cpu;
-    double total = 0, peak = 0;
-    int unknown = 0;
-    for (auto& r : plan.runs) {
-      const CostPrediction p = model.predict(r.scene, r.config.label, r.dim, r.n, r.elements);
-      std::cout << r.dir << "  cost " << r.cost;
-      if (std::isfinite(p.cpu)) {
-        std::cout << "  predicted " << fmt_seconds(p.cpu) << " CPU s";
-        if (std::isfinite(p.rss)) std::cout << ", " << fmt_seconds(p.rss / 1048576.0) << " MB";
-        std::cout << " (" << p.how << ")";
-        cpu.push_back(p.cpu);
-        total += p.cpu;
-        if (std::isfinite(p.rss)) peak = std::max(peak, p.rss);
-      } else {
-        ++unknown;
-      }
-      std::cout << "\n";
-    }
-    for (auto& x : plan.skipped) std::cout << "skipped: " << x << "\n";
-    for (auto& c : plan.configs)
-      if (!c.available) std::cout << "not available: " << c.config.label << ": " << c.reason << "\n";
-    std::cout << plan.runs.size() << " runs planned\n";
-    if (!model.samples().empty()) {
-      const int threads = std::max(1, opt.threads);
-      std::cout << "predicted (" << cal_path << ", " << model.samples().size()
-                << " calibration runs): " << fmt_seconds(total) << " CPU s in all, largest run "
-                << fmt_seconds(peak / 1048576.0) << " MB, wall "
-                << SweepProgress::clock(predicted_wall(cpu, opt.jobs, threads)) << " on " << opt.jobs << " job(s) x "
-                << threads << " thread(s)";
-      if (unknown) std::cout << "; " << unknown << " run(s) without a calibration (not counted)";
-      std::cout << "\n";
-    }
-    return 0;
-  }
-  const SweepSummary s = run_sweep(opt, std::cerr);
-  std::cout << "sweep: " << s.total << " runs (" << s.completed << " completed, " << s.failed << " failed, "
-            << s.interrupted << " interrupted; " << s.resumed << " kept from before) in "
-            << SweepProgress::clock(s.wall_seconds) << " wall, " << s.cpu_seconds << " CPU s\n"
-            << "results: " << s.out << "/results.json\n";
-  return s.signal ? 5 : 0;
 }
 
 }  // namespace hb

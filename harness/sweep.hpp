@@ -23,8 +23,13 @@ struct SweepSummary {
   int signal = 0;  // the signal that stopped the sweep early (exit 5), 0 if none
 };
 
-// Plans, runs and merges. Throws ConfigError for bad options (nothing is run or written).
-SweepSummary run_sweep(const SweepOptions& opt, std::ostream& progress);
+class RunPool;
+
+// Plans, runs and merges. Throws ConfigError for bad options (nothing is run or written). The runs
+// go to `pool` (harness/run_pool.hpp; the MPI ranks under mpirun), or to --jobs local processes.
+// A run killed by a signal that was not the sweep's own is started once more (from its checkpoint
+// if it has one) and the merge records "retried_after"; a second kill is recorded as failed.
+SweepSummary run_sweep(const SweepOptions& opt, std::ostream& progress, RunPool* pool = nullptr);
 
 // DIR/results.json from DIR/plan.json and every run's results.json (the sweep calls this at the end;
 // it is also safe to call on a half-finished sweep). Returns what it wrote.

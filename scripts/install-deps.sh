@@ -4,7 +4,8 @@
 set -eu
 PKGS="cmake make g++ pkg-config libcgal-dev libtbb-dev libhdf5-dev nlohmann-json3-dev \
 libgtest-dev libbenchmark-dev gnuplot-nox python3-yt python3-h5py python3-numpy \
-paraview python3-paraview python3-meshio python3-matplotlib python3-scipy chromium"
+paraview python3-paraview python3-meshio python3-matplotlib python3-scipy chromium \
+libopenmpi-dev openmpi-bin"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -22,6 +22,8 @@
 #include "harness/registry.hpp"
 #include "harness/runner.hpp"
 #include "harness/sweep_commands.hpp"
+#include "harness/export_ics.hpp"
+#include "harness/score.hpp"
 #include "problems/ic_registry.hpp"
 #include "problems/json_text.hpp"
 #include "problems/scene_loader.hpp"
@@ -50,6 +52,8 @@ usage:
   mpirun -n K hydrobench sweep ...                 # one sweep over K MPI ranks (docs/cluster.md)
   hydrobench report DIR                            # DIR/report.md, DIR/index.html, DIR/figures/ (PNG + data + .gp)
   hydrobench calibrate SWEEP_DIR... --out FILE     # the cost model's calibration from finished runs
+  hydrobench export SCENE --code swift|gizmo|athena++ [--n N] [--tier T] [--set ..]... [--solver S] [--opt ..]... [--meshblocks B1,B2,B3] --out DIR
+  hydrobench score SNAPSHOT... --scene SCENE [--n N] [--tier T] [--set ..]... [--label NAME] --out DIR
   hydrobench check RESULTS --baseline FILE         # exit 1 lists every metric worse than its tolerance
   hydrobench baseline update RESULTS --out FILE    # rewrite a baseline on purpose
   hydrobench --help | --version
@@ -98,6 +102,12 @@ const std::map<std::string, std::string> kCommandHelp = {
     {"calibrate",
      "  SWEEP_DIR...: finished runs (steps, CPU s, peak RSS) that `sweep --dry-run` predicts from; the\n"
      "  committed calibration is problems/suites/calibration.json\n"},
+    {"export",
+     "  the scene's initial conditions as the harness's solvers start from them (particles as --solver mfm,\n"
+     "  mfv or sph; the mesh as cartesian), with the code's parameter file and configure line (docs/external.md)\n"},
+    {"score",
+     "  SWIFT, GADGET/GIZMO or Athena++ (.athdf) snapshots scored with the scene's metrics as the run\n"
+     "  external[NAME]; DIR a sweep directory (one more report column) or a new one (docs/external.md)\n"},
     {"list", "  scenes, solvers (with every option and its default) or metrics; all three without an argument\n"},
     {"reference", "  the exact solutions the metrics use, as columns x rho v P (or r rho v P) on stdout\n"},
 };
@@ -253,9 +263,11 @@ int dispatch(const std::string& cmd, const std::vector<std::string>& rest) {
   if (cmd == "check") return check_cli(rest);
   if (cmd == "baseline") return baseline_cli(rest);
   if (cmd == "calibrate") return calibrate_cli(rest);
-  throw ConfigError(
-      "command line", cmd,
-      "unknown command; expected run, list, reference, sweep, report, check, baseline or calibrate (see --help)");
+  if (cmd == "export") return export_cli(rest);
+  if (cmd == "score") return score_cli(rest);
+  throw ConfigError("command line", cmd,
+                    "unknown command; expected run, list, reference, sweep, report, check, baseline, calibrate, export "
+                    "or score (see --help)");
 }
 
 }  // namespace

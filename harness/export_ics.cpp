@@ -264,6 +264,10 @@ void export_scene(const ExportRequest& rq, std::ostream& log) {
     smallest = std::min(smallest, sc.box.length(a));
   }
   const double dt_out = output_interval(sc);
+  // Outputs every dt_out from 0 (SWIFT's time_first / delta_time, which also writes t = 0); SWIFT's
+  // output list wants two entries or more, all after the start, and writes no t = 0 snapshot.
+  bool uniform = true;
+  for (double t : sc.outputs) uniform = uniform && std::abs(t / dt_out - std::round(t / dt_out)) < 1e-9;
   std::vector<std::string> files;
   std::string configure;
   if (req.code == "swift") {
@@ -282,7 +286,9 @@ void export_scene(const ExportRequest& rq, std::ostream& log) {
       << "  UnitCurrent_in_cgs: 1\n  UnitTemp_in_cgs: 1\n"
       << "TimeIntegration:\n  time_begin: 0\n  time_end: " << num(sc.t_end) << "\n  dt_min: " << num(sc.t_end * 1e-12)
       << "\n  dt_max: " << num(dt_out) << "\n"
-      << "Snapshots:\n  basename: snapshot\n  output_list_on: 1\n  output_list: output_times.txt\n"
+      << "Snapshots:\n  basename: snapshot\n"
+      << (uniform ? "  time_first: 0\n  delta_time: " + num(dt_out) + "\n"
+                  : "  output_list_on: 1\n  output_list: output_times.txt   # SWIFT writes no t = 0 snapshot then\n")
       << "Statistics:\n  delta_time: " << num(dt_out) << "\n"
       << "SPH:\n  resolution_eta: " << num(swift_eta(neighbours_of(st), sc.dim, kg))
       << "   # the harness's neighbour number " << neighbours_of(st)
@@ -334,17 +340,17 @@ void export_scene(const ExportRequest& rq, std::ostream& log) {
     XdmfMesh m;
     for (int a = 0; a < 3; ++a) {
       m.n[a] = a < sc.dim ? shape[a] : 1;
-      m.lo[a] = a < sc.dim ? sc.box.lo[a] : 0.0;
       m.dx[a] = a < sc.dim ? sc.box.length(a) / shape[a] : sc.box.length(0) / shape[0];
+      m.lo[a] = a < sc.dim ? sc.box.lo[a] : -0.5 * m.dx[a];  // one cell centred on 0, as in athinput
     }
     AthdfLayout L;
     L.cons = true;
     L.blocks = req.meshblocks;
     for (int ax = 0; ax < 3; ++ax)
       if (L.blocks[ax] < 1 || m.n[ax] % L.blocks[ax])
-        throw ConfigError("command line", "meshblocks",
-                          "meshblocks per axis that divide the mesh's " + std::to_string(m.n[ax]) + " cells along " +
-                              "xyz"[ax]);
+        throw ConfigError(
+            "command line", "meshblocks",
+            "meshblocks per axis that divide the mesh's " + std::to_string(m.n[ax]) + " cells along " + "xyz"[ax]);
     L.gamma = sc.gamma;
     write_athdf_blocks((out / "ics.athdf").string(), st.snap, m, 0, L);
     configure = "python3 configure.py --prob=from_array --coord=cartesian --eos=adiabatic --flux=hllc -hdf5 -h5double";
@@ -352,8 +358,8 @@ void export_scene(const ExportRequest& rq, std::ostream& log) {
     std::ostringstream a;
     a << "<comment>\nproblem = hydrobench export " << sc.name << " (N " << sc.n << ", tier " << sc.tier
       << ")\nconfigure = " << configure << "\n\n<job>\nproblem_id = " << sc.name
-      << "\n\n<output1>\nfile_type = hdf5\nvariable = prim\ndt = " << num(dt_out)
-      << "\n\n<time>\ncfl_number = " << num(st.options.all().value("cfl", 0.4))
+      << "\n\n<output1>\nfile_type = hdf5\nvariable = prim\ndata_format = double\nghost_zones = false\ndt = "
+      << num(dt_out) << "\n\n<time>\ncfl_number = " << num(st.options.all().value("cfl", 0.4))
       << "\nnlim = -1\ntlim = " << num(sc.t_end) << "\nintegrator = vl2\nxorder = 2\nncycle_out = 100\n\n<mesh>\n";
     for (int ax = 0; ax < 3; ++ax) {
       const int k = ax + 1;
@@ -364,8 +370,7 @@ void export_scene(const ExportRequest& rq, std::ostream& log) {
         << "_bc = " << (ax < sc.dim ? bc[int(sc.boundary[ax].hi.kind)] : "periodic") << "\n";
     }
     a << "\n<meshblock>\nnx1 = " << m.n[0] / L.blocks[0] << "\nnx2 = " << m.n[1] / L.blocks[1]
-      << "\nnx3 = " << m.n[2] / L.blocks[2]
-      << "\n\n<hydro>\ngamma = " << num(sc.gamma)
+      << "\nnx3 = " << m.n[2] / L.blocks[2] << "\n\n<hydro>\ngamma = " << num(sc.gamma)
       << "\n\n<problem>\ninput_filename = ics.athdf\ndataset_cons = cons\nindex_dens = 0\n"
       << "index_etot = 1\nindex_mom1 = 2\nindex_mom2 = 3\nindex_mom3 = 4\n"
       << "dataset_b1 = none   # read only with MHD, but required\ndataset_b2 = none\ndataset_b3 = none\n";
@@ -402,16 +407,16 @@ void export_scene(const ExportRequest& rq, std::ostream& log) {
 
 int export_cli(const std::vector<std::string>& a) {
   using K = FlagSpec::Kind;
-  const Args args(
-      a, {{"--code"},
+  const Args args(a,
+                  {{"--code"},
                    {"--n"},
                    {"--tier"},
                    {"--set", K::repeated},
                    {"--solver"},
                    {"--opt", K::repeated},
                    {"--meshblocks"},
-                   {"--out"}}, 1,
-      "see hydrobench export --help");
+                   {"--out"}},
+                  1, "see hydrobench export --help");
   if (args.positionals().empty())
     throw ConfigError("command line", "scene", "a scene name or file (hydrobench list scenes)");
   ExportRequest r;

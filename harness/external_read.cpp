@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <numeric>
 
@@ -170,8 +171,14 @@ ExternalSnapshot read_particles(File& F, const Scene& scene) {
   }
   if (F.has_attr("RuntimePars", "PeriodicBoundariesOn"))
     e.periodic = F.number("RuntimePars", "PeriodicBoundariesOn") != 0;
-  if (F.has_attr("Parameters", "InitialConditions:periodic"))
-    e.periodic = F.number("Parameters", "InitialConditions:periodic") != 0;
+  // SWIFT stores every parameter as a string ("1").
+  if (F.has_attr("Parameters", "InitialConditions:periodic")) {
+    H5::Attribute at = F.attribute("Parameters", "InitialConditions:periodic");
+    const std::string v = at.getTypeClass() == H5T_STRING
+                              ? F.strings("Parameters", "InitialConditions:periodic")[0]
+                              : std::to_string(F.number("Parameters", "InitialConditions:periodic"));
+    e.periodic = std::atof(v.c_str()) != 0;
+  }
   if (e.periodic == 0 && scene.all_periodic())
     throw ConfigError(F.path, "Parameters/InitialConditions:periodic", "a periodic box (scene " + scene.name + ")");
 

@@ -199,14 +199,13 @@ ExternalSnapshot read_particles(File& F, const Scene& scene) {
   const auto P = p_name.empty() ? std::vector<double>() : F.column(p_name, n, 1);
   const std::string vol_name = F.field({"Volumes", "Volume"}, false);
   const auto vol = vol_name.empty() ? std::vector<double>() : F.column(vol_name, n, 1);
-  std::vector<double> ids(n);
   {
     // IDs as integers: uint64 does not survive a trip through double above 2^53.
     const std::string id_name = F.field({"ParticleIDs"});
     H5::DataSet ds = F.f.openDataSet(id_name);
-    std::vector<std::uint64_t> raw(n);
     if (std::size_t(ds.getSpace().getSimpleExtentNpoints()) != n)
       throw ConfigError(F.path, id_name, std::to_string(n) + " values (one per particle)");
+    std::vector<std::uint64_t> raw(n);
     if (n) ds.read(raw.data(), H5::PredType::NATIVE_UINT64);
     e.snap.id = raw;
   }
@@ -253,7 +252,11 @@ ExternalSnapshot read_athdf(File& F, const Scene& scene) {
   const auto mb = F.numbers("/", "MeshBlockSize");
   if (root.size() != 3 || mb.size() != 3) throw ConfigError(F.path, "RootGridSize", "three sizes (and MeshBlockSize)");
   int nroot[3], nmb[3];
-  for (int a = 0; a < 3; ++a) nroot[a] = int(root[a]), nmb[a] = int(mb[a]);
+  for (int a = 0; a < 3; ++a) {
+    if (!(root[a] >= 1 && root[a] <= 1 << 20 && mb[a] >= 1 && mb[a] <= 1 << 20))
+      throw ConfigError(F.path, root[a] >= 1 ? "MeshBlockSize" : "RootGridSize", "positive cell counts");
+    nroot[a] = int(root[a]), nmb[a] = int(mb[a]);
+  }
   e.file_dim = 1 + (nroot[1] > 1) + (nroot[2] > 1);
   check_dim(e, scene, "RootGridSize");
   const char* rg[3] = {"RootGridX1", "RootGridX2", "RootGridX3"};
@@ -280,7 +283,12 @@ ExternalSnapshot read_athdf(File& F, const Scene& scene) {
   }
   int nblocks[3] = {1, 1, 1};
   for (std::size_t b = 0; b < nb; ++b)
-    for (int a = 0; a < 3; ++a) nblocks[a] = std::max(nblocks[a], int(loc[3 * b + a]) + 1);
+    for (int a = 0; a < 3; ++a) {
+      const double l = loc[3 * b + a];
+      if (!(l >= 0 && l < nroot[a]) || l != std::floor(l))
+        throw ConfigError(F.path, "LogicalLocations", "block locations within the root grid");
+      nblocks[a] = std::max(nblocks[a], int(l) + 1);
+    }
   int active[3], ghost[3];
   for (int a = 0; a < 3; ++a) {
     if (nroot[a] % nblocks[a]) throw ConfigError(F.path, "LogicalLocations", "blocks that tile RootGridSize");
@@ -291,8 +299,16 @@ ExternalSnapshot read_athdf(File& F, const Scene& scene) {
   }
   e.meshblocks = int(nb);
   e.ghost_zones = ghost[0];
-  if (nblocks[0] * nblocks[1] * nblocks[2] != int(nb))
-    throw ConfigError(F.path, "LogicalLocations", "every block of the uniform mesh once");
+  {
+    std::vector<char> seen(std::size_t(nblocks[0]) * nblocks[1] * nblocks[2], 0);
+    for (std::size_t b = 0; b < nb && seen.size() == nb; ++b) {
+      char& s = seen[(std::size_t(loc[3 * b + 2]) * nblocks[1] + std::size_t(loc[3 * b + 1])) * nblocks[0] +
+                     std::size_t(loc[3 * b])];
+      if (s) throw ConfigError(F.path, "LogicalLocations", "every block of the uniform mesh once (a block twice)");
+      s = 1;
+    }
+    if (seen.size() != nb) throw ConfigError(F.path, "LogicalLocations", "every block of the uniform mesh once");
+  }
 
   // Which dataset holds which variable: DatasetNames x NumVariables against VariableNames.
   const auto dsets = F.strings("/", "DatasetNames");

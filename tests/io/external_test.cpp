@@ -223,7 +223,8 @@ TEST(ExportScore, TheExactSolverRewrittenInEveryFormatScoresPerfectly) {
       const json F =
           score({files[0], (d.path() / (tag + "_f.hdf5")).string()}, "noh_2d", 16, d.path() / ("f_" + tag), tag);
       EXPECT_EQ(F["external"][1]["precision"], "float");
-      EXPECT_NEAR(F["summary"]["l1_rel_density"].get<double>(), e.results["summary"]["l1_rel_density"].get<double>(), 1e-5);
+      EXPECT_NEAR(F["summary"]["l1_rel_density"].get<double>(), e.results["summary"]["l1_rel_density"].get<double>(),
+                  1e-5);
     }
   }
   const ExactRun e = exact_run("gresho", 16, "cells");
@@ -320,6 +321,17 @@ TEST(ExportScore, BadFilesAndRefusedBoundariesAreExit2NamingFileAndField) {
   EXPECT_EQ(r.code, 2) << r.text;
   EXPECT_NE(r.text.find("cut.hdf5"), std::string::npos) << r.text;
   EXPECT_FALSE(fs::exists(dir + "/s5/results.json"));  // nothing half-written
+  // An Athena++ file whose blocks overlap (a logical location twice): refused, not read out of place.
+  r = hydrobench_command("export gresho --code athena++ --n 16 --meshblocks 2,2 --out " + dir + "/ab");
+  ASSERT_EQ(r.code, 0) << r.text;
+  {
+    H5::H5File f(dir + "/ab/ics.athdf", H5F_ACC_RDWR);
+    const std::int64_t twice[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0};
+    f.openDataSet("LogicalLocations").write(twice, H5::PredType::NATIVE_INT64);
+  }
+  r = hydrobench_command("score " + dir + "/ab/ics.athdf --scene gresho --n 16 --out " + dir + "/s6");
+  EXPECT_EQ(r.code, 2) << r.text;
+  EXPECT_NE(r.text.find("ics.athdf: LogicalLocations"), std::string::npos) << r.text;
   // An Athena++ file with a block that does not tile the mesh.
   r = hydrobench_command("export sod --code athena++ --n 64 --meshblocks 3 --out " + dir + "/a");
   EXPECT_EQ(r.code, 2) << r.text;

@@ -136,6 +136,41 @@ void check_side(const std::string& path, const std::string& key, double file, do
                       what + " " + std::to_string(scene) + " (the scene's box), found " + std::to_string(file));
 }
 
+// The particle fields of one file, appended to what earlier parts gave.
+struct Columns {
+  std::vector<double> x, v, m, rho, u, h, P, vol;
+  std::vector<std::uint64_t> id;
+  std::string rho_name;
+};
+
+void read_columns(File& F, std::size_t n, Columns& c, std::string* precision) {
+  auto append = [](std::vector<double>& to, std::vector<double> from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  append(c.x, F.column(F.field({"Coordinates"}), n, 3));
+  append(c.v, F.column(F.field({"Velocities"}), n, 3));
+  append(c.m, F.column(F.field({"Masses"}), n, 1));
+  c.rho_name = F.field({"Densities", "Density"});
+  append(c.rho, F.column(c.rho_name, n, 1, precision));
+  append(c.u, F.column(F.field({"InternalEnergies", "InternalEnergy"}), n, 1));
+  append(c.h, F.column(F.field({"SmoothingLengths", "SmoothingLength"}), n, 1));
+  // Pressure and volume are optional, but all parts or none: a mix would misalign the columns.
+  const std::string p_name = F.field({"Pressures", "Pressure"}, false);
+  if (!p_name.empty() && c.P.size() == c.m.size() - n) append(c.P, F.column(p_name, n, 1));
+  if (c.P.size() != c.m.size()) c.P.clear();
+  const std::string vol_name = F.field({"Volumes", "Volume"}, false);
+  if (!vol_name.empty() && c.vol.size() == c.m.size() - n) append(c.vol, F.column(vol_name, n, 1));
+  if (c.vol.size() != c.m.size()) c.vol.clear();
+  // IDs as integers: uint64 does not survive a trip through double above 2^53.
+  const std::string id_name = F.field({"ParticleIDs"});
+  H5::DataSet ds = F.f.openDataSet(id_name);
+  if (std::size_t(ds.getSpace().getSimpleExtentNpoints()) != n)
+    throw ConfigError(F.path, id_name, std::to_string(n) + " values (one per particle)");
+  std::vector<std::uint64_t> raw(n);
+  if (n) ds.read(raw.data(), H5::PredType::NATIVE_UINT64);
+  c.id.insert(c.id.end(), raw.begin(), raw.end());
+}
+
 ExternalSnapshot read_particles(File& F, const Scene& scene) {
   ExternalSnapshot e;
   e.path = F.path;
@@ -148,7 +183,7 @@ ExternalSnapshot read_particles(File& F, const Scene& scene) {
     throw ConfigError(F.path, "Header/Time", "attribute present (the snapshot's time)");
   const auto nt = F.numbers("Header", "NumPart_ThisFile");
   if (nt.empty() || nt[0] < 0) throw ConfigError(F.path, "Header/NumPart_ThisFile", "gas particles in entry 0");
-  const std::size_t n = std::size_t(nt[0]);
+  std::size_t n = std::size_t(nt[0]);
   e.file_dim = ours                                         ? int(F.number("Header", "HydrobenchDimension"))
                : swift && F.has_attr("Header", "Dimension") ? int(F.number("Header", "Dimension"))
                                                             : 0;
@@ -187,28 +222,41 @@ ExternalSnapshot read_particles(File& F, const Scene& scene) {
     const auto o = F.numbers("Header", "HydrobenchOrigin");
     if (o.size() == 3) origin = {o[0], o[1], o[2]};
   }
-  const auto x = F.column(F.field({"Coordinates"}), n, 3);
-  const auto v = F.column(F.field({"Velocities"}), n, 3);
-  const auto m = F.column(F.field({"Masses"}), n, 1);
-  const std::string rho_name = F.field({"Densities", "Density"});
-  const auto rho = F.column(rho_name, n, 1, &e.precision);
-  const auto u = F.column(F.field({"InternalEnergies", "InternalEnergy"}), n, 1);
-  const std::string h_name = F.field({"SmoothingLengths", "SmoothingLength"});
-  const auto h = F.column(h_name, n, 1);
-  const std::string p_name = F.field({"Pressures", "Pressure"}, false);
-  const auto P = p_name.empty() ? std::vector<double>() : F.column(p_name, n, 1);
-  const std::string vol_name = F.field({"Volumes", "Volume"}, false);
-  const auto vol = vol_name.empty() ? std::vector<double>() : F.column(vol_name, n, 1);
-  {
-    // IDs as integers: uint64 does not survive a trip through double above 2^53.
-    const std::string id_name = F.field({"ParticleIDs"});
-    H5::DataSet ds = F.f.openDataSet(id_name);
-    if (std::size_t(ds.getSpace().getSimpleExtentNpoints()) != n)
-      throw ConfigError(F.path, id_name, std::to_string(n) + " values (one per particle)");
-    std::vector<std::uint64_t> raw(n);
-    if (n) ds.read(raw.data(), H5::PredType::NATIVE_UINT64);
-    e.snap.id = raw;
+  // A snapshot split over several files (GADGET / GIZMO with MPI: NAME.0.hdf5, NAME.1.hdf5, ...): every
+  // part is read, in order, and the parts must add up to NumPart_Total.
+  const int nfiles = F.has_attr("Header", "NumFilesPerSnapshot") ? int(F.number("Header", "NumFilesPerSnapshot")) : 1;
+  std::uint64_t total = n;
+  if (F.has_attr("Header", "NumPart_Total")) {
+    total = std::uint64_t(F.numbers("Header", "NumPart_Total")[0]);
+    if (F.has_attr("Header", "NumPart_Total_HighWord"))
+      total += std::uint64_t(F.numbers("Header", "NumPart_Total_HighWord")[0]) << 32;
   }
+  std::vector<std::string> parts = {F.path};
+  if (nfiles > 1) {
+    const std::string tail = ".0.hdf5";
+    if (nfiles > 4096 || F.path.size() < tail.size() || F.path.compare(F.path.size() - tail.size(), tail.size(), tail))
+      throw ConfigError(F.path, "Header/NumFilesPerSnapshot",
+                        "a file NAME.0.hdf5, the first of the " + std::to_string(nfiles) + " parts of the snapshot");
+    const std::string stem = F.path.substr(0, F.path.size() - tail.size());
+    for (int k = 1; k < nfiles; ++k) parts.push_back(stem + "." + std::to_string(k) + ".hdf5");
+  }
+  Columns c;
+  read_columns(F, n, c, &e.precision);
+  for (std::size_t k = 1; k < parts.size(); ++k) {
+    File part(parts[k]);
+    const auto pn = part.numbers("Header", "NumPart_ThisFile");
+    if (pn.empty() || pn[0] < 0) throw ConfigError(part.path, "Header/NumPart_ThisFile", "gas particles in entry 0");
+    read_columns(part, std::size_t(pn[0]), c, nullptr);
+  }
+  if (c.id.size() != total)
+    throw ConfigError(F.path, "Header/NumPart_Total",
+                      std::to_string(total) + " particles in the snapshot's " + std::to_string(parts.size()) +
+                          " file(s), found " + std::to_string(c.id.size()));
+  n = c.id.size();
+  e.files = int(parts.size());
+  const auto &x = c.x, &v = c.v, &m = c.m, &rho = c.rho, &u = c.u, &h = c.h, &P = c.P, &vol = c.vol;
+  const std::string rho_name = c.rho_name;
+  e.snap.id = c.id;
   // SWIFT's h is its kernel's h; the metrics' (and GADGET's) is the support radius H.
   double h_to_support = 1;
   if (swift) {

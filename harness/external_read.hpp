@@ -6,7 +6,9 @@
 //    (HydroScheme/"Kernel gamma" when the file says, else the cubic spline's for its dimension);
 //    hydrobench's own snapshots (Header/HydrobenchDimension) store H itself.
 //  - GADGET / GIZMO HDF5 (scalar BoxSize, no Dimension): singular names (Density, InternalEnergy,
-//    SmoothingLength = the kernel's support radius, GADGET's convention).
+//    SmoothingLength = the kernel's support radius, GADGET's convention). A snapshot split over
+//    NumFilesPerSnapshot files is read whole from its first part, NAME.0.hdf5; the parts must add up
+//    to NumPart_Total (a single file's too).
 //  - Athena++ .athdf (root RootGridSize): "prim" (rho, press, vel1-3) or "cons" (dens, Etot,
 //    mom1-3), single or double precision, any number of meshblocks of a uniform mesh (Levels all 0),
 //    with or without ghost zones; the blocks are assembled into the global array, x fastest, first.
@@ -32,6 +34,7 @@ struct ExternalSnapshot {
   bool box_is_largest_side = false;  // GADGET: one BoxSize, the largest side
   int periodic = -1;                 // 1 / 0 as the file states, -1 unknown
   int meshblocks = 0, ghost_zones = 0;
+  int files = 1;  // a particle snapshot split over NAME.0.hdf5 ... NAME.(k-1).hdf5 (GADGET / GIZMO with MPI)
   std::string precision;  // "float" or "double" (of the density field)
 };
 

@@ -190,6 +190,7 @@ json score_snapshots(const ScoreRequest& rq) {
                    {"precision", e.precision},
                    {"meshblocks", e.meshblocks},
                    {"ghost_zones", e.ghost_zones},
+                   {"files", e.files},
                    {"elements", e.snap.size()}});
   }
   R["external"] = ext;

@@ -67,7 +67,10 @@ json score(const std::vector<std::string>& files, const std::string& scene, int 
 
 // A snapshot in SWIFT's output layout (plural names, SWIFT's h, coordinates from the box corner) or
 // GADGET's (singular names, support radius, scalar BoxSize, no Dimension), in float or double.
-void write_particles(const std::string& path, const Snapshot& s, const hb::Scene& sc, bool swift, bool single) {
+// Particles [begin, end) of s (all by default), as one of `nfiles` parts of the snapshot.
+void write_particles(const std::string& path, const Snapshot& s, const hb::Scene& sc, bool swift, bool single,
+                     std::size_t begin = 0, std::size_t end = std::size_t(-1), int nfiles = 1) {
+  end = std::min(end, s.size());
   H5::H5File f(path, H5F_ACC_TRUNC);
   H5::Group h = f.createGroup("Header");
   auto attr = [](H5::Group& g, const char* name, std::vector<double> v) {
@@ -77,7 +80,7 @@ void write_particles(const std::string& path, const Snapshot& s, const hb::Scene
   };
   double largest = 0;
   for (int a = 0; a < sc.dim; ++a) largest = std::max(largest, sc.box.length(a));
-  const double n = double(s.size());
+  const double n = double(end - begin), total = double(s.size());
   if (swift) {
     attr(h, "BoxSize",
          {sc.box.length(0), sc.dim > 1 ? sc.box.length(1) : largest, sc.dim > 2 ? sc.box.length(2) : largest});
@@ -91,7 +94,8 @@ void write_particles(const std::string& path, const Snapshot& s, const hb::Scene
   }
   attr(h, "Time", {s.time});
   attr(h, "NumPart_ThisFile", {n, 0, 0, 0, 0, 0});
-  attr(h, "NumPart_Total", {n, 0, 0, 0, 0, 0});
+  attr(h, "NumPart_Total", {total, 0, 0, 0, 0, 0});
+  attr(h, "NumFilesPerSnapshot", {double(nfiles)});
   H5::Group p = f.createGroup("PartType0");
   const auto type = single ? H5::PredType::IEEE_F32LE : H5::PredType::IEEE_F64LE;
   auto col = [&](const char* name, std::vector<double> v, hsize_t cols) {
@@ -101,7 +105,7 @@ void write_particles(const std::string& path, const Snapshot& s, const hb::Scene
   std::vector<double> x, v, m, rho, u, hh, P;
   const double kg = swift ? hb::swift_kernel_gamma("cubic", sc.dim) : 1.0;
   // Reverse order: SWIFT writes particles in no particular order; the reader sorts by ID.
-  for (std::size_t k = s.size(); k-- > 0;) {
+  for (std::size_t k = end; k-- > begin;) {
     for (int a = 0; a < 3; ++a) {
       x.push_back(a < sc.dim ? s.x[k][a] - sc.box.lo[a] : 0.0);
       v.push_back(s.v[k][a]);
@@ -120,7 +124,7 @@ void write_particles(const std::string& path, const Snapshot& s, const hb::Scene
   col(swift ? "SmoothingLengths" : "SmoothingLength", hh, 1);
   if (swift) col("Pressures", P, 1);
   std::vector<std::uint64_t> ids;
-  for (std::size_t k = s.size(); k-- > 0;) ids.push_back(s.id[k]);
+  for (std::size_t k = end; k-- > begin;) ids.push_back(s.id[k]);
   const hsize_t dn = ids.size();
   p.createDataSet("ParticleIDs", H5::PredType::STD_U64LE, H5::DataSpace(1, &dn))
       .write(ids.data(), H5::PredType::NATIVE_UINT64);
@@ -225,6 +229,32 @@ TEST(ExportScore, TheExactSolverRewrittenInEveryFormatScoresPerfectly) {
       EXPECT_EQ(F["external"][1]["precision"], "float");
       EXPECT_NEAR(F["summary"]["l1_rel_density"].get<double>(), e.results["summary"]["l1_rel_density"].get<double>(),
                   1e-5);
+      if (!swift) {
+        // GADGET / GIZMO with MPI: the last output split over 3 files scores as the whole one.
+        const std::size_t N = e.outputs.back().size();
+        for (int part = 0; part < 3; ++part)
+          write_particles((d.path() / ("split." + std::to_string(part) + ".hdf5")).string(), e.outputs.back(), e.scene,
+                          false, false, part * N / 3, (part + 1) * N / 3, 3);
+        const json S = score({files[0], (d.path() / "split.0.hdf5").string()}, "noh_2d", 16, d.path() / "split", tag);
+        EXPECT_EQ(S["external"][1]["files"], 3);
+        expect_metrics_equal(S["outputs"][1]["metrics"], R["outputs"].back()["metrics"], 0.0, "split");
+        // a part missing: exit 2 naming it
+        fs::remove(d.path() / "split.2.hdf5");
+        try {
+          score({(d.path() / "split.0.hdf5").string()}, "noh_2d", 16, d.path() / "split2", tag);
+          ADD_FAILURE() << "a snapshot with a part missing was scored";
+        } catch (const hb::ConfigError& x) {
+          EXPECT_NE(x.file().find("split.2.hdf5"), std::string::npos) << x.what();
+        }
+        // one file that says it is not the whole snapshot
+        write_particles((d.path() / "partial.hdf5").string(), e.outputs.back(), e.scene, false, false, 0, N / 2, 1);
+        try {
+          score({(d.path() / "partial.hdf5").string()}, "noh_2d", 16, d.path() / "partial", tag);
+          ADD_FAILURE() << "a partial snapshot was scored";
+        } catch (const hb::ConfigError& x) {
+          EXPECT_EQ(x.key(), "Header/NumPart_Total") << x.what();
+        }
+      }
     }
   }
   const ExactRun e = exact_run("gresho", 16, "cells");

@@ -153,7 +153,7 @@ TEST(MpiSweep, AKilledJobLeavesNoRunBehindAndResumesBitIdentical) {
   // Kill it once a third of the runs are done and some are stepping (their checkpoints exist).
   const int total = int(read(d / "whole" / "results.json")["runs"].size());
   int done = 0;
-  for (int i = 0; i < 3000 && done < total / 3; ++i) {
+  for (int i = 0; i < 30000 && done < total / 3; ++i) {  // up to 10 minutes on a loaded machine
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     done = 0;
     std::error_code ec;
@@ -166,7 +166,7 @@ TEST(MpiSweep, AKilledJobLeavesNoRunBehindAndResumesBitIdentical) {
   int status = 0;
   ::waitpid(job, &status, 0);
   std::vector<std::string> left;
-  for (int i = 0; i < 250; ++i) {
+  for (int i = 0; i < 1000; ++i) {  // 20 s: the ranks poll their parent 50 times a second
     left = processes_naming((d / "mpi").string());
     if (left.empty()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

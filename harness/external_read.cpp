@@ -283,9 +283,16 @@ ExternalSnapshot read_particles(File& F, const Scene& scene) {
     s.volume[k] = vol.empty() ? m[i] / rho[i] : vol[i];
     s.h[k] = h[i] * h_to_support;
     s.id[k] = id[i];
-    if (!(rho[i] > 0) || !std::isfinite(u[i]))
+    if (!(rho[i] > 0) || !std::isfinite(rho[i]) || !std::isfinite(u[i]))
       throw ConfigError(F.path, rho_name,
                         "positive densities and finite energies (particle id " + std::to_string(id[i]) + ")");
+    bool finite = m[i] > 0 && std::isfinite(m[i]) && std::isfinite(s.h[k]) && std::isfinite(s.P[k]);
+    for (int a = 0; a < 3; ++a) finite = finite && std::isfinite(s.x[k][a]) && std::isfinite(s.v[k][a]);
+    if (!finite)
+      throw ConfigError(F.path, "PartType0",
+                        "finite coordinates, velocities, smoothing lengths and pressures and positive masses "
+                        "(particle id " +
+                            std::to_string(id[i]) + ")");
   }
   return e;
 }
@@ -417,9 +424,11 @@ ExternalSnapshot read_athdf(File& F, const Scene& scene) {
             x[a] = lo[a] + (I[a] + 0.5) * dx[a];
           }
           const double P = prim ? cell("press", b, i, j, kk) : g1 * (cell("Etot", b, i, j, kk) - ke);
-          if (!(rho > 0) || !std::isfinite(P))
+          bool finite = std::isfinite(rho) && std::isfinite(P);
+          for (int a = 0; a < scene.dim; ++a) finite = finite && std::isfinite(v[a]);
+          if (!(rho > 0) || !finite)
             throw ConfigError(F.path, prim ? "prim" : "cons",
-                              "positive densities and finite pressures (cell " + std::to_string(c) + ")");
+                              "positive densities, finite pressures and velocities (cell " + std::to_string(c) + ")");
           s.x[c] = x;
           s.v[c] = v;
           s.rho[c] = rho;

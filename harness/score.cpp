@@ -42,6 +42,9 @@ std::string utc_now() {
 // t = 0 is the initial state, always allowed.
 double scene_time_of(const ExternalSnapshot& e, const Scene& sc) {
   const double t = e.snap.time;
+  if (!std::isfinite(t))
+    throw ConfigError(e.path, e.format == "athena++" ? "Time" : "Header/Time",
+                      "a finite time, found " + std::to_string(t));
   if (std::abs(t) <= 1e-12 * sc.t_end) return 0.0;
   std::size_t best = 0;
   for (std::size_t k = 1; k < sc.outputs.size(); ++k)

@@ -27,18 +27,20 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
-# Provenance baked into results JSON.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE HB_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT HB_GIT_COMMIT)
-  set(HB_GIT_COMMIT "unknown")
-endif()
+# Provenance baked into results JSON: the commit at every build (cmake/build_info.cmake), the rest
+# at configure time.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(HB_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
 if(HB_NATIVE)
   set(HB_CXX_FLAGS "${HB_CXX_FLAGS} -march=native")
 endif()
-configure_file(harness/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
+set(_build_info_args -DSRC_DIR=${CMAKE_SOURCE_DIR} -DIN=${CMAKE_SOURCE_DIR}/harness/build_info.hpp.in
+    -DOUT=${CMAKE_BINARY_DIR}/generated/build_info.hpp -DPROJECT_VERSION=${PROJECT_VERSION}
+    -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID} -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION}
+    "-DHB_CXX_FLAGS=${HB_CXX_FLAGS}" -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${_build_info_args} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake)
+add_custom_target(hb_build_info ALL COMMAND ${CMAKE_COMMAND} ${_build_info_args} -P
+                  ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/build_info.hpp)
 
 function(hb_library name)
   cmake_parse_arguments(A "" "" "DIRS;DEPS;EXCLUDE" ${ARGN})
@@ -89,6 +91,7 @@ endforeach()
 hb_library(hb_harness DIRS harness harness/metrics EXCLUDE "harness/main\\.cpp$"
            DEPS ${HB_SOLVER_LIBS} hb_core HDF5::HDF5)
 target_compile_definitions(hb_harness PUBLIC HB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(hb_harness hb_build_info)
 # MPI (libopenmpi-dev) for `mpirun -n K hydrobench sweep` (harness/mpi_sweep.hpp); without it the
 # build works and a sweep under mpirun says it has no MPI.
 find_package(MPI COMPONENTS CXX QUIET)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Keeps the finished runs of a standard-tier sweep that runs in pieces (issue 25).
 
-    scripts/standard_piece.py SWEEP_DIR HYDROBENCH [--out docs/standard-tier]
+    scripts/standard_piece.py SWEEP_DIR HYDROBENCH [--out docs/standard-tier] [--built-at COMMIT]
 
 Copies every finished run's results.json (completed or failed) of SWEEP_DIR into
 OUT/runs/<run dir>/results.json, and writes OUT/README.md: per run its CPU seconds against the cost
@@ -19,11 +19,15 @@ import sys
 
 def main():
     args = sys.argv[1:]
-    out = "docs/standard-tier"
-    if "--out" in args:
-        i = args.index("--out")
-        out = args[i + 1]
-        del args[i : i + 2]
+    out, built_at = "docs/standard-tier", ""
+    for flag in ("--out", "--built-at"):
+        if flag in args:
+            i = args.index(flag)
+            if flag == "--out":
+                out = args[i + 1]
+            else:
+                built_at = args[i + 1]
+            del args[i : i + 2]
     if len(args) != 2:
         sys.exit(__doc__)
     sweep, exe = args
@@ -55,7 +59,10 @@ def main():
         "",
         f"Sweep `{sweep}` (`hydrobench sweep --tier standard --scenes {scenes} --resume`), started "
         f"{meta.get('started', '?')}, {meta.get('sessions', 1)} session(s), {meta.get('jobs', 1)} job(s); "
-        f"hydrobench commit(s) {', '.join(sorted(commits))}. {len(rows)} of {len(plan['runs'])} planned runs "
+        f"hydrobench commit(s) {', '.join(sorted(commits))}"
+        + (f" (the binary was built at {built_at}; results.json then recorded the commit the build was configured at)"
+           if built_at else "")
+        + f". {len(rows)} of {len(plan['runs'])} planned runs "
         "finished; their results.json files are in `runs/`. Predicted: the cost model "
         "(harness/cost_model.hpp) from the committed quick-tier calibration, which holds no standard-tier run.",
         "",

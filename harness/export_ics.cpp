@@ -146,17 +146,12 @@ void write_particle_ics(const std::string& path, const HarnessStart& st, bool sw
     attr_u32(h, "NumPart_Total_HighWord", {hi, 0, 0, 0, 0, 0});
     attr_doubles(h, "MassTable", std::vector<double>(6, 0.0));
     attr_u32(h, "Flag_Entropy_ICs", std::vector<std::uint32_t>(6, 0));
-    attr_scalar_double(h, "Time", 0.0);
-    attr_scalar_double(h, "Redshift", 0.0);
+    // GADGET's header flags and cosmology: no star formation, cooling, feedback or metals; a static box
+    for (const char* k : {"Flag_Sfr", "Flag_Cooling", "Flag_Feedback", "Flag_StellarAge", "Flag_Metals"})
+      attr_scalar_int(h, k, 0);
     attr_scalar_int(h, "NumFilesPerSnapshot", 1);
-    attr_scalar_int(h, "Flag_Sfr", 0);
-    attr_scalar_int(h, "Flag_Cooling", 0);
-    attr_scalar_int(h, "Flag_Feedback", 0);
-    attr_scalar_int(h, "Flag_StellarAge", 0);
-    attr_scalar_int(h, "Flag_Metals", 0);
     attr_scalar_int(h, "Flag_DoublePrecision", 1);
-    attr_scalar_double(h, "Omega0", 0.0);
-    attr_scalar_double(h, "OmegaLambda", 0.0);
+    for (const char* k : {"Omega0", "OmegaLambda", "Time", "Redshift"}) attr_scalar_double(h, k, 0.0);
     attr_scalar_double(h, "HubbleParam", 1.0);
     H5::Group u = image.file().createGroup("Units");
     for (const char* k : {"Unit length in cgs (U_L)", "Unit mass in cgs (U_M)", "Unit time in cgs (U_t)",

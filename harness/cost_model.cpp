@@ -126,10 +126,23 @@ CostPrediction CostModel::predict(const std::string& scene, const std::string& l
     const CostSample* b = nullptr;
     for (std::size_t k = 1; k < own.size() && !b; ++k)
       if (own[k]->n != a.n) b = own[k];
+    p.how = "scene";
+    if (a.steps > 0 && a.elements > 0 && elements > 0) {
+      // CPU = (CPU per element update) x elements x steps: the nearest run's rate per update, the
+      // elements asked for, and the steps scaled along the power law of the two nearest runs. The
+      // steps follow N smoothly (the CFL limit); a power law fitted to the CPU seconds themselves
+      // carries the timing noise of two runs into the exponent, which an extrapolation from the
+      // quick tier's N to the standard tier's multiplies (gresho sph 64 -> 256: 1303 predicted
+      // against 1926 measured that way, 1907 this way).
+      double step_slope = 1;
+      if (b && b->steps > 0)
+        step_slope = std::clamp(std::log(b->steps / a.steps) / std::log(double(b->n) / a.n), 0.0, 2.0);
+      p.cpu = a.cpu * (elements / a.elements) * std::pow(double(n) / a.n, step_slope);
+      return p;
+    }
     double slope = dim + 1;
     if (b) slope = std::clamp(std::log(b->cpu / a.cpu) / std::log(double(b->n) / a.n), double(dim), double(dim + 2));
     p.cpu = a.cpu * std::pow(double(n) / a.n, slope);
-    p.how = "scene";
     return p;
   }
   // 2. the configuration's rate in this dimension, the steps of the scene from any configuration

@@ -59,6 +59,17 @@ TEST(CostModel, PowerLawsArePredictedExactlyAndHeldOutRunsAreNotTheirOwnPredicti
   EXPECT_NEAR(m2.predict("gresho", "mfm", 2, 64, 4096).cpu, s2.back().cpu, 1e-9);
 }
 
+// Timing noise in one run (here the 48 run 10% slow) does not tilt an extrapolation: the steps, which
+// follow N without noise, carry the scaling, the nearest run its rate per update.
+TEST(CostModel, TimingNoiseDoesNotTiltAnExtrapolation) {
+  std::vector<CostSample> s;
+  for (int n : {16, 32, 48, 64}) s.push_back(sample("gresho", "sph", n, 2, 90, 7e5));
+  s[2].cpu *= 1.1;
+  const CostModel m(s);
+  const double exact = 90.0 * 256 * std::pow(256.0, 2) / 7e5;
+  EXPECT_NEAR(m.predict("gresho", "sph", 2, 256, std::pow(256.0, 2)).cpu, exact, 1e-9 * exact);
+}
+
 TEST(CostModel, AConfigurationNewToASceneIsPricedByItsRateAndTheStepRatio) {
   std::vector<CostSample> s;
   // sph takes 3x mfm's steps and runs at half its rate, on gresho; on sod only mfm ran

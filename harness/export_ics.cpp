@@ -17,6 +17,7 @@
 #include "harness/runner.hpp"
 #include "harness/swift_kernels.hpp"
 #include "problems/scene_loader.hpp"
+#include "solvers/common/kernels.hpp"
 #include "problems/vocabulary/errors.hpp"
 
 namespace hb {
@@ -208,10 +209,8 @@ double swift_eta(double neighbours, int dim, double kgamma) {
 double neighbours_of(const HarnessStart& st) {
   const double given = st.options.all().value("neighbours", 0.0);
   if (given > 0) return given;
-  const std::string k = st.options.all().value("kernel", std::string("cubic"));
-  const int d = st.scene.dim - 1;
-  const double cubic[3] = {4, 20, 32}, quintic[3] = {6, 40, 64}, c2[3] = {5, 40, 100}, c4[3] = {6, 60, 200};
-  return k == "quintic" ? quintic[d] : k == "wendland_c2" ? c2[d] : k == "wendland_c4" ? c4[d] : cubic[d];
+  // the solvers' own default for the kernel (solvers/common/kernels.hpp)
+  return default_neighbours(kernel_from_name(st.options.all().value("kernel", std::string("cubic"))), st.scene.dim);
 }
 
 std::string swift_scheme(const HarnessStart& st) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "solvers/common/neighbours.hpp"
+#include "solvers/common/pair_lists.hpp"
 
 namespace hb {
 
@@ -83,45 +84,27 @@ struct ActivePairs {
   // query of all n particles into a grid of all n, a second neighbour search, is not needed. The
   // lists then hold the pairs within max(H_i, H_j) at the positions the gather lists were built at.
   void build_all_active(std::size_t n, const std::vector<std::vector<NeighbourEntry>>& parts,
-                        const std::vector<std::uint32_t>& glen, int nth, bool parallel_sort) {
-    std::vector<const NeighbourEntry*> gp(n);
-    for (int t = 0; t < nth; ++t) {
-      std::size_t pos = 0;
-      for (std::size_t k = n * t / nth; k < n * (t + 1) / nth; ++k) {
-        gp[k] = parts[t].data() + pos;
-        pos += glen[k + 1];
-      }
-    }
+                        const std::vector<std::uint32_t>& glen, int nth, bool parallel) {
+    // the global step's merge of sorted lists (pair_lists.hpp): the same sorted, repeat-free lists as
+    // a sort per list, for less (sedov_thesis 64^3 mfm, a first tick's lists: 0.18 -> 0.12 CPU s)
+    std::vector<std::uint32_t> len(glen);
+    all_.build(nth, parts, len, parallel);
+    off.swap(all_.off);
+    nb.swap(all_.nb);
     slot.resize(n);
     for (std::size_t k = 0; k < n; ++k) slot[k] = std::uint32_t(k);
-    std::vector<std::uint32_t> cnt(n + 1, 0);
-    for (std::size_t k = 0; k < n; ++k) {
-      cnt[k + 1] += glen[k + 1];
-      for (const NeighbourEntry* e = gp[k]; e != gp[k] + glen[k + 1]; ++e) ++cnt[neighbour_index(*e) + 1];
-    }
-    for (std::size_t k = 0; k < n; ++k) cnt[k + 1] += cnt[k];
-    off.assign(cnt.begin(), cnt.end());
-    nb.resize(off[n]);
-    std::vector<std::uint32_t> fill(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      std::copy(gp[k], gp[k] + glen[k + 1], nb.begin() + off[k]);
-      fill[k] = off[k] + glen[k + 1];
-    }
-    for (std::size_t k = 0; k < n; ++k)
-      for (const NeighbourEntry* e = gp[k]; e != gp[k] + glen[k + 1]; ++e)
-        nb[fill[neighbour_index(*e)]++] =
-            pack_neighbour(std::uint32_t(k), ParticleDomain::inverse(neighbour_image(*e)));
-    sort_unique(n, parallel_sort);
   }
 
   std::size_t bytes() const {
     std::size_t s = 0;
     for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
     return s + grid.bytes() + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
-           xa.capacity() * sizeof(Vec3);
+           xa.capacity() * sizeof(Vec3) + all_.bytes();
   }
 
  private:
+  PairLists all_;  // build_all_active's scratch, kept between intervals
+
   // Each list sorted, its repeats removed, the lists packed back to back: the same lists for any
   // number of threads.
   void sort_unique(std::size_t na, bool parallel_sort) {

@@ -82,17 +82,18 @@ typename Meshless<Dim>::Pack Meshless<Dim>::predicted(const Pack& base, double h
 }
 
 // Folds particle i back into the box after a drift; a reflection reverses its momentum, drift
-// velocity and pending momentum alike.
+// velocity and pending momentum alike. Touches particle i only (the drift calls it in parallel);
+// returns whether it was reflected.
 template <int Dim>
-void Meshless<Dim>::fold_particle(std::size_t i) {
+bool Meshless<Dim>::fold_particle(std::size_t i) {
   Vec3 sgn{1, 1, 1};
-  if (!dom_.fold(x_[i], &sgn, false)) return;
-  ++wall_reflections_;
+  if (!dom_.fold(x_[i], &sgn, false)) return false;
   for (int a = 0; a < Dim; ++a) {
     p_[i][a] *= sgn[a];
     vdrift_[i][a] *= sgn[a];
     acc_[i][1 + a] *= sgn[a];
   }
+  return true;
 }
 
 // The ends of the steps of the active particles: accumulated fluxes applied, the entropy switch
@@ -114,7 +115,7 @@ void Meshless<Dim>::close_steps(Tick now) {
       x_[i][a] += 0.5 * dt * (v1 - vdrift_[i][a]);
       vdrift_[i][a] = v1;
     }
-    fold_particle(i);
+    wall_reflections_ += fold_particle(i);
   }
   entropy_uses_ += switched;
 }
@@ -146,10 +147,13 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
   (void)n;
 }
 
-// Every particle drifted by h from now (folded as the global step's half-step positions) into xg_.
+// Every particle drifted by h from now (folded as the global step's half-step positions) into xg_;
+// kept when xg_ already holds that drift (a bin's gradients follow its geometry at the same positions).
 template <int Dim>
 void Meshless<Dim>::group_positions(double h) {
   const std::size_t n = x_.size();
+  if (h == xg_h_ && xg_.size() == n) return;
+  xg_h_ = h;
   xg_.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t j = 0; j < n; ++j) {
@@ -179,6 +183,7 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   const std::size_t n = x_.size(), na = active_.size();
   const double c0 = cpu_seconds();
   const double t_now = tl_.time(now);
+  xg_h_ = std::numeric_limits<double>::quiet_NaN();  // the positions moved since the last tick
   t_geometry_.resize(n);
   gathered_.flat.clear();
   gathered_.start.resize(na);
@@ -333,10 +338,13 @@ double Meshless<Dim>::advance_individual(double t_stop) {
   tl_.set_now(now);
   const double t_prev = t_;
   t_ = tl_.time(now);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i)
+  std::int64_t folds = 0;
+#pragma omp parallel for schedule(static) reduction(+ : folds) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < Dim; ++a) x_[i][a] += dt * vdrift_[i][a];
-  for (std::size_t i = 0; i < n; ++i) fold_particle(i);
+    folds += fold_particle(i);
+  }
+  wall_reflections_ += folds;
   bins_.active_set(now, active_);
   is_active_.assign(n, 0);
   ap_.slot.resize(n);
@@ -345,7 +353,7 @@ double Meshless<Dim>::advance_individual(double t_stop) {
     ap_.slot[active_[k]] = std::uint32_t(k);
   }
   close_steps(now);
-  health_check();
+  health_check(&active_);  // only the active particles' conserved states changed
   sec_update_ += cpu_seconds() - c1;
   const bool last = now == TimeLine::kTicks;
   if (!last) {

@@ -196,7 +196,7 @@ class Meshless final : public ParticleBase {
   bool outside_outflow(const Vec3& x) const;
   void remove_outflowed();
   double next_dt(const Workspace& w) const;
-  void health_check() const;
+  void health_check(const std::vector<std::uint32_t>* subset = nullptr) const;  // all particles, or these
   double u_of(std::size_t i) const {
     double v2 = 0;
     for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
@@ -257,7 +257,7 @@ class Meshless final : public ParticleBase {
   void close_steps(Tick now);
   void active_fluxes(Tick now);
   Pack predicted(const Pack& base, double h_state, double h_geometry, const Vec3& x) const;
-  void fold_particle(std::size_t i);
+  bool fold_particle(std::size_t i);
   double dt_limit(std::size_t i) const;
   int mixed_slab(std::size_t i) const;       // option mixed_bins: the slab of particle i
   using Cons = std::array<double, Dim + 2>;  // mass, momentum, energy
@@ -280,7 +280,8 @@ class Meshless final : public ParticleBase {
     std::vector<std::uint32_t> glen;        // len by slot, glen[k + 1], as ActivePairs::build reads
     std::vector<std::vector<NeighbourEntry>> part;  // one part: the lists in slot order
   } gathered_;
-  std::vector<Vec3> xg_;  // positions at a group's geometry time
+  std::vector<Vec3> xg_;                                    // positions at a group's geometry time
+  double xg_h_ = std::numeric_limits<double>::quiet_NaN();  // the drift xg_ holds, within one open_steps
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
 };
 

@@ -252,18 +252,21 @@ double Meshless<Dim>::advance(double t_stop) {
 }
 
 template <int Dim>
-void Meshless<Dim>::health_check() const {
-  const std::size_t n = x_.size();
+void Meshless<Dim>::health_check(const std::vector<std::uint32_t>* subset) const {
+  const std::size_t count = subset ? subset->size() : x_.size();
+  auto at = [&](std::size_t k) { return subset ? std::size_t((*subset)[k]) : k; };
   std::int64_t bad = -1;
-#pragma omp parallel for schedule(static) reduction(max : bad) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) reduction(max : bad) if (count >= kParallelMin)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = at(k);
     bool ok = m_[i] > 0 && std::isfinite(E_[i]) && u_of(i) > 0;
     for (int a = 0; a < Dim; ++a) ok = ok && std::isfinite(p_[i][a]) && std::isfinite(x_[i][a]);
-    if (!ok) bad = std::max(bad, std::int64_t(i));
+    if (!ok) bad = std::max(bad, std::int64_t(k));
   }
   if (bad < 0) return;
   // report the first offending particle
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = at(k);
     for (int a = 0; a < Dim; ++a)
       if (!std::isfinite(p_[i][a]) || !std::isfinite(x_[i][a])) fail(i, "nan", p_[i][a]);
     if (!std::isfinite(E_[i])) fail(i, "nan", E_[i]);

@@ -8,6 +8,12 @@
 // the circumcentres of two consecutive triangles is the face dual to their shared Delaunay edge
 // (Springel 2010 §2). Area and centroid come from the fan of triangles (v, c_k, c_{k+1}).
 //
+// Canonical, so that any certified triangulation holding a cell's triangles gives the same bits (the
+// local and slab builds of tess2d_local.hpp): CGAL's flips use symbolic perturbation, so the
+// triangulation of a point set is unique even where four points are co-circular (a lattice); each
+// circumcentre is computed from its vertex of least id; a cell's fan starts at the triangle whose far
+// vertex has the least id; a cell's faces are stored in key order (mesh.hpp).
+//
 // Ghost layer check: a triangle incident to a real generator is certainly Delaunay for the full
 // (periodic or mirrored) point set if its circumdisc lies inside the box grown by the ghost width,
 // because every point of the full set inside that region is present. Otherwise the width grows by
@@ -18,7 +24,9 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
@@ -45,6 +53,50 @@ inline bool canonical(int a, int b, const GhostTransform& t) {
   for (int k = 0; k < 3; ++k)
     if (t.shift[k] != 0) return t.shift[k] > 0;
   return true;
+}
+
+// The circumcentre of a finite triangle and its radius {x, y, R}, from its vertex of least id (for
+// precision, relative to that vertex): a pure function of the triangle, whichever build holds it.
+template <class FH>
+std::array<double, 3> circumcentre(FH f) {
+  int i0 = 0;
+  for (int i = 1; i < 3; ++i)
+    if (f->vertex(i)->info() < f->vertex(i0)->info()) i0 = i;
+  const auto& p0 = f->vertex(i0)->point();
+  const auto& p1 = f->vertex(ccw(i0))->point();
+  const auto& p2 = f->vertex(cw(i0))->point();
+  const double ax = p1.x() - p0.x(), ay = p1.y() - p0.y();
+  const double bx = p2.x() - p0.x(), by = p2.y() - p0.y();
+  const double d = 2 * (ax * by - ay * bx);
+  const double a2 = ax * ax + ay * ay, b2 = bx * bx + by * by;
+  const double ux = (by * a2 - ay * b2) / d, uy = (ax * b2 - bx * a2) / d;
+  return {p0.x() + ux, p0.y() + uy, std::sqrt(ux * ux + uy * uy)};
+}
+
+// Where a cell's fan of triangles starts: the triangle whose far vertex (cw of v) has the least id
+// among the finite ones, so the order a cell's area and centroid are summed in is the triangulation's
+// and not CGAL's storage order.
+template <class T>
+typename T::Face_handle fan_start(const T& dt, typename T::Vertex_handle v) {
+  typename T::Face_circulator fc = dt.incident_faces(v), done = fc;
+  typename T::Face_handle best = fc;
+  int least = std::numeric_limits<int>::max();
+  do {
+    const auto u = fc->vertex(cw(fc->index(v)));
+    if (!dt.is_infinite(u) && u->info() < least) {
+      least = u->info();
+      best = fc;
+    }
+  } while (++fc != done);
+  return best;
+}
+
+// The faces of one cell, faces[first..], in key order (b * 64 + t, the local builds' order): a cell has
+// a handful, so an insertion sort.
+inline void sort_by_key(std::vector<Face>& faces, std::size_t first) {
+  auto key = [](const Face& f) { return (long long)f.b * 64 + f.t; };
+  for (std::size_t k = first + 1; k < faces.size(); ++k)
+    for (std::size_t q = k; q > first && key(faces[q - 1]) > key(faces[q]); --q) std::swap(faces[q - 1], faces[q]);
 }
 
 class Tessellator2D final : public Tessellator {
@@ -93,23 +145,14 @@ class Tessellator2D final : public Tessellator {
 
     const double lo0 = scene_.box.lo[0] - ghost_width, hi0 = scene_.box.hi[0] + ghost_width;
     const double lo1 = scene_.box.lo[1] - ghost_width, hi1 = scene_.box.hi[1] + ghost_width;
-    // Circumcentre of a finite face, computed once, relative to its first vertex for precision.
+    // Circumcentre of a finite face, computed once (from its vertex of least id); the ghost check.
     bool ok = true;
     auto centre = [&](DT::Face_handle f) -> int {
       if (f->info() >= 0) return f->info();
-      const Point& p0 = f->vertex(0)->point();
-      const Point& p1 = f->vertex(1)->point();
-      const Point& p2 = f->vertex(2)->point();
-      const double ax = p1.x() - p0.x(), ay = p1.y() - p0.y();
-      const double bx = p2.x() - p0.x(), by = p2.y() - p0.y();
-      const double d = 2 * (ax * by - ay * bx);
-      const double a2 = ax * ax + ay * ay, b2 = bx * bx + by * by;
-      const double ux = (by * a2 - ay * b2) / d, uy = (ax * b2 - bx * a2) / d;
-      const double rad = std::sqrt(ux * ux + uy * uy);
-      const double cx = p0.x() + ux, cy = p0.y() + uy;
-      if (!(cx - rad > lo0 && cx + rad < hi0 && cy - rad > lo1 && cy + rad < hi1)) ok = false;
+      const std::array<double, 3> c = circumcentre(f);
+      if (!(c[0] - c[2] > lo0 && c[0] + c[2] < hi0 && c[1] - c[2] > lo1 && c[1] + c[2] < hi1)) ok = false;
       f->info() = int(cc_.size());
-      cc_.push_back({cx, cy});
+      cc_.push_back(c);
       return f->info();
     };
 
@@ -125,8 +168,9 @@ class Tessellator2D final : public Tessellator {
     for (int i = 0; i < n; ++i) {
       const DT::Vertex_handle v = vh_[i];
       const double px = r[i][0], py = r[i][1];
-      const DT::Face_handle f0 = v->face();
+      const DT::Face_handle f0 = fan_start(dt_, v);
       DT::Face_handle f = f0;
+      const std::size_t first = m.faces.size();
       double area = 0, sx = 0, sy = 0, amax = 0;
       int guard = 0;
       do {
@@ -167,6 +211,7 @@ class Tessellator2D final : public Tessellator {
         f = next;
       } while (f != f0);
       if (!ok) return false;
+      sort_by_key(m.faces, first);
       if (!(area > 0)) fail_cell_volume(i, r[i], area);
       m.volume[i] = area;
       m.centroid[i] = {px + sx / area, py + sy / area, 0};
@@ -194,7 +239,7 @@ class Tessellator2D final : public Tessellator {
   Ghosts ghosts_;
   std::vector<std::pair<Point, int>> pts_;
   std::vector<DT::Vertex_handle> vh_;
-  std::vector<std::array<double, 2>> cc_;
+  std::vector<std::array<double, 3>> cc_;  // circumcentres and radii
   DT dt_;
   // Scratch of a local build (tess2d_local.hpp).
   std::vector<int> act_pts_, selected_;

@@ -2,12 +2,10 @@
 // 3D one (tess3d_local.hpp, whose comment has the argument): the points within a search radius of the
 // active generators and of their periodic images are triangulated alone, and the result is certified
 // (every triangle around an active point has its circumcircle inside the point's search disc, else
-// the disc grows by 1.5 and the new points are added). Unlike 3D, the faces are not the whole build's
-// bits: the whole 2D build computes a circumcentre from the vertex CGAL happens to store first, which
-// a smaller triangulation does not reproduce; here each circumcentre is computed from its vertex of
-// least id. So a local build is the same mesh to rounding (and deterministic: a restart and the thread
-// count change nothing), with every face taken from the side the whole build takes it from and the
-// faces in (cell, key) order. Part of the one translation unit tess2d.cpp, included after the class.
+// the disc grows by 1.5 and the new points are added). As in 3D, the faces are the whole build's
+// bits: both compute each circumcentre from its vertex of least id and sum a cell's fan from the same
+// triangle (tess2d.cpp), every face is taken from the side the whole build takes it from, and the faces
+// are in (cell, key) order as the whole build stores them. Part of the one translation unit tess2d.cpp, included after the class.
 #pragma once
 
 namespace hb::voronoi {
@@ -30,27 +28,13 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
   selected_.clear();
   grew_.assign(std::size_t(na), 0);
   vhl_.resize(std::size_t(np));
-  // The circumcentre of a finite triangle, from its vertex of least id, computed once per round.
-  auto centre = [&](DT::Face_handle f) -> const std::array<double, 2>& {
+  // The circumcentre of a finite triangle (tess2d.cpp), computed once per round: {x, y, R}.
+  auto centre = [&](DT::Face_handle f) -> const std::array<double, 3>& {
     if (f->info() < 0) {
-      int i0 = 0;
-      for (int i = 1; i < 3; ++i)
-        if (f->vertex(i)->info() < f->vertex(i0)->info()) i0 = i;
-      const Point& p0 = f->vertex(i0)->point();
-      const Point& p1 = f->vertex(ccw(i0))->point();
-      const Point& p2 = f->vertex(cw(i0))->point();
-      const double ax = p1.x() - p0.x(), ay = p1.y() - p0.y();
-      const double bx = p2.x() - p0.x(), by = p2.y() - p0.y();
-      const double d = 2 * (ax * by - ay * bx);
-      const double a2 = ax * ax + ay * ay, b2 = bx * bx + by * by;
       f->info() = int(cc_.size());
-      cc_.push_back({p0.x() + (by * a2 - ay * b2) / d, p0.y() + (ax * b2 - bx * a2) / d});
+      cc_.push_back(circumcentre(f));
     }
     return cc_[f->info()];
-  };
-  auto radius = [&](DT::Face_handle f, const std::array<double, 2>& c) {
-    const Point& p = f->vertex(0)->point();
-    return std::hypot(c[0] - p.x(), c[1] - p.y());
   };
   constexpr int kRounds = 12;
   ++local_builds;
@@ -98,8 +82,8 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
           ok = false;
           break;
         }
-        const std::array<double, 2>& c = centre(fc);
-        if (!(std::hypot(c[0] - xp[0], c[1] - xp[1]) + radius(fc, c) <= rho[k])) ok = false;
+        const std::array<double, 3>& c = centre(fc);
+        if (!(std::hypot(c[0] - xp[0], c[1] - xp[1]) + c[2] <= rho[k])) ok = false;
       } while (++fc != done);
       grew_[k] = !ok;
       if (!ok) {
@@ -117,8 +101,8 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
   for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
     if (f->info() < 0) continue;
     if (!(f->vertex(0)->info() < n || f->vertex(1)->info() < n || f->vertex(2)->info() < n)) continue;
-    const std::array<double, 2>& c = cc_[f->info()];
-    const double rad = radius(f, c);
+    const std::array<double, 3>& c = cc_[f->info()];
+    const double rad = c[2];
     if (!(c[0] - rad > lo0 && c[0] + rad < hi0 && c[1] - rad > lo1 && c[1] + rad < hi1)) return false;
   }
   images_.build(ghosts_, transforms_, active);
@@ -183,8 +167,8 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
   m.faces.clear();
   for (const Rec& q : recs) {
     const double px = q.vo->point().x(), py = q.vo->point().y();
-    const std::array<double, 2>& c0 = cc_[q.f->info()];
-    const std::array<double, 2>& c1 = cc_[q.f->neighbor(ccw(q.f->index(q.vo)))->info()];
+    const std::array<double, 3>& c0 = cc_[q.f->info()];
+    const std::array<double, 3>& c1 = cc_[q.f->neighbor(ccw(q.f->index(q.vo)))->info()];
     const double x0 = c0[0] - px, y0 = c0[1] - py, x1 = c1[0] - px, y1 = c1[1] - py;
     const double ex = x1 - x0, ey = y1 - y0;
     const double len = std::sqrt(ex * ex + ey * ey);
@@ -208,14 +192,14 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
     const DT::Vertex_handle v = vhl_[i];
     const double px = r[i][0], py = r[i][1];
     double area = 0, sx = 0, sy = 0, amax = 0;
-    DT::Face_circulator fc = dt_.incident_faces(v), done = fc;
+    const DT::Face_handle f0 = fan_start(dt_, v);  // the whole build's order (tess2d.cpp)
+    DT::Face_handle f = f0;
     do {
-      const DT::Face_handle f = fc;
       const int iv = f->index(v);
       const DT::Face_handle next = f->neighbor(ccw(iv));
       const DT::Vertex_handle u = f->vertex(cw(iv));
-      const std::array<double, 2>& c0 = cc_[f->info()];
-      const std::array<double, 2>& c1 = cc_[next->info()];
+      const std::array<double, 3>& c0 = cc_[f->info()];
+      const std::array<double, 3>& c1 = cc_[next->info()];
       const double x0 = c0[0] - px, y0 = c0[1] - py, x1 = c1[0] - px, y1 = c1[1] - py;
       const double a = 0.5 * (x0 * y1 - x1 * y0);
       area += a;
@@ -224,7 +208,8 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
       const double ex = x1 - x0, ey = y1 - y0;
       const double dx = u->point().x() - px, dy = u->point().y() - py;
       amax = std::max(amax, std::sqrt(ex * ex + ey * ey) / std::sqrt(dx * dx + dy * dy));
-    } while (++fc != done);
+      f = next;
+    } while (f != f0);
     if (!(area > 0)) fail_cell_volume(i, r[i], area);
     m.volume[i] = area;
     m.centroid[i] = {px + sx / area, py + sy / area, 0};

@@ -10,7 +10,7 @@
 //  - A smooth flow forced into mixed bins (sound_wave_2d 32^2, mixed_bins=3): L1 at most 1.2x the
 //    global-step run's (measured 0.98x).
 //  - tick_mesh=local (each tick triangulates the active cells' neighbourhoods only) gives the whole
-//    mesh's faces bit for bit in 3D: the same run; in 2D the same run to rounding.
+//    mesh's faces bit for bit, in 2D and 3D: the same run.
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run
 //    (2D, and 3D with the local mesh).
 #include <gtest/gtest.h>
@@ -98,19 +98,18 @@ TEST(VoronoiIndividualSteps, LocalTickMeshIsTheWholeMeshBitForBit) {
   ::testing::Test::RecordProperty("faces_full", full.results["counters"]["faces"].dump());
 }
 
-// In 2D the local build computes each circumcentre from its vertex of least id where the whole build
-// takes CGAL's first vertex (tess2d_local.hpp): the same mesh to rounding, so the same run to rounding
-// (measured: metrics equal to 6 digits at 64^2, energy error 2.2e-16).
-TEST(VoronoiIndividualSteps, LocalTickMesh2DIsTheWholeMeshToRounding) {
+// In 2D too (tess2d.cpp: circumcentres from their vertex of least id, each cell's fan from the same
+// triangle, faces in key order, in the whole build as in the local one).
+TEST(VoronoiIndividualSteps, LocalTickMesh2DIsTheWholeMeshBitForBit) {
   auto with = [&](const char* mesh) {
     return completed(request("voronoi", "sedov_2d", 64, {"timestep=individual", std::string("tick_mesh=") + mesh}));
   };
   const RunResult local = with("local"), full = with("full");
   EXPECT_GT(local.results["counters"]["local_mesh_builds"].get<std::int64_t>(), 100);
-  for (const char* k : {"density_jump", "shock_radius", "l1_density_profile"})
-    EXPECT_NEAR(summary(local, k), summary(full, k), 1e-6 * std::abs(summary(full, k))) << k;
-  EXPECT_LE(summary(local, "mass_rel_err"), 1e-14);
-  EXPECT_LE(summary(local, "energy_rel_err"), 1e-14);
+  ASSERT_FALSE(local.snapshots.empty());
+  ASSERT_EQ(local.snapshots.size(), full.snapshots.size());
+  for (std::size_t k = 0; k < local.snapshots.size(); ++k)
+    testing_support::expect_identical(full.snapshots[k], local.snapshots[k]);
   EXPECT_EQ(local.results["steps"], full.results["steps"]);
 }
 

@@ -161,6 +161,12 @@ class Voronoi final : public MovingMeshSolver {
   void take_step(double t_stop, int order);
   void face_fluxes(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
                    bool extrapolate, double weight, bool first);
+  void face_fluxes_by_block(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
+                            bool extrapolate, double weight, bool first, std::int64_t& hlle, std::int64_t& recon,
+                            double& t_scalar);
+  void face_fluxes_by_cell(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
+                           bool extrapolate, double weight, bool first, std::int64_t& hlle, std::int64_t& recon,
+                           double& t_scalar);
   // One face's fluxes times its area, from a to b (lab frame); lo: first order (the t^n states).
   struct FaceFlux {
     double m = 0, e = 0;

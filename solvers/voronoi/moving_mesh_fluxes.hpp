@@ -132,15 +132,34 @@ typename Voronoi<Dim>::FaceFlux Voronoi<Dim>::face_flux(const Face& f, const std
 // Fluxes through every face, times the face area (from a to b along the normal), summed into the
 // cells' dm_/dp_/de_ (and the tracer's ds_) with the pass's weight: -w A F for the face's a, +w A F
 // for its b where the face is two-sided, so each face's flux enters its two cells with opposite signs
-// (conservation to round-off). first: the sums start from zero. The faces are taken in blocks: the
-// fluxes of a block are computed in parallel into block-sized buffers, then summed in face order by
-// one thread, so the sums do not depend on the number of threads and no per-face flux array of the
-// whole mesh is held (in 3D 40 bytes a face, ~300 bytes a cell).
+// (conservation to round-off). first: the sums start from zero. Every cell adds its faces in face
+// order, whatever the thread count, so the sums do not depend on it:
+//   - one thread: the faces in blocks, each block's fluxes into block-sized buffers, then added in
+//     face order; no per-face flux array of the whole mesh is held (in 3D 40 bytes a face, ~300 bytes
+//     a cell);
+//   - several: every face's flux in parallel into arrays of the whole mesh, then every cell sums its
+//     faces (mesh.cell_faces, in face order) in parallel: the same additions in the same order.
 template <int Dim>
 void Voronoi<Dim>::face_fluxes(const std::vector<double>& rho0, const std::vector<Vec3>& v0,
                                const std::vector<double>& P0, bool extrapolate, double weight, bool first) {
   const double t0 = cpu_seconds();
   double t_scalar = 0;
+  std::int64_t hlle = 0, recon = 0;
+  constexpr int kByCellMin = 8192;  // faces from which the sums go in parallel (below, waking a thread costs more)
+  if (omp_get_max_threads() > 1 && int(mesh_.faces.size()) >= kByCellMin)
+    face_fluxes_by_cell(rho0, v0, P0, extrapolate, weight, first, hlle, recon, t_scalar);
+  else
+    face_fluxes_by_block(rho0, v0, P0, extrapolate, weight, first, hlle, recon, t_scalar);
+  hlle_fallbacks_ += hlle;
+  recon_fallbacks_ += recon;
+  sec_scalar_ += t_scalar;
+  sec_flux_ += cpu_seconds() - t0 - t_scalar;
+}
+
+template <int Dim>
+void Voronoi<Dim>::face_fluxes_by_block(const std::vector<double>& rho0, const std::vector<Vec3>& v0,
+                                        const std::vector<double>& P0, bool extrapolate, double weight, bool first,
+                                        std::int64_t& hlle, std::int64_t& recon, double& t_scalar) {
   const Mesh& m = mesh_;
   const int nf = int(m.faces.size());
   constexpr int kBlock = 4096;
@@ -154,7 +173,6 @@ void Voronoi<Dim>::face_fluxes(const std::vector<double>& rho0, const std::vecto
     std::fill(dp_.begin(), dp_.end(), Vec3{0, 0, 0});
     if (scalar_) std::fill(ds_.begin(), ds_.end(), 0.0);
   }
-  std::int64_t hlle = 0, recon = 0;
   for (int f0 = 0; f0 < nf; f0 += kBlock) {
     const int f1 = std::min(nf, f0 + kBlock);
 #pragma omp parallel for schedule(static) reduction(+ : hlle, recon)
@@ -194,10 +212,65 @@ void Voronoi<Dim>::face_fluxes(const std::vector<double>& rho0, const std::vecto
       t_scalar += cpu_seconds() - ts;
     }
   }
-  hlle_fallbacks_ += hlle;
-  recon_fallbacks_ += recon;
-  sec_scalar_ += t_scalar;
-  sec_flux_ += cpu_seconds() - t0 - t_scalar;
+}
+
+template <int Dim>
+void Voronoi<Dim>::face_fluxes_by_cell(const std::vector<double>& rho0, const std::vector<Vec3>& v0,
+                                       const std::vector<double>& P0, bool extrapolate, double weight, bool first,
+                                       std::int64_t& hlle, std::int64_t& recon, double& t_scalar) {
+  const Mesh& m = mesh_;
+  const int nf = int(m.faces.size());
+  fm_.resize(std::size_t(nf));
+  fe_.resize(std::size_t(nf));
+  fp_.resize(std::size_t(nf));
+#pragma omp parallel for schedule(static) reduction(+ : hlle, recon)
+  for (int fi = 0; fi < nf; ++fi) {
+    const Face& f = m.faces[fi];
+    const bool first_order = lo_order_ && (lo_cell_[f.a] || lo_cell_[f.b]);
+    const FaceFlux F = face_flux(f, rho0, v0, P0, extrapolate, first_order, hlle, recon);
+    fm_[fi] = F.m;
+    fp_[fi] = F.p;
+    fe_[fi] = F.e;
+  }
+  // Each cell sums its faces in face order (mesh.cell_faces), the order a loop over the faces would
+  // add them in: the same bits, in parallel.
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i) {
+    double dm = first ? 0.0 : dm_[i], de = first ? 0.0 : de_[i];
+    Vec3 dp = first ? Vec3{0, 0, 0} : dp_[i];
+    for (int k = m.cell_begin[i]; k < m.cell_begin[i + 1]; ++k) {
+      const int fi = m.cell_faces[k] >> 1;
+      const double wm = weight * fm_[fi], we = weight * fe_[fi];
+      const Vec3 wp = weight * fp_[fi];
+      if (m.cell_faces[k] & 1) {
+        dm += wm;
+        de += we;
+        dp = dp + wp;
+      } else {
+        dm -= wm;
+        de -= we;
+        dp = dp - wp;
+      }
+    }
+    dm_[i] = dm;
+    de_[i] = de;
+    dp_[i] = dp;
+  }
+  if (scalar_) {
+    // The tracer mass q_c = m c moves with the face mass flux, upwind: F_c = F_m c of the cell the
+    // mass leaves (c = q_c / m at t^n in both passes).
+    const double ts = cpu_seconds();
+    if (first) std::fill(ds_.begin(), ds_.end(), 0.0);
+    for (int fi = 0; fi < nf; ++fi) {
+      const Face& f = m.faces[fi];
+      const double fmass = fm_[fi];
+      const int up = fmass >= 0 ? f.a : f.b;
+      const double fc = weight * fmass * (qs_[up] / qm_[up]);
+      ds_[f.a] -= fc;
+      if (m.two_sided(f)) ds_[f.b] += fc;
+    }
+    t_scalar += cpu_seconds() - ts;
+  }
 }
 
 }  // namespace

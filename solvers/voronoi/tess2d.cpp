@@ -23,6 +23,8 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -42,6 +44,10 @@ using Fb = CGAL::Triangulation_face_base_with_info_2<int, K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using DT = CGAL::Delaunay_triangulation_2<K, Tds>;
 using Point = K::Point_2;
+
+constexpr int kGroupMin2D = 256;  // active points a slab of its own thread needs at least (tess2d_local.hpp)
+constexpr int kSlabMin2D = 2048;  // cells from which a whole build goes in slabs (below, a thread's wake-up costs more)
+constexpr double kSearch2D = 3.5;  // a local build's first search radius, in cell radii
 
 inline int ccw(int i) { return (i + 1) % 3; }
 inline int cw(int i) { return (i + 2) % 3; }
@@ -99,6 +105,43 @@ inline void sort_by_key(std::vector<Face>& faces, std::size_t first) {
     for (std::size_t q = k; q > first && key(faces[q - 1]) > key(faces[q]); --q) std::swap(faces[q - 1], faces[q]);
 }
 
+// One slab's local build (tess2d_local.hpp): its own triangulation (the slabs are the parallelism),
+// search, certificate, face records and cells.
+struct LocalSlab2D {
+  DT dt;
+  std::vector<int> act;  // indices into the build's active points
+  std::vector<int> sel;
+  std::vector<char> picked, grew;
+  std::vector<DT::Vertex_handle> vh;
+  std::vector<std::pair<Point, int>> pts;
+  std::vector<std::array<double, 3>> cc;
+  struct Rec {
+    long long owner, key;
+    Face f;
+  };
+  std::vector<Rec> faces;
+  struct Cell {
+    int i;
+    double area;
+    Vec3 centroid;
+    double amax;
+  };
+  std::vector<Cell> cells;
+  std::int64_t points = 0, rounds = 0;
+  bool certified = false, ghosts_ok = true, edges_ok = true;
+  double lo = 0, hi = 0, margin = 0;  // the whole mesh in slabs: the slab's x range and its margin
+};
+
+// What every slab of a local build reads (tess2d_local.hpp).
+struct LocalInput2D {
+  const std::vector<Vec3>* r;
+  const std::vector<char>* active;
+  int n, np;
+  bool band;                  // every cell active: a slab takes the points within a margin of its x range
+  double lo0, hi0, lo1, hi1;  // the box grown by the ghost width
+  double spacing;             // a mean spacing
+};
+
 class Tessellator2D final : public Tessellator {
  public:
   explicit Tessellator2D(const Scene& scene) : scene_(scene), transforms_(boundary_transforms(scene)) {}
@@ -108,6 +151,13 @@ class Tessellator2D final : public Tessellator {
     if (ghost_width <= 0) {
       const double h = std::sqrt(scene_.volume() / std::max(n, 1));
       ghost_width = 2.5 * h;
+    }
+    // From the second build on, with several threads: the whole mesh as a local build of every cell,
+    // one slab per thread (tess2d_local.hpp), the same bits.
+    if (omp_get_max_threads() > 1 && n >= kSlabMin2D && radius_hint.size() == r.size()) {
+      all_active_.assign(std::size_t(n), 1);
+      local_or_whole(r, m, scene_, 2, [&] { return try_build_local(r, all_active_, m); });
+      return;
     }
     for (int attempt = 0;; ++attempt) {
       if (try_build(r, m)) return;
@@ -225,6 +275,9 @@ class Tessellator2D final : public Tessellator {
   }
 
   bool try_build_local(const std::vector<Vec3>& r, const std::vector<char>& active, Mesh& m);  // tess2d_local.hpp
+  void slab_build(LocalSlab2D& S, const LocalInput2D& in);                                     // tess2d_slab.hpp
+  template <class Centre>
+  bool cells_and_faces(LocalSlab2D& S, const LocalInput2D& in, Centre& centre);
 
  public:
   void build_local(const std::vector<Vec3>& r, const std::vector<char>& active, Mesh& m) override {
@@ -242,10 +295,13 @@ class Tessellator2D final : public Tessellator {
   std::vector<std::array<double, 3>> cc_;  // circumcentres and radii
   DT dt_;
   // Scratch of a local build (tess2d_local.hpp).
-  std::vector<int> act_pts_, selected_;
+  std::vector<int> act_pts_, slab_of_;
   std::vector<double> search_, search_factor_;
-  std::vector<char> picked_, grew_;
-  std::vector<DT::Vertex_handle> vhl_;
+  std::vector<char> all_active_;
+  std::vector<LocalSlab2D> slabs_;
+  std::vector<std::uint32_t> face_start_, face_fill_;
+  std::vector<std::pair<double, int>> slab_x_;
+  std::vector<long long> face_keys_;
   PointGrid grid_;
   ActiveImages images_;
 };
@@ -254,6 +310,7 @@ class Tessellator2D final : public Tessellator {
 
 }  // namespace hb::voronoi
 
+#include "solvers/voronoi/tess2d_slab.hpp"
 #include "solvers/voronoi/tess2d_local.hpp"
 
 namespace hb::voronoi {

@@ -184,10 +184,12 @@ TEST(VoronoiRestart, BitIdenticalAfterInterruption) {
   restart_case("sedov", 8, {"t_end=0.05", "outputs=[0.05]"}, 3);
 }
 
-// 2D, and 3D across second-pass repairs and retried steps (sedov), where two threads also build the
-// triangulation in parallel (TBB).
+// 2D, where two threads build the mesh in two slabs (tess2d_local.hpp) and one builds it whole, and sum
+// the face fluxes by cell (at 64^2: more than 8192 faces); and 3D across second-pass repairs and
+// retried steps (sedov), where two threads also build the triangulation in parallel (TBB).
 TEST(VoronoiMesh, ResultDoesNotDependOnTheThreadCount) {
-  for (auto [name, n, dim] : {std::tuple{"gresho_boost", 24, 2}, std::tuple{"sedov", 12, 3}}) {
+  for (auto [name, n, dim] :
+       {std::tuple{"gresho_boost", 64, 2}, std::tuple{"sedov_2d", 48, 2}, std::tuple{"sedov", 12, 3}}) {
     SceneRequest sr{name, problems_dir(), "quick", n, {}};
     const Scene scene = load_scene(sr);
     Snapshot out[2];

@@ -33,6 +33,7 @@
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
 #include "solvers/voronoi/point_grid.hpp"
+#include "solvers/voronoi/slab_faces.hpp"
 
 namespace hb::voronoi {
 
@@ -299,9 +300,8 @@ class Tessellator2D final : public Tessellator {
   std::vector<double> search_, search_factor_;
   std::vector<char> all_active_;
   std::vector<LocalSlab2D> slabs_;
-  std::vector<std::uint32_t> face_start_, face_fill_;
   std::vector<std::pair<double, int>> slab_x_;
-  std::vector<long long> face_keys_;
+  SlabFaceOrder face_order_;
   PointGrid grid_;
   ActiveImages images_;
 };

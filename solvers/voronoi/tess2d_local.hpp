@@ -66,14 +66,12 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
 #pragma omp parallel for schedule(static, 1) num_threads(ns) if (ns > 1)
   for (int g = 0; g < ns; ++g) slab_build(slabs_[g], in);
   bool ok = true, ghosts_ok = true;
-  std::size_t nfaces = 0;
   for (int g = 0; g < ns; ++g) {
     const LocalSlab2D& S = slabs_[g];
     local_points += S.points;
     local_rounds += S.rounds;
     ok = ok && S.certified && S.edges_ok;
     ghosts_ok = ghosts_ok && S.ghosts_ok;
-    nfaces += S.faces.size();
   }
   if (!ok) return try_build(r, m);  // a search kept growing, or an unexpected edge: the whole mesh
   if (!ghosts_ok) return false;     // the ghost layer grows, as for the whole build
@@ -83,22 +81,6 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
   m.centroid.assign(n, Vec3{0, 0, 0});
   m.max_face_angle.assign(n, 0.0);
   m.ghosts = std::size_t(ng);
-  // The slabs' faces in (cell, key) order, as the whole build stores them: counted by owner, placed,
-  // and each owner's few sorted by key (a face's owner and key are unique, so the split changes
-  // nothing). In a band build every face's owner is a cell of the slab that made it, so the slabs
-  // count, place and copy their cells in parallel; otherwise an inactive owner can take faces from
-  // several slabs, and one thread does it.
-  const bool par = band && ns > 1;
-  std::vector<std::uint32_t>& start = face_start_;
-  start.assign(std::size_t(n) + 1, 0);
-#pragma omp parallel for schedule(static, 1) num_threads(ns) if (par)
-  for (int g = 0; g < ns; ++g)
-    for (const LocalSlab2D::Rec& q : slabs_[g].faces) ++start[std::size_t(q.owner) + 1];
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  m.faces.resize(nfaces);
-  face_keys_.resize(nfaces);
-  std::vector<std::uint32_t>& fill = face_fill_;
-  fill.assign(start.begin(), start.end() - 1);
   int bad = -1;  // the cell of least index with no positive area, whatever the split
   for (int g = 0; g < ns; ++g)
     for (const LocalSlab2D::Cell& c : slabs_[g].cells)
@@ -106,33 +88,16 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
   if (bad >= 0)
     for (const LocalSlab2D::Cell& c : slabs_[slab_of_[bad]].cells)
       if (c.i == bad) fail_cell_volume(c.i, r[c.i], c.area);
-#pragma omp parallel for schedule(static, 1) num_threads(ns) if (par)
-  for (int g = 0; g < ns; ++g) {
-    for (const LocalSlab2D::Rec& q : slabs_[g].faces) {
-      const std::uint32_t e = fill[std::size_t(q.owner)]++;
-      m.faces[e] = q.f;
-      face_keys_[e] = q.key;
-    }
+  face_order_.build(n, slabs_, ns, band, m.faces);  // in a band build each cell's faces come from its slab
+#pragma omp parallel for schedule(static, 1) num_threads(ns) if (ns > 1)
+  for (int g = 0; g < ns; ++g)
     for (const LocalSlab2D::Cell& c : slabs_[g].cells) {
       m.volume[c.i] = c.area;
       m.centroid[c.i] = c.centroid;
       m.max_face_angle[c.i] = c.amax;
       radius_hint[c.i] = std::sqrt(c.area / M_PI);
-      for (std::uint32_t k = start[c.i] + 1; k < start[c.i + 1] && par; ++k)
-        for (std::uint32_t q = k; q > start[c.i] && face_keys_[q - 1] > face_keys_[q]; --q) {
-          std::swap(face_keys_[q - 1], face_keys_[q]);
-          std::swap(m.faces[q - 1], m.faces[q]);
-        }
     }
-  }
-  if (!par)
-    for (int i = 0; i < n; ++i)
-      for (std::uint32_t k = start[i] + 1; k < start[i + 1]; ++k)
-        for (std::uint32_t q = k; q > start[i] && face_keys_[q - 1] > face_keys_[q]; --q) {
-          std::swap(face_keys_[q - 1], face_keys_[q]);
-          std::swap(m.faces[q - 1], m.faces[q]);
-        }
-  m.triangulation_bytes = grid_.bytes() + ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int));
+  m.triangulation_bytes = grid_.bytes() + face_order_.bytes() + ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int));
   for (int g = 0; g < ns; ++g) {
     const LocalSlab2D& S = slabs_[g];
     m.triangulation_bytes += S.dt.number_of_vertices() * sizeof(DT::Vertex) +

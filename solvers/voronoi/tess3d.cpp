@@ -29,6 +29,7 @@
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
 #include "solvers/voronoi/point_grid.hpp"
+#include "solvers/voronoi/slab_faces.hpp"
 
 namespace hb::voronoi {
 
@@ -297,6 +298,7 @@ class Tessellator3D final : public Tessellator {
   PointGrid grid_;
   std::vector<double> search_, search_factor_;
   std::vector<LocalSlab3D> slabs_;
+  SlabFaceOrder face_order_;
   ActiveImages images_;
 };
 

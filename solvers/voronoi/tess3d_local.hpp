@@ -246,7 +246,6 @@ bool Tessellator3D<Tag>::try_build_local(const std::vector<Vec3>& r, const std::
     }
   }
   bool ok = true, ghosts_ok = true;
-  std::size_t nfaces = 0;
   for (int g = 0; g < ns; ++g) {
     const LocalSlab3D& S = slabs_[g];
     exact_circumcentres += S.exact;
@@ -254,26 +253,19 @@ bool Tessellator3D<Tag>::try_build_local(const std::vector<Vec3>& r, const std::
     local_rounds += S.rounds;
     ok = ok && S.certified && S.edges_ok;
     ghosts_ok = ghosts_ok && S.ghosts_ok;
-    nfaces += S.faces.size();
   }
   if (!ok) return try_build(r, m);  // a search kept growing, or an unexpected edge: the whole mesh
   if (!ghosts_ok) return false;     // the ghost layer grows, as for the whole build
-  // The slabs' faces in (cell, key) order, as the whole build emits them.
-  std::vector<std::pair<std::pair<long long, long long>, std::pair<int, int>>> order;
-  order.reserve(nfaces);
-  for (int g = 0; g < ns; ++g)
-    for (std::size_t k = 0; k < slabs_[g].faces.size(); ++k)
-      order.push_back({{slabs_[g].faces[k].owner, slabs_[g].faces[k].key}, {g, int(k)}});
-  std::sort(order.begin(), order.end());
   m.dim = 3;
   m.transforms = transforms_;
   m.volume.assign(n, 0.0);
   m.centroid.assign(n, Vec3{0, 0, 0});
   m.max_face_angle.assign(n, 0.0);
   m.ghosts = std::size_t(ng);
-  m.faces.clear();
-  for (const auto& o : order) m.faces.push_back(slabs_[o.second.first].faces[o.second.second].f);
-  m.triangulation_bytes = grid_.bytes() + ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int));
+  // the slabs' faces in (cell, key) order, as the whole build emits them (an inactive owner's may come
+  // from several slabs)
+  face_order_.build(n, slabs_, ns, false, m.faces);
+  m.triangulation_bytes = grid_.bytes() + face_order_.bytes() + ghosts_.x.capacity() * (sizeof(Vec3) + 2 * sizeof(int));
   for (int g = 0; g < ns; ++g) {
     const LocalSlab3D& S = slabs_[g];
     m.triangulation_bytes += S.dt.number_of_vertices() * sizeof(LocalSlab3D::DT::Vertex) +

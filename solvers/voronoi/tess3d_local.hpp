@@ -28,7 +28,8 @@ namespace hb::voronoi {
 namespace {
 
 constexpr double kSearch = 3.5;  // the first search radius, in cell radii
-constexpr int kGroupMin = 256;   // active points a slab of its own thread needs at least
+constexpr int kGroupMin = 64;    // active points a slab of its own thread needs at least (256: sedov 32^3 individual
+                                 // 1.38x on two threads, 64: 1.47x; below 2 x 64 active points one thread)
 
 // One slab's local build: its own triangulation (sequential: the slabs are the parallelism), search,
 // certificate and face records.

@@ -109,7 +109,17 @@ void Meshless<Dim>::close_steps(Tick now) {
     for (int a = 0; a < Dim; ++a) p_[i][a] += d[1 + a];
     E_[i] += d[Dim + 1];
     d = Cons{};
-    if (set_.entropy_switch) switched += apply_entropy_switch(i, u0, dt);
+    if (set_.entropy_switch) {
+      switched += apply_entropy_switch(i, u0, dt);
+      // A step that would end with u <= 0 takes the switch's adiabatic value whatever its shock test.
+      // In a cold converging flow (noh_2d) E - KE is a small difference that a long step's summed
+      // fluxes can overshoot, and the shock test declines there because any compression is
+      // "supersonic" as c_s -> 0; the global step, refreshed at every small step, does not overshoot.
+      if (!(u_of(i) > 0) && u0 > 0) {
+        take_adiabatic(i, u0, dt);
+        ++switched;
+      }
+    }
     for (int a = 0; a < Dim; ++a) {
       const double v1 = p_[i][a] / m_[i];
       x_[i][a] += 0.5 * dt * (v1 - vdrift_[i][a]);

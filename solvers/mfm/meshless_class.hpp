@@ -189,7 +189,8 @@ class Meshless final : public ParticleBase {
                                double inv_r) const;
   void transform_image(Pack& p, std::uint8_t code) const;
   void signal_speeds(const std::vector<Vec3>& pos, Workspace& w) const;
-  bool apply_entropy_switch(std::size_t i, double u0, double dt);  // the dual-energy switch at a step's end
+  bool apply_entropy_switch(std::size_t i, double u0, double dt);
+  void take_adiabatic(std::size_t i, double u0, double dt);  // the dual-energy switch at a step's end
   void image_state(std::uint32_t j, std::uint8_t code, const Workspace& w, Prim& q) const;
   double sound(const Prim& q) const { return std::sqrt(gamma_ * q[NQ - 1] / q[0]); }
   void step(double dt);

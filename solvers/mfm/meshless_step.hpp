@@ -46,11 +46,17 @@ bool Meshless<Dim>::apply_entropy_switch(std::size_t i, double u0, double dt) {
   const bool cold = !(u > 0.005 * ws_.vrel2[i]);
   const bool shocked = -ws_.divv[i] * H_[i] > 0.5 * c0;
   if (!(cold && !shocked && u0 > 0)) return false;
+  take_adiabatic(i, u0, dt);
+  return true;
+}
+
+// Particle i's thermal energy set to u0 exp(-(gamma-1) dt div v), its momentum kept.
+template <int Dim>
+void Meshless<Dim>::take_adiabatic(std::size_t i, double u0, double dt) {
   const double ua = u0 * std::exp(-(gamma_ - 1) * dt * ws_.divv[i]);
   double v2 = 0;
   for (int a = 0; a < Dim; ++a) v2 += p_[i][a] * p_[i][a];
   E_[i] = m_[i] * ua + 0.5 * v2 / m_[i];
-  return true;
 }
 
 template <int Dim>

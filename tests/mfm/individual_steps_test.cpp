@@ -16,6 +16,7 @@
 //  - A smooth flow forced into mixed bins (option mixed_bins=3: the step limit divided by 1, 2, 4, 8 in
 //    four slabs along x): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step run's with the same
 //    limits (measured mfm 1.004x).
+//  - Noh 2D at 32^2 (cold converging flow) completes, near the global-step run's metrics.
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -95,6 +96,20 @@ TEST_P(MeshlessIndividualSteps, SedovAt16CubedTakesFewerUpdates) {
   const double ratio = updates("global") / updates("individual");
   EXPECT_GE(ratio, 2.5);
   ::testing::Test::RecordProperty("active_update_ratio", std::to_string(ratio));
+}
+
+// Noh 2D at 32^2, a cold converging flow: where a long step's summed fluxes would leave u <= 0 the
+// particle takes the entropy switch's adiabatic value (meshless_bins.hpp); the run completes and its
+// central density and L1 stay near the global-step run's (measured mfm 13.40 / 0.455 against 13.48 /
+// 0.452, mfv 11.56 / 0.602 against 11.71 / 0.594; mfv failed at t = 0.125 before).
+TEST_P(MeshlessIndividualSteps, ColdConvergingFlowCompletes) {
+  const RunResult global = run(request(GetParam(), "noh_2d", 32, {"timestep=global"}));
+  const RunResult bins = run(request(GetParam(), "noh_2d", 32, {"timestep=individual"}));
+  ASSERT_EQ(global.status, "completed");
+  ASSERT_EQ(bins.status, "completed") << bins.results["failure"].dump();
+  EXPECT_NEAR(summary(bins, "central_density"), summary(global, "central_density"),
+              0.03 * summary(global, "central_density"));
+  EXPECT_LE(summary(bins, "l1_rel_density"), 1.05 * summary(global, "l1_rel_density"));
 }
 
 TEST_P(MeshlessIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {

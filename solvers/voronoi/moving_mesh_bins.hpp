@@ -209,7 +209,15 @@ void Voronoi<Dim>::close_steps() {
       const double V = mesh_.volume[i];
       const double rho = qm_[i] / V;
       const Vec3 v = (1.0 / qm_[i]) * qp_[i];
-      const double P = gm1 * (qe_[i] - 0.5 * dot(qp_[i], v)) / V;
+      double P = gm1 * (qe_[i] - 0.5 * dot(qp_[i], v)) / V;
+      if (!(P > 0) && rho > 0 && PS_[i] > 0 && std::isfinite(qe_[i])) {
+        // E - KE has cancelled (a cold or near-empty cell, after the first-order repair): the thermal
+        // energy of the start's entropy at the new density, as AREPO's entropy for cold flows
+        // (USE_ENTROPY_FOR_COLD_FLOWS) takes it; the cell's energy is then not conserved.
+        P = PS_[i] * std::pow(rho / rhoS_[i], gamma_);
+        qe_[i] = 0.5 * dot(qp_[i], v) + P * V / gm1;
+        ++adiabatic_closes_;
+      }
       if (!std::isfinite(qm_[i] + qe_[i] + qp_[i][0] + qp_[i][1] + qp_[i][2])) fail(int(i), "nan", qm_[i]);
       if (!(rho > 0) || !std::isfinite(rho)) fail(int(i), "density", rho);
       if (!(P > 0) || !std::isfinite(P)) fail(int(i), "pressure", P);
@@ -227,15 +235,19 @@ void Voronoi<Dim>::close_steps() {
 }
 
 // The step the motion of the generators across face entry e of cell i allows cell c (i or the
-// neighbour): cfl R_c over the speed at which the two generators close in on each other.
+// neighbour): cfl R_c over the speed at which the two generators close in on or move away from each
+// other.
 template <int Dim>
 double Voronoi<Dim>::sweep_dt(int i, int e, int c) const {
   const Mesh& m = mesh_;
   const auto [j, im, nrm] = across(m, e);
-  const double closing = -dot(im.rotate(w_[j]) - w_[i], nrm);
+  // closing in or moving apart: either changes the faces between them within the step (a gap opening
+  // into vacuum, as at the periodic seams of noh_2d, otherwise leaves a cell integrating its step's
+  // fluxes over faces that no longer exist)
+  const double relative = std::abs(dot(im.rotate(w_[j]) - w_[i], nrm));
   // An inactive cell's volume is that of the start of its step (a local mesh has no other).
   const double V = is_active_[c] ? m.volume[c] : volS_[c];
-  return closing > 0 ? set_.cfl * cell_radius<Dim>(V) / closing : std::numeric_limits<double>::infinity();
+  return relative > 0 ? set_.cfl * cell_radius<Dim>(V) / relative : std::numeric_limits<double>::infinity();
 }
 
 // The starts of the active cells' steps: gradients, Courant limits and mesh velocities, bins with the
@@ -263,9 +275,9 @@ void Voronoi<Dim>::open_steps(Tick now, bool interval_start) {
     dtl[i] = std::min(dt0, mesh_velocity(i, order, dt0, fr, w_[i], reg));
   }
   regularised_ += reg;
-  // The mesh's own Courant condition: within a step no neighbour's generator closes in on a cell's by
-  // more than cfl times its radius (a hot cell's regularisation drift crosses a cold neighbour whose
-  // state is held at the start of a long step; sedov 16^3 failed with a negative pressure without it).
+  // The mesh's own Courant condition: within a step no neighbour's generator closes in on (or moves
+  // away from) a cell's by more than cfl times its radius (a hot cell's regularisation drift crosses a cold neighbour
+  // whose state is held at the start of a long step; sedov 16^3 failed with a negative pressure without it).
 #pragma omp parallel for schedule(static) reduction(max : bad)
   for (int k = 0; k < na; ++k) {
     const int i = int(active_[k]);

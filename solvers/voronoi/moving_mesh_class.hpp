@@ -296,6 +296,7 @@ class Voronoi final : public MovingMeshSolver {
   std::vector<double> rhoS_, PS_, volS_, am_, ae_;
   std::vector<Vec3> vS_, offS_, ap_;
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
+  std::int64_t adiabatic_closes_ = 0;  // steps closed with the start's entropy (close_steps)
 };
 
 }  // namespace

@@ -75,7 +75,7 @@ void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const El
   if (individual() && set_.predict_frame != PredictFrame::cell)
     throw ConfigError("command line", "opt.predict_frame", "cell with timestep=individual");
   tl_ = TimeLine{};
-  active_updates_ = sync_points_ = woken_ = 0;
+  active_updates_ = sync_points_ = woken_ = adiabatic_closes_ = 0;
   primitives_and_check();
 }
 

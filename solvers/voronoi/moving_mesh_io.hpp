@@ -64,6 +64,7 @@ StepStats Voronoi<Dim>::stats() const {
     st.counters["active_updates"] = active_updates_;
     st.counters["sync_points"] = sync_points_;
     st.counters["woken"] = woken_;
+    st.counters["adiabatic_closes"] = adiabatic_closes_;
     st.time_bins = bins_.histogram();
     if (tess_ && tess_->local_builds > 0) {
       st.counters["local_mesh_builds"] = tess_->local_builds;
@@ -123,7 +124,7 @@ template <int Dim>
 void Voronoi<Dim>::save_bins(Checkpoint& c) const {
   c.put_string("voronoi.timestep", "individual");
   c.put("voronoi.timeline", std::vector<double>{tl_.t_begin(), tl_.t_end(), double(tl_.now()), double(active_updates_),
-                                                double(sync_points_), double(woken_)});
+                                                double(sync_points_), double(woken_), double(adiabatic_closes_)});
   if (!tl_.started() || tl_.at_end()) return;  // synchronised: the next interval starts afresh
   c.put("voronoi.bins", bins_.bins_as_reals());
   c.put("voronoi.bin_begin", bins_.begins_as_reals());
@@ -148,11 +149,12 @@ void Voronoi<Dim>::save_bins(Checkpoint& c) const {
 template <int Dim>
 void Voronoi<Dim>::load_bins(const Checkpoint& c) {
   const auto& tl = c.reals("voronoi.timeline");
-  if (tl.size() != 6) throw ConfigError(c.file, "voronoi.timeline", "6 values");
+  if (tl.size() != 7) throw ConfigError(c.file, "voronoi.timeline", "7 values");
   tl_ = TimeLine{};
   active_updates_ = std::int64_t(tl[3]);
   sync_points_ = std::int64_t(tl[4]);
   woken_ = std::int64_t(tl[5]);
+  adiabatic_closes_ = std::int64_t(tl[6]);
   if (!(tl[1] > tl[0]) || Tick(tl[2]) == TimeLine::kTicks) return;
   tl_.start(tl[0], tl[1]);
   tl_.set_now(Tick(tl[2]));

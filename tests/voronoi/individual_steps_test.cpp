@@ -119,6 +119,21 @@ TEST(VoronoiIndividualSteps, Sedov3DRestartWithLocalMeshIsBitIdentical) {
   testing_support::expect_restart_bit_identical(base, 8, "voronoi_bins_3d");
 }
 
+// Noh 2D at 48^2: the periodic seams open gaps into vacuum between separating streams, and cold cells
+// hold P ~ 1e-4 of their kinetic energy. Both failed with individual steps (t = 0.5, P < 0 next to a
+// seam) until the mesh's Courant condition counted generators moving apart as well as closing in and a
+// step closing with P <= 0 took its start's entropy (moving_mesh_bins.hpp). Now the run completes, as
+// the global one does, with its L1 and central density near the global run's (measured 0.127 / 2.904
+// against 0.131 / 2.914).
+TEST(VoronoiIndividualSteps, NohWithSeamsCompletes) {
+  const RunResult global = completed(request("voronoi", "noh_2d", 48, {"timestep=global"}));
+  const RunResult bins = completed(request("voronoi", "noh_2d", 48, {"timestep=individual"}));
+  EXPECT_LE(summary(bins, "l1_rel_density"), 1.05 * summary(global, "l1_rel_density"));
+  EXPECT_NEAR(summary(bins, "central_density"), summary(global, "central_density"),
+              0.05 * summary(global, "central_density"));
+  ::testing::Test::RecordProperty("adiabatic_closes", bins.results["counters"]["adiabatic_closes"].dump());
+}
+
 // A smooth flow forced into mixed bins (mixed_bins=3: the step limit divided by 1, 2, 4, 8 in four slabs
 // along x; global steps take the smallest): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step
 // run's with the same limits (measured 0.98x).

@@ -65,14 +65,7 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
   const LocalInput2D in{&r, &active, n, np, band, lo0, hi0, lo1, hi1, spacing};
 #pragma omp parallel for schedule(static, 1) num_threads(ns) if (ns > 1)
   for (int g = 0; g < ns; ++g) slab_build(slabs_[g], in);
-  bool ok = true, ghosts_ok = true;
-  for (int g = 0; g < ns; ++g) {
-    const LocalSlab2D& S = slabs_[g];
-    local_points += S.points;
-    local_rounds += S.rounds;
-    ok = ok && S.certified && S.edges_ok;
-    ghosts_ok = ghosts_ok && S.ghosts_ok;
-  }
+  const auto [ok, ghosts_ok] = slabs_outcome(slabs_, ns, *this);
   if (!ok) return try_build(r, m);  // a search kept growing, or an unexpected edge: the whole mesh
   if (!ghosts_ok) return false;     // the ghost layer grows, as for the whole build
   m.dim = 2;

@@ -14,15 +14,7 @@ void Tessellator2D::slab_build(LocalSlab2D& S, const LocalInput2D& in) {
   auto pos = [&](int id) -> const Vec3& { return id < n ? r[id] : ghosts_.x[id - n]; };
   auto source = [&](int id) { return id < n ? id : ghosts_.source[id - n]; };
   const int nsa = int(S.act.size());
-  S.picked.assign(std::size_t(np), 0);
-  S.vh.resize(std::size_t(np));
-  S.sel.clear();
-  S.grew.assign(std::size_t(nsa), 0);
-  S.faces.clear();
-  S.cells.clear();
-  S.points = S.rounds = 0;
-  S.certified = false;
-  S.ghosts_ok = S.edges_ok = true;
+  reset_slab(S, np);
   // The circumcentre of a finite triangle (tess2d.cpp), computed once per round: {x, y, R}; and the
   // ghost check of the whole build on it (every triangle centred here has a real vertex).
   auto centre = [&](DT::Face_handle f) -> const std::array<double, 3>& {
@@ -59,18 +51,7 @@ void Tessellator2D::slab_build(LocalSlab2D& S, const LocalInput2D& in) {
         if (round == 0 || S.grew[q]) grid_.gather(pos(act[S.act[q]]), rho[S.act[q]], S.picked, S.sel);
       std::sort(S.sel.begin() + std::ptrdiff_t(before), S.sel.end());
     }
-    ++S.rounds;
-    S.points += std::int64_t(S.sel.size() - before);
-    S.pts.clear();
-    for (std::size_t q = before; q < S.sel.size(); ++q)
-      S.pts.emplace_back(Point(pos(S.sel[q])[0], pos(S.sel[q])[1]), S.sel[q]);
-    if (round == 0) S.dt = DT();
-    S.dt.insert(S.pts.begin(), S.pts.end());
-    if (S.dt.number_of_vertices() != S.sel.size()) {
-      S.edges_ok = false;  // a duplicate generator: the whole build reports it
-      break;
-    }
-    for (auto v = S.dt.finite_vertices_begin(); v != S.dt.finite_vertices_end(); ++v) S.vh[v->info()] = v;
+    if (!insert_round(S, before, round, pos, [](const Vec3& x) { return Point(x[0], x[1]); })) break;
     for (auto f = S.dt.all_faces_begin(); f != S.dt.all_faces_end(); ++f) f->info() = -1;
     S.cc.clear();
     S.ghosts_ok = true;
@@ -108,12 +89,7 @@ void Tessellator2D::slab_build(LocalSlab2D& S, const LocalInput2D& in) {
         const double dx = c[0] - xp[0], dy = c[1] - xp[1];
         if (!(std::sqrt(dx * dx + dy * dy) + c[2] <= rho[k])) ok = false;
       } while (++fc != done);
-      S.grew[q] = !ok;
-      if (!ok) {
-        rho[k] *= 1.5;  // rho[k] and pa's factor belong to this slab alone
-        search_factor_[pa] *= 1.5;
-        S.certified = false;
-      }
+      grow_search(S, q, ok, rho[k], search_factor_[pa]);
     }
   }
   for (const int id : S.sel) S.picked[id] = 0;

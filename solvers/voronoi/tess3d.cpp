@@ -29,7 +29,7 @@
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/voronoi/mesh.hpp"
 #include "solvers/voronoi/point_grid.hpp"
-#include "solvers/voronoi/slab_faces.hpp"
+#include "solvers/voronoi/slabs.hpp"
 
 namespace hb::voronoi {
 

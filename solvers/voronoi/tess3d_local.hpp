@@ -98,14 +98,7 @@ bool Tessellator3D<Tag>::try_build_local(const std::vector<Vec3>& r, const std::
     using CH = SDT::Cell_handle;
     using VH = SDT::Vertex_handle;
     const int nsa = int(S.act.size());
-    S.picked.assign(std::size_t(np), 0);
-    S.vh.resize(std::size_t(np));
-    S.sel.clear();
-    S.grew.assign(std::size_t(nsa), 0);
-    S.faces.clear();
-    S.exact = S.points = S.rounds = 0;
-    S.certified = false;
-    S.ghosts_ok = S.edges_ok = true;
+    reset_slab(S, np);
     constexpr int kRounds = 12;
     for (int round = 0; round < kRounds && !S.certified; ++round) {
       // The points within rho_p of the slab's active points p whose search grew (all of them at
@@ -114,20 +107,7 @@ bool Tessellator3D<Tag>::try_build_local(const std::vector<Vec3>& r, const std::
       for (int q = 0; q < nsa; ++q)
         if (round == 0 || S.grew[q]) grid_.gather(pos(act[S.act[q]]), rho[S.act[q]], S.picked, S.sel);
       std::sort(S.sel.begin() + std::ptrdiff_t(before), S.sel.end());
-      ++S.rounds;
-      S.points += std::int64_t(S.sel.size() - before);
-      S.pts.clear();
-      for (std::size_t q = before; q < S.sel.size(); ++q) {
-        const Vec3& x = pos(S.sel[q]);
-        S.pts.emplace_back(Point(x[0], x[1], x[2]), S.sel[q]);
-      }
-      if (round == 0) S.dt = SDT();
-      S.dt.insert(S.pts.begin(), S.pts.end());
-      if (S.dt.number_of_vertices() != S.sel.size()) {
-        S.edges_ok = false;  // a duplicate generator: the whole build reports it
-        break;
-      }
-      for (auto v = S.dt.finite_vertices_begin(); v != S.dt.finite_vertices_end(); ++v) S.vh[v->info()] = v;
+      if (!insert_round(S, before, round, pos, [](const Vec3& x) { return Point(x[0], x[1], x[2]); })) break;
       for (auto c = S.dt.all_cells_begin(); c != S.dt.all_cells_end(); ++c) c->info() = -1;
       // Number the tetrahedra around the active points; their circumcentres; the certificate.
       S.cc.clear();
@@ -174,12 +154,7 @@ bool Tessellator3D<Tag>::try_build_local(const std::vector<Vec3>& r, const std::
           const double R = norm(x - to_vec(c->vertex(i0)->point()));
           if (!(norm(x - xp) + R <= rho[k])) ok = false;
         }
-        S.grew[q] = !ok;
-        if (!ok) {
-          rho[k] *= 1.5;  // rho[k] and pa's factor belong to this slab alone
-          search_factor_[pa] *= 1.5;
-          S.certified = false;
-        }
+        grow_search(S, q, ok, rho[k], search_factor_[pa]);
       }
     }
     for (const int id : S.sel) S.picked[id] = 0;
@@ -246,15 +221,7 @@ bool Tessellator3D<Tag>::try_build_local(const std::vector<Vec3>& r, const std::
       for (const int id : touched) seen[id] = 0;
     }
   }
-  bool ok = true, ghosts_ok = true;
-  for (int g = 0; g < ns; ++g) {
-    const LocalSlab3D& S = slabs_[g];
-    exact_circumcentres += S.exact;
-    local_points += S.points;
-    local_rounds += S.rounds;
-    ok = ok && S.certified && S.edges_ok;
-    ghosts_ok = ghosts_ok && S.ghosts_ok;
-  }
+  const auto [ok, ghosts_ok] = slabs_outcome(slabs_, ns, *this);
   if (!ok) return try_build(r, m);  // a search kept growing, or an unexpected edge: the whole mesh
   if (!ghosts_ok) return false;     // the ghost layer grows, as for the whole build
   m.dim = 3;

@@ -17,6 +17,7 @@
 //    four slabs along x): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step run's with the same
 //    limits (measured mfm 1.004x).
 //  - Noh 2D at 32^2 (cold converging flow) completes, near the global-step run's metrics.
+//  - A fast uniform flow across the periodic box (cold_flow 32^2) keeps the global run's accuracy.
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -110,6 +111,19 @@ TEST_P(MeshlessIndividualSteps, ColdConvergingFlowCompletes) {
   EXPECT_NEAR(summary(bins, "central_density"), summary(global, "central_density"),
               0.03 * summary(global, "central_density"));
   EXPECT_LE(summary(bins, "l1_rel_density"), 1.05 * summary(global, "l1_rel_density"));
+}
+
+// cold_flow at 32^2, a fast uniform flow across the periodic box: the particles that cross a side
+// within a step had their faces' partners a box length off (meshless_bins_fluxes.hpp) until the faces
+// took the nearest image: l1_density 0.0214 and pressure deviation 0.136 against the global run's
+// 0.00106 and 0.0060; now 0.00099 and 0.0061.
+TEST_P(MeshlessIndividualSteps, FastUniformFlowAcrossThePeriodicBoxMatchesGlobalSteps) {
+  const RunResult global = run(request(GetParam(), "cold_flow", 32, {"timestep=global"}));
+  const RunResult bins = run(request(GetParam(), "cold_flow", 32, {"timestep=individual"}));
+  ASSERT_EQ(global.status, "completed");
+  ASSERT_EQ(bins.status, "completed");
+  for (const char* k : {"l1_density", "pressure_deviation_max"})
+    EXPECT_LE(summary(bins, k), 1.2 * summary(global, k)) << k;
 }
 
 TEST_P(MeshlessIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {

@@ -142,8 +142,11 @@ DocSection accuracy_cost_section(ReportContext& c) {
       for (double e : pe) ylo = std::min(ylo, e), yhi = std::max(yhi, e);
       const std::string file = "cost_" + file_safe(scene) + "_" + file_safe(cfg.label) + ".dat";
       write_columns(c.fig_path(file), "N " + m.metric + " cpu_seconds (" + cfg.label + ")", {pn, pe, pc});
-      plots += std::string(lines ? ", " : "") + gp_quote(file) + " u 3:2 w lp lw 2 pt 7 t " + gp_quote(cfg.label) +
-               ", '' u 3:2:(sprintf('%d', $1)) w labels offset 0.8,0.6 font ',8' notitle";
+      // Each configuration its own colour and point shape (the labels' plot would otherwise take every
+      // other of gnuplot's colours, two configurations sharing one).
+      const std::string style = " lc " + std::to_string(lines % 8 + 1) + " pt " + std::to_string(lines % 6 + 5);
+      plots += std::string(lines ? ", " : "") + gp_quote(file) + " u 3:2 w lp lw 2" + style + " t " +
+               gp_quote(cfg.label) + ", '' u 3:2:(sprintf('%d', $1)) w labels offset 0.8,0.6 font ',8' notitle";
       ++lines;
     }
     // One row for every configuration that is not built, so the gap stays visible without a row each.

@@ -57,18 +57,30 @@ double run_metric(const json& R, const std::string& name, double t) {
   return m[name].get<double>();
 }
 
+// seed -1: the unseeded run, or where the tier runs the particle codes once per seed (standard,
+// thesis) and there is none, the run of the least seed (as the images take it).
 const RunRef* SweepData::find(const std::string& scene, const std::string& label, int n, int seed) const {
+  const RunRef* first_seed = nullptr;
   for (auto& r : runs) {
-    if (r.scene != scene || r.label != label || r.seed != seed) continue;
-    if (n == 0 ? r.has_role("tier") : r.n == n) return &r;
+    if (r.scene != scene || r.label != label) continue;
+    if (!(n == 0 ? r.has_role("tier") : r.n == n)) continue;
+    if (r.seed == seed) return &r;
+    if (seed < 0 && r.seed >= 0 && (!first_seed || r.seed < first_seed->seed)) first_seed = &r;
   }
-  return nullptr;
+  return first_seed;
 }
 
 std::vector<const RunRef*> SweepData::ladder(const std::string& scene, const std::string& label) const {
   std::vector<const RunRef*> v;
+  int least = -1;  // the seed the ladder takes: unseeded runs, else the least seed (find())
   for (auto& r : runs)
-    if (r.scene == scene && r.label == label && r.seed < 0 && r.results) v.push_back(&r);
+    if (r.scene == scene && r.label == label && r.results && r.seed >= 0 && (least < 0 || r.seed < least))
+      least = r.seed;
+  bool unseeded = false;
+  for (auto& r : runs) unseeded = unseeded || (r.scene == scene && r.label == label && r.seed < 0 && r.results);
+  const int want = unseeded ? -1 : least;
+  for (auto& r : runs)
+    if (r.scene == scene && r.label == label && r.seed == want && r.results) v.push_back(&r);
   std::sort(v.begin(), v.end(), [](auto* a, auto* b) { return a->n < b->n; });
   return v;
 }

@@ -147,6 +147,14 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
       gathered_.start[k] = std::uint32_t(gathered_.flat.size());
       gathered_.len[k] = len;
       gathered_.flat.insert(gathered_.flat.end(), ws_.parts[t].begin() + pos, ws_.parts[t].begin() + pos + len);
+      bool moved = false;
+      for (std::uint32_t q = 0; q < len; ++q) {
+        const NeighbourEntry e = ws_.parts[t][pos + q], f = tick_frame(members[m], e, h);
+        moved = moved || f != e;
+        gathered_.flat_tick.push_back(f);
+      }
+      if (moved)  // the lists' joins read sorted gather lists
+        std::sort(gathered_.flat_tick.end() - std::ptrdiff_t(len), gathered_.flat_tick.end());
       pos += len;
     }
   }
@@ -174,6 +182,34 @@ void Meshless<Dim>::group_positions(double h) {
   }
 }
 
+// A gather entry (j, code) of particle i from a group's geometry, whose positions xg_ are the tick's
+// drifted by h and folded into the box, with the image code it has among the tick's positions drifted
+// by h unfolded (what the fluxes and the tick's query of every particle use): a particle that crossed a
+// periodic side within the drift shifts the image by a box length (cold_flow, a fast uniform flow
+// across the box, lost such faces: l1_density 20x the global run's; on ticks with inactive particles
+// the tick's query also found such a pair under the other code, and both were kept).
+template <int Dim>
+NeighbourEntry Meshless<Dim>::tick_frame(std::uint32_t i, NeighbourEntry e, double h) const {
+  const std::uint32_t j = neighbour_index(e);
+  const std::uint8_t code = neighbour_image(e);
+  int digits[3] = {0, 0, 0};
+  bool changed = false;
+  for (int a = 0; a < 3; ++a) {
+    digits[a] = ParticleDomain::image_digit(code, a);
+    if (a >= Dim || !dom_.periodic[a] || digits[a] >= 3) continue;
+    auto fold_shift = [&](std::uint32_t k) {  // xg_ = x + h v + shift L
+      return std::lround((xg_[k][a] - (x_[k][a] + h * vdrift_[k][a])) / dom_.L[a]);
+    };
+    const long c = (digits[a] == 1 ? 1 : digits[a] == 2 ? -1 : 0) + fold_shift(j) - fold_shift(i);
+    if (c < -1 || c > 1) return e;  // not one image away: left as it was
+    const int d = c == 1 ? 1 : c == -1 ? 2 : 0;
+    changed = changed || d != digits[a];
+    digits[a] = d;
+  }
+  if (!changed) return e;
+  return pack_neighbour(j, std::uint8_t(digits[0] + 5 * digits[1] + 25 * digits[2]));
+}
+
 // The groups of active particles by bin: (bin, slot) pairs sorted, so a group's members are in index order.
 inline std::vector<std::pair<int, std::uint32_t>> groups_by_bin(const std::vector<int>& b,
                                                                 const std::vector<std::uint32_t>& which) {
@@ -196,6 +232,7 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   xg_h_ = std::numeric_limits<double>::quiet_NaN();  // the positions moved since the last tick
   t_geometry_.resize(n);
   gathered_.flat.clear();
+  gathered_.flat_tick.clear();
   gathered_.start.resize(na);
   gathered_.len.resize(na);
   std::vector<int> b(na);
@@ -229,8 +266,8 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   part.clear();
   gathered_.glen.assign(na + 1, 0);
   for (std::size_t k = 0; k < na; ++k) {
-    part.insert(part.end(), gathered_.flat.begin() + gathered_.start[k],
-                gathered_.flat.begin() + gathered_.start[k] + gathered_.len[k]);
+    part.insert(part.end(), gathered_.flat_tick.begin() + gathered_.start[k],
+                gathered_.flat_tick.begin() + gathered_.start[k] + gathered_.len[k]);
     gathered_.glen[k + 1] = gathered_.len[k];
   }
   if (na == n)  // every particle active: the lists are the gather lists and their transpose

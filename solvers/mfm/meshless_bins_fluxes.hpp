@@ -27,7 +27,6 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     const std::uint32_t i = active_[k];
     own_pk_[k] = at_face(i, tl_.time(now) + 0.5 * tl_.span(now, bins_.end(i)));
   }
-  const bool all_active = na == x_.size();
   // The flux of pair (o, p through image `code`) times the pair's step, in the orientation of o (the
   // pair's owner, at active slot ko): the same bits from whichever side computes it. Returns the
   // signal speed, 0 for a pair drifted apart by the face's time (both kernels vanish there: no face).
@@ -42,23 +41,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
       xa[a] += h * vdrift_[o][a];
       xb[a] += h * vdrift_[p][a];
     }
-    Vec3 d = dom_.displacement(xa, xb, code);
-    // Positions drifted to the face's time are not folded back into the box, while the lists' image
-    // codes are those of folded positions: where one of the two has crossed a periodic side since, the
-    // image the entry names lies a box length off. On a tick where every particle is active the lists
-    // are the gather lists and their transposes, whose codes are of the geometry's folded positions,
-    // and the nearest image is the one meant (cold_flow, a fast uniform flow across the box, lost those
-    // faces: l1_density 20x the global run's). On other ticks a list can hold such a pair twice, under
-    // the gather list's code and under the query's (of the tick's start), and the drift leaves one of
-    // them a box length off: it is dropped below, which is right where the other is kept (taking the
-    // nearest image for both counted the face twice; sound_wave_2d in mixed bins, mfv, 1.25x the
-    // global run's L1). One code frame for both kinds of entries is the fix not yet made.
-    bool refolded = false;
-    for (int a = 0; a < Dim && all_active; ++a)
-      if (dom_.periodic[a] && ParticleDomain::image_digit(code, a) < 3 && std::abs(d[a]) > 0.5 * dom_.L[a]) {
-        d[a] -= dom_.L[a] * std::round(d[a] / dom_.L[a]);
-        refolded = true;
-      }
+    const Vec3 d = dom_.displacement(xa, xb, code);
     const double reach = std::max(base_[o].H, base_[p].H);
     if (!(dot(d, d) < reach * reach)) {
       amt = Cons{};
@@ -68,12 +51,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     const Pack& pa = end == bins_.end(o) ? own_pk_[ko] : (scratch = at_face(o, tf));
     Pack pb = is_active_[p] && end == bins_.end(p) ? own_pk_[ap_.slot[p]] : at_face(p, tf);
     if (xf_[code].mirror) transform_image(pb, code);
-    std::uint8_t flux_code = code;
-    if (refolded) {  // the partner placed at the nearest image, seen from the owner's face position
-      for (int a = 0; a < Dim; ++a) pb.x[a] = pa.x[a] + d[a];
-      flux_code = 0;
-    }
-    const PairFlux<Dim> f = pair_flux(pa, pb, flux_code, c);
+    const PairFlux<Dim> f = pair_flux(pa, pb, code, c);
     amt[0] = dt * f.mass;
     for (int a = 0; a < Dim; ++a) amt[1 + a] = dt * f.mom[a];
     amt[Dim + 1] = dt * f.energy;

@@ -254,6 +254,7 @@ class Meshless final : public ParticleBase {
   void group_geometry(Tick now, int bin, const std::vector<std::uint32_t>& members,
                       const std::vector<std::uint32_t>& slots);
   void group_positions(double h);
+  NeighbourEntry tick_frame(std::uint32_t i, NeighbourEntry e, double h) const;
   static int aligned_bin(Tick now, int bin) { return TimeLine::aligned_bin(now, bin); }
   void close_steps(Tick now);
   void active_fluxes(Tick now);
@@ -277,6 +278,7 @@ class Meshless final : public ParticleBase {
   std::vector<Pack> own_pk_;                // per active slot: its record predicted to the middle of its own step
   struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group
     std::vector<NeighbourEntry> flat;       // appended group by group, member by member
+    std::vector<NeighbourEntry> flat_tick;  // the same entries with image codes of the tick's positions
     std::vector<std::uint32_t> start, len;  // of active slot k's list in flat
     std::vector<std::uint32_t> glen;        // len by slot, glen[k + 1], as ActivePairs::build reads
     std::vector<std::vector<NeighbourEntry>> part;  // one part: the lists in slot order

@@ -113,9 +113,9 @@ TEST_P(MeshlessIndividualSteps, ColdConvergingFlowCompletes) {
   EXPECT_LE(summary(bins, "l1_rel_density"), 1.05 * summary(global, "l1_rel_density"));
 }
 
-// cold_flow at 32^2, a fast uniform flow across the periodic box: the particles that cross a side
-// within a step had their faces' partners a box length off (meshless_bins_fluxes.hpp) until the faces
-// took the nearest image: l1_density 0.0214 and pressure deviation 0.136 against the global run's
+// cold_flow at 32^2, a fast uniform flow across the periodic box: the faces of particles that cross a
+// side within a step were lost until the gather lists' image codes were taken to the tick's frame
+// (Meshless::tick_frame): l1_density 0.0214 and pressure deviation 0.136 against the global run's
 // 0.00106 and 0.0060; now 0.00099 and 0.0061.
 TEST_P(MeshlessIndividualSteps, FastUniformFlowAcrossThePeriodicBoxMatchesGlobalSteps) {
   const RunResult global = run(request(GetParam(), "cold_flow", 32, {"timestep=global"}));

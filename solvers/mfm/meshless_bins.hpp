@@ -148,8 +148,10 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
       gathered_.len[k] = len;
       gathered_.flat.insert(gathered_.flat.end(), ws_.parts[t].begin() + pos, ws_.parts[t].begin() + pos + len);
       bool moved = false;
+      const std::uint32_t i = members[m];
       for (std::uint32_t q = 0; q < len; ++q) {
-        const NeighbourEntry e = ws_.parts[t][pos + q], f = tick_frame(members[m], e, h);
+        const NeighbourEntry e = ws_.parts[t][pos + q];
+        const NeighbourEntry f = folded_[i] || folded_[neighbour_index(e)] ? tick_frame(i, e, h) : e;
         moved = moved || f != e;
         gathered_.flat_tick.push_back(f);
       }
@@ -173,12 +175,15 @@ void Meshless<Dim>::group_positions(double h) {
   if (h == xg_h_ && xg_.size() == n) return;
   xg_h_ = h;
   xg_.resize(n);
+  folded_.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t j = 0; j < n; ++j) {
     Vec3 y = x_[j];
     for (int a = 0; a < Dim; ++a) y[a] += h * vdrift_[j][a];
+    const Vec3 unfolded = y;
     dom_.fold(y, nullptr, true);
     xg_[j] = y;
+    folded_[j] = y != unfolded;  // crossed a side within the drift (tick_frame)
   }
 }
 

@@ -284,6 +284,7 @@ class Meshless final : public ParticleBase {
     std::vector<std::vector<NeighbourEntry>> part;  // one part: the lists in slot order
   } gathered_;
   std::vector<Vec3> xg_;                                    // positions at a group's geometry time
+  std::vector<char> folded_;                                // xg_ folded back into the box (a side crossed)
   double xg_h_ = std::numeric_limits<double>::quiet_NaN();  // the drift xg_ holds, within one open_steps
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
 };

@@ -265,20 +265,24 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
     }
   };
   geometry_of(all);
-  // the symmetric lists, from the gather lists in slot order
-  gathered_.part.resize(1);
-  auto& part = gathered_.part[0];
-  part.clear();
+  // the symmetric lists, from the gather lists in slot order, one part per thread (the joins thread
+  // their counting over the parts; the lists are the same for any number)
+  const int nthp = na >= kParallelMinActive ? omp_get_max_threads() : 1;
+  gathered_.part.resize(std::size_t(nthp));
   gathered_.glen.assign(na + 1, 0);
-  for (std::size_t k = 0; k < na; ++k) {
-    part.insert(part.end(), gathered_.flat_tick.begin() + gathered_.start[k],
-                gathered_.flat_tick.begin() + gathered_.start[k] + gathered_.len[k]);
-    gathered_.glen[k + 1] = gathered_.len[k];
+  for (std::size_t k = 0; k < na; ++k) gathered_.glen[k + 1] = gathered_.len[k];
+#pragma omp parallel for schedule(static, 1) num_threads(nthp) if (nthp > 1)
+  for (int t = 0; t < nthp; ++t) {
+    auto& part = gathered_.part[t];
+    part.clear();
+    for (std::size_t k = na * t / nthp; k < na * (t + 1) / nthp; ++k)
+      part.insert(part.end(), gathered_.flat_tick.begin() + gathered_.start[k],
+                  gathered_.flat_tick.begin() + gathered_.start[k] + gathered_.len[k]);
   }
   if (na == n)  // every particle active: the lists are the gather lists and their transpose
-    ap_.build_all_active(n, gathered_.part, gathered_.glen, 1, na >= kParallelMinActive);
+    ap_.build_all_active(n, gathered_.part, gathered_.glen, nthp, na >= kParallelMinActive);
   else
-    ap_.build(dom_, x_, active_, gathered_.part, gathered_.glen, 1, n < kParallelMin ? 1 : omp_get_max_threads(),
+    ap_.build(dom_, x_, active_, gathered_.part, gathered_.glen, nthp, n < kParallelMin ? 1 : omp_get_max_threads(),
               na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
   // the limiter over the lists until no bin changes (an active neighbour's new bin, an inactive one's
   // current bin); the particles it moves get their geometry again

@@ -81,6 +81,9 @@ def main():
         lines += ["", f"Runs of 2 CPU s or more: {len(errs)}; median |error| {statistics.median(errs):.0%}; "
                   f"total {tot_p:.0f} predicted against {tot_m:.0f} measured CPU s ({(tot_p - tot_m) / tot_m:+.0%})."]
     os.makedirs(out, exist_ok=True)
+    if os.path.exists(os.path.join(out, "report.md")):
+        lines += ["", "The report's thesis table and accuracy-against-cost figure as far as the sweep ran: "
+                  "`report.md` and `figures/` (remade with `hydrobench report` on a copy of the sweep's directory)."]
     with open(os.path.join(out, "README.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print(f"{len(rows)} finished runs -> {out}")

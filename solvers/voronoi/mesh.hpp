@@ -75,6 +75,17 @@ struct Mesh {
   std::size_t size() const { return volume.size(); }
   static_assert(sizeof(Face) == 64);
   bool two_sided(const Face& f) const { return transforms[f.t].translation(); }
+  // The start of a build: n cells with zero volume, centroid and face angle, no faces (their capacity
+  // kept), the boundary's transforms and the ghost count.
+  void start(int d, const std::vector<GhostTransform>& t, int n, std::size_t ng) {
+    dim = d;
+    transforms = t;
+    volume.assign(std::size_t(n), 0.0);
+    centroid.assign(std::size_t(n), Vec3{0, 0, 0});
+    max_face_angle.assign(std::size_t(n), 0.0);
+    faces.clear();
+    ghosts = ng;
+  }
   void build_cell_lists();
   std::size_t bytes() const;
 };

@@ -161,6 +161,8 @@ class Voronoi final : public MovingMeshSolver {
   void take_step(double t_stop, int order);
   void face_fluxes(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
                    bool extrapolate, double weight, bool first);
+  void face_flux_range(int f0, int f1, const std::vector<double>& rho0, const std::vector<Vec3>& v0,
+                       const std::vector<double>& P0, bool extrapolate, std::int64_t& hlle, std::int64_t& recon);
   void face_fluxes_by_block(const std::vector<double>& rho0, const std::vector<Vec3>& v0, const std::vector<double>& P0,
                             bool extrapolate, double weight, bool first, std::int64_t& hlle, std::int64_t& recon,
                             double& t_scalar);

@@ -156,6 +156,27 @@ void Voronoi<Dim>::face_fluxes(const std::vector<double>& rho0, const std::vecto
   sec_flux_ += cpu_seconds() - t0 - t_scalar;
 }
 
+// The fluxes of faces [f0, f1) in parallel into fm_, fp_, fe_ from index 0 (first-order where a cell
+// is marked so).
+template <int Dim>
+void Voronoi<Dim>::face_flux_range(int f0, int f1, const std::vector<double>& rho0, const std::vector<Vec3>& v0,
+                                   const std::vector<double>& P0, bool extrapolate, std::int64_t& hlle,
+                                   std::int64_t& recon) {
+  const Mesh& m = mesh_;
+  std::int64_t h = 0, r = 0;
+#pragma omp parallel for schedule(static) reduction(+ : h, r)
+  for (int fi = f0; fi < f1; ++fi) {
+    const Face& f = m.faces[fi];
+    const bool first_order = lo_order_ && (lo_cell_[f.a] || lo_cell_[f.b]);
+    const FaceFlux F = face_flux(f, rho0, v0, P0, extrapolate, first_order, h, r);
+    fm_[fi - f0] = F.m;
+    fp_[fi - f0] = F.p;
+    fe_[fi - f0] = F.e;
+  }
+  hlle += h;
+  recon += r;
+}
+
 template <int Dim>
 void Voronoi<Dim>::face_fluxes_by_block(const std::vector<double>& rho0, const std::vector<Vec3>& v0,
                                         const std::vector<double>& P0, bool extrapolate, double weight, bool first,
@@ -175,15 +196,7 @@ void Voronoi<Dim>::face_fluxes_by_block(const std::vector<double>& rho0, const s
   }
   for (int f0 = 0; f0 < nf; f0 += kBlock) {
     const int f1 = std::min(nf, f0 + kBlock);
-#pragma omp parallel for schedule(static) reduction(+ : hlle, recon)
-    for (int fi = f0; fi < f1; ++fi) {
-      const Face& f = m.faces[fi];
-      const bool first_order = lo_order_ && (lo_cell_[f.a] || lo_cell_[f.b]);
-      const FaceFlux F = face_flux(f, rho0, v0, P0, extrapolate, first_order, hlle, recon);
-      fm_[fi - f0] = F.m;
-      fp_[fi - f0] = F.p;
-      fe_[fi - f0] = F.e;
-    }
+    face_flux_range(f0, f1, rho0, v0, P0, extrapolate, hlle, recon);
     for (int fi = f0; fi < f1; ++fi) {
       const Face& f = m.faces[fi];
       const double dm = weight * fm_[fi - f0], de = weight * fe_[fi - f0];
@@ -223,15 +236,7 @@ void Voronoi<Dim>::face_fluxes_by_cell(const std::vector<double>& rho0, const st
   fm_.resize(std::size_t(nf));
   fe_.resize(std::size_t(nf));
   fp_.resize(std::size_t(nf));
-#pragma omp parallel for schedule(static) reduction(+ : hlle, recon)
-  for (int fi = 0; fi < nf; ++fi) {
-    const Face& f = m.faces[fi];
-    const bool first_order = lo_order_ && (lo_cell_[f.a] || lo_cell_[f.b]);
-    const FaceFlux F = face_flux(f, rho0, v0, P0, extrapolate, first_order, hlle, recon);
-    fm_[fi] = F.m;
-    fp_[fi] = F.p;
-    fe_[fi] = F.e;
-  }
+  face_flux_range(0, nf, rho0, v0, P0, extrapolate, hlle, recon);
   // Each cell sums its faces in face order (mesh.cell_faces), the order a loop over the faces would
   // add them in: the same bits, in parallel.
 #pragma omp parallel for schedule(static)

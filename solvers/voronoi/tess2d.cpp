@@ -207,14 +207,8 @@ class Tessellator2D final : public Tessellator {
       return f->info();
     };
 
-    m.dim = 2;
-    m.transforms = transforms_;
-    m.volume.assign(n, 0.0);
-    m.centroid.assign(n, Vec3{0, 0, 0});
-    m.max_face_angle.assign(n, 0.0);
-    m.faces.clear();
+    m.start(2, transforms_, n, std::size_t(ng));
     m.faces.reserve(std::size_t(3.2 * n) + 16);
-    m.ghosts = std::size_t(ng);
     const auto inf = dt_.infinite_vertex();
     for (int i = 0; i < n; ++i) {
       const DT::Vertex_handle v = vh_[i];

@@ -68,12 +68,7 @@ bool Tessellator2D::try_build_local(const std::vector<Vec3>& r, const std::vecto
   const auto [ok, ghosts_ok] = slabs_outcome(slabs_, ns, *this);
   if (!ok) return try_build(r, m);  // a search kept growing, or an unexpected edge: the whole mesh
   if (!ghosts_ok) return false;     // the ghost layer grows, as for the whole build
-  m.dim = 2;
-  m.transforms = transforms_;
-  m.volume.assign(n, 0.0);
-  m.centroid.assign(n, Vec3{0, 0, 0});
-  m.max_face_angle.assign(n, 0.0);
-  m.ghosts = std::size_t(ng);
+  m.start(2, transforms_, n, std::size_t(ng));
   int bad = -1;  // the cell of least index with no positive area, whatever the split
   for (int g = 0; g < ns; ++g)
     for (const LocalSlab2D::Cell& c : slabs_[g].cells)

@@ -99,19 +99,13 @@ bool Tessellator3D<Tag>::extract(const std::vector<Vec3>& r, int n, Mesh& m) {
                           cc_.capacity() * sizeof(Vec3) + vh_.capacity() * sizeof(vh_[0]);
   if (bad > 0) return false;
 
-  m.dim = 3;
-  m.transforms = transforms_;
-  m.volume.assign(n, 0.0);
-  m.centroid.assign(n, Vec3{0, 0, 0});
-  m.max_face_angle.assign(n, 0.0);
+  m.start(3, transforms_, n, ghosts_.x.size());
   // Room for 8 faces per cell (7.7 are stored per cell on random generators), kept from build to
   // build. Fitting the capacity to the count (3.1 per cell on the bench's near-lattice) cut the
   // reported bytes by ~300 per cell but raised the peak RSS of sedov 32^3 by ~450 per cell: each
   // release of the large array raises glibc's dynamic mmap threshold, after which the
   // triangulation's blocks come from the heap and fragment it.
-  m.faces.clear();
   m.faces.reserve(std::size_t(8 * n) + 16);
-  m.ghosts = std::size_t(ghosts_.x.size());
 
   // 2. Faces per real generator, in blocks of generators: each thread takes a contiguous share of a
   // block into its own buffer, the buffers are appended in thread order, so m.faces is the same

@@ -224,12 +224,7 @@ bool Tessellator3D<Tag>::try_build_local(const std::vector<Vec3>& r, const std::
   const auto [ok, ghosts_ok] = slabs_outcome(slabs_, ns, *this);
   if (!ok) return try_build(r, m);  // a search kept growing, or an unexpected edge: the whole mesh
   if (!ghosts_ok) return false;     // the ghost layer grows, as for the whole build
-  m.dim = 3;
-  m.transforms = transforms_;
-  m.volume.assign(n, 0.0);
-  m.centroid.assign(n, Vec3{0, 0, 0});
-  m.max_face_angle.assign(n, 0.0);
-  m.ghosts = std::size_t(ng);
+  m.start(3, transforms_, n, std::size_t(ng));
   // the slabs' faces in (cell, key) order, as the whole build emits them (an inactive owner's may come
   // from several slabs)
   face_order_.build(n, slabs_, ns, false, m.faces);

@@ -15,6 +15,7 @@
 #include "problems/scene_loader.hpp"
 #include "tests/support/snapshot_checks.hpp"
 #include "tests/support/solvers.hpp"
+#include "tests/support/threads_check.hpp"
 
 namespace hb {
 namespace {
@@ -85,20 +86,10 @@ TEST(SphConservation, KelvinHelmholtzMomentum) {
 // 48^2 = 2304 particles: above the size at which the solver goes parallel.
 TEST(SphDeterminism, ThreadCountDoesNotChangeTheResult) {
   const Scene sc = load("gresho", 48);
-  for (const char* f : {"psph", "tsph"}) {
-    Snapshot ref;
-    for (int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      auto s = make(sc, {std::string("formulation=") + f});
-      for (int k = 0; k < 8; ++k) s->advance(1e9);
-      const Snapshot v = s->view();
-      if (threads == 1)
-        ref = v;
-      else
-        expect_identical(ref, v);
-    }
-  }
-  omp_set_num_threads(omp_get_num_procs());
+  for (const char* f : {"psph", "tsph"})
+    testing_support::expect_thread_independent("sph", sc, {std::string("formulation=") + f}, [](Solver& s) {
+      for (int k = 0; k < 8; ++k) s.advance(1e9);
+    });
 }
 
 class SphRestart : public ::testing::TestWithParam<std::string> {};

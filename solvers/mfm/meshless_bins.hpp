@@ -81,6 +81,23 @@ typename Meshless<Dim>::Pack Meshless<Dim>::predicted(const Pack& base, double h
   return p;
 }
 
+// MFV with individual steps: a pair's mass exchange over its step, dm (from o to p when positive),
+// takes at most a tenth of the donor's mass, as GIZMO limits each pair's mass flux in MFV
+// (hydra_evaluate.h, dmass_limiter); only the mass, momentum and energy fluxes are left as they are.
+// Returns 1 if it capped. A particle on a long step is drained by the fluxes of its neighbours' several
+// shorter steps while its own state is predicted, not refreshed; at the far edge of an outflow buffer
+// (outflow_buffer.hpp, outside the measured box) that took einfeldt_123's outermost particle to
+// negative mass at t = 0.0082. With global steps every particle's step fits its own signal speed and
+// its mass is refreshed each step, and the cap is not applied, so global runs keep their bits.
+template <int Dim>
+int Meshless<Dim>::cap_mass_exchange(std::uint32_t o, std::uint32_t p, double& dm) const {
+  constexpr double kMaxFraction = 0.1;
+  const double cap = kMaxFraction * m_[dm > 0 ? o : p];
+  if (!(std::abs(dm) > cap)) return 0;
+  dm = std::copysign(cap, dm);
+  return 1;
+}
+
 // Folds particle i back into the box after a drift; a reflection reverses its momentum, drift
 // velocity and pending momentum alike. Touches particle i only (the drift calls it in parallel);
 // returns whether it was reflected.

@@ -31,7 +31,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   // pair's owner, at active slot ko): the same bits from whichever side computes it. Returns the
   // signal speed, 0 for a pair drifted apart by the face's time (both kernels vanish there: no face).
   auto amount = [&](std::size_t ko, std::uint32_t o, std::uint32_t p, std::uint8_t code, Counters& c, Pack& scratch,
-                    Cons& amt) {
+                    Cons& amt, std::int64_t& caps) {
     // a mirror image's face is the particle's own: over its own step
     const bool mirror = ParticleDomain::mirrored(code);
     const Tick end = mirror ? bins_.end(o) : std::min(bins_.end(o), bins_.end(p));
@@ -53,6 +53,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     if (xf_[code].mirror) transform_image(pb, code);
     const PairFlux<Dim> f = pair_flux(pa, pb, code, c);
     amt[0] = dt * f.mass;
+    if (set_.motion == FaceMotion::mfv) caps += cap_mass_exchange(o, p, amt[0]);
     for (int a = 0; a < Dim; ++a) amt[1 + a] = dt * f.mom[a];
     amt[Dim + 1] = dt * f.energy;
     return f.vsig;
@@ -60,11 +61,12 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   auto owner = [](std::uint32_t i, std::uint32_t j, std::uint8_t code) {
     return ParticleDomain::mirrored(code) || i < j || (i == j && code < ParticleDomain::inverse(code));
   };
-  std::int64_t ex = 0, ff = 0, sf = 0;
+  std::int64_t ex = 0, ff = 0, sf = 0, mc = 0;
   auto add_counts = [&] {
     cnt_.exact_fallbacks += ex;
     cnt_.face_fallbacks += ff;
     cnt_.sph_faces += sf;
+    mass_caps_ += mc;
   };
   // Stored amounts take 48 bytes an entry: with pair_fluxes=auto, beyond 1 GiB of them (about 22 M
   // entries, a 3D glass of 500 k particles) an interval's first tick, where every particle is active,
@@ -78,9 +80,10 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     // sums as the stored way (each accumulator adds its list's pairs in list order either way). Measured
     // sedov_thesis 128^3 mfm (~65 M entries): 27.05 -> 22.39 CPU s, peak RSS 9.3 -> 6.3 GB; at 64^3
     // (8 M entries) the second evaluation costs more than the storage (1.60 against 1.79 CPU s).
-#pragma omp parallel reduction(+ : ex, ff, sf) if (na >= kParallelMinActive)
+#pragma omp parallel reduction(+ : ex, ff, sf, mc) if (na >= kParallelMinActive)
     {
       Counters c, dummy;
+      std::int64_t mc_dummy = 0;
       Pack scratch;
       Cons amt;
 #pragma omp for schedule(dynamic, 16)
@@ -91,8 +94,9 @@ void Meshless<Dim>::active_fluxes(Tick now) {
           const std::uint32_t j = neighbour_index(ap_.nb[e]);
           const std::uint8_t code = neighbour_image(ap_.nb[e]);
           const bool own = owner(i, j, code);
-          const double v = own ? amount(k, i, j, code, c, scratch, amt)
-                               : amount(ap_.slot[j], j, i, ParticleDomain::inverse(code), dummy, scratch, amt);
+          const double v =
+              own ? amount(k, i, j, code, c, scratch, amt, mc)
+                  : amount(ap_.slot[j], j, i, ParticleDomain::inverse(code), dummy, scratch, amt, mc_dummy);
           const double sign = own ? -1.0 : 1.0;
           for (int q = 0; q < Dim + 2; ++q) acc_[i][q] += sign * amt[q];
           vs = std::max(vs, v);
@@ -110,7 +114,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   // pass (an inactive partner's accumulator is written from many active particles).
   fit(pair_amount_, ne);
   fit(pair_vsig_, ne);
-#pragma omp parallel reduction(+ : ex, ff, sf) if (na >= kParallelMinActive)
+#pragma omp parallel reduction(+ : ex, ff, sf, mc) if (na >= kParallelMinActive)
   {
     Counters c;
     Pack scratch;
@@ -125,7 +129,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
           pair_vsig_[e] = -1;
           continue;
         }
-        pair_vsig_[e] = amount(k, i, j, code, c, scratch, pair_amount_[e]);
+        pair_vsig_[e] = amount(k, i, j, code, c, scratch, pair_amount_[e], mc);
       }
     }
     ex += c.exact_fallbacks;

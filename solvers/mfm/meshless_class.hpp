@@ -261,6 +261,7 @@ class Meshless final : public ParticleBase {
   Pack predicted(const Pack& base, double h_state, double h_geometry, const Vec3& x) const;
   bool fold_particle(std::size_t i);
   double dt_limit(std::size_t i) const;
+  int cap_mass_exchange(std::uint32_t o, std::uint32_t p, double& dm) const;
   int mixed_slab(std::size_t i) const;       // option mixed_bins: the slab of particle i
   using Cons = std::array<double, Dim + 2>;  // mass, momentum, energy
   static constexpr std::size_t kPackReals = 10 + Dim * Dim + NQ + NQ * Dim;  // a Pack in a checkpoint
@@ -286,7 +287,7 @@ class Meshless final : public ParticleBase {
   std::vector<Vec3> xg_;                                    // positions at a group's geometry time
   std::vector<char> folded_;                                // xg_ folded back into the box (a side crossed)
   double xg_h_ = std::numeric_limits<double>::quiet_NaN();  // the drift xg_ holds, within one open_steps
-  std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
+  std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0, mass_caps_ = 0;
 };
 
 }  // namespace

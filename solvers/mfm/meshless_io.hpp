@@ -58,6 +58,7 @@ StepStats Meshless<Dim>::stats() const {
     st.counters["active_updates"] = active_updates_;
     st.counters["sync_points"] = sync_points_;
     st.counters["woken"] = woken_;
+    if (set_.motion == FaceMotion::mfv) st.counters["mass_flux_caps"] = mass_caps_;
     st.time_bins = bins_.histogram();
   }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
@@ -82,7 +83,7 @@ void Meshless<Dim>::save(Checkpoint& c) const {
     // the start of its step, its accumulated fluxes, drift velocity, signal speed, div v and |dv|^2
     c.put_string(pre + "timestep", "individual");
     c.put(pre + "timeline", std::vector<double>{tl_.t_begin(), tl_.t_end(), double(tl_.now()), double(active_updates_),
-                                                double(sync_points_), double(woken_)});
+                                                double(sync_points_), double(woken_), double(mass_caps_)});
     if (!tl_.started() || tl_.at_end()) return;  // synchronised: the next interval starts afresh
     c.put(pre + "bins", bins_.bins_as_reals());
     c.put(pre + "bin_begin", bins_.begins_as_reals());
@@ -122,11 +123,12 @@ void Meshless<Dim>::load(const Checkpoint& c) {
   p_ = get_vectors(c, pre + "p", n);
   E_ = get_reals(c, pre + "E", n);
   if (individual()) {
-    const auto tl = get_reals(c, pre + "timeline", 6);
+    const auto tl = get_reals(c, pre + "timeline", 7);
     tl_ = TimeLine{};
     active_updates_ = std::int64_t(tl[3]);
     sync_points_ = std::int64_t(tl[4]);
     woken_ = std::int64_t(tl[5]);
+    mass_caps_ = std::int64_t(tl[6]);
     if (!(tl[1] > tl[0]) || Tick(tl[2]) == TimeLine::kTicks) return;
     tl_.start(tl[0], tl[1]);
     tl_.set_now(Tick(tl[2]));

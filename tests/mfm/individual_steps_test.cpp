@@ -126,6 +126,20 @@ TEST_P(MeshlessIndividualSteps, FastUniformFlowAcrossThePeriodicBoxMatchesGlobal
     EXPECT_LE(summary(bins, k), 1.2 * summary(global, k)) << k;
 }
 
+// einfeldt_123 at 128: mfv failed with negative mass at t = 0.0082 at the far edge of the left outflow
+// buffer, drained over its long step by its neighbours' shorter ones, until each pair's mass exchange
+// was capped at a tenth of the donor's mass (Meshless::cap_mass_exchange, GIZMO's MFV limiter); the
+// cap fired 43 times, all in the buffers. Measured l1_density mfv 0.0284 against 0.0276 with global
+// steps, mfm 0.0177 against 0.0188.
+TEST_P(MeshlessIndividualSteps, NearVacuumCompletes) {
+  const RunResult global = run(request(GetParam(), "einfeldt_123", 128, {"timestep=global"}));
+  const RunResult bins = run(request(GetParam(), "einfeldt_123", 128, {"timestep=individual"}));
+  ASSERT_EQ(global.status, "completed");
+  ASSERT_EQ(bins.status, "completed") << bins.results["failure"].dump();
+  for (const char* k : {"l1_density", "l1_velocity", "l1_pressure"})
+    EXPECT_LE(summary(bins, k), 1.1 * summary(global, k)) << k;
+}
+
 TEST_P(MeshlessIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {
   auto l1 = [&](const std::string& ts) {
     const RunResult r = run(request(GetParam(), "sound_wave_2d", 32, {"timestep=" + ts, "mixed_bins=3"}));

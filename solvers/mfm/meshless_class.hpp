@@ -13,6 +13,7 @@
 #include <string>
 
 #include "problems/ic_builders.hpp"
+#include "solvers/common/default_init.hpp"
 #include "solvers/common/outflow_buffer.hpp"
 #include "problems/vocabulary/errors.hpp"
 #include "solvers/common/active_pairs.hpp"
@@ -274,8 +275,8 @@ class Meshless final : public ParticleBase {
   std::vector<double> t_geometry_;  // the time of each particle's last geometry (the middle of its step)
   std::vector<Cons> acc_;
   std::vector<Vec3> vdrift_;
-  std::vector<Cons> pair_amount_;           // per entry of ap_: the flux times the pair's step, if evaluated here
-  std::vector<double> pair_vsig_;           // its signal speed, < 0 where the partner evaluates the pair
+  ScratchVector<Cons> pair_amount_;         // per entry of ap_: the flux times the pair's step, if evaluated here
+  ScratchVector<double> pair_vsig_;         // its signal speed, < 0 where the partner evaluates the pair
   std::vector<Pack> own_pk_;                // per active slot: its record predicted to the middle of its own step
   struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group
     std::vector<NeighbourEntry> flat;       // appended group by group, member by member

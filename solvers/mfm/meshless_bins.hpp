@@ -113,10 +113,16 @@ bool Meshless<Dim>::fold_particle(std::size_t i) {
   return true;
 }
 
-// The ends of the steps of the active particles: accumulated fluxes applied, the entropy switch
-// (as the global step), the trapezoidal position correction.
+// The ends of the steps of the active particles: accumulated fluxes applied, the entropy switch, the
+// trapezoidal position correction. The switch's shock test (apply_entropy_switch) reads div v, which
+// for a particle on a long step is that of its start: a particle the shock reached within its step
+// then passed as unshocked and lost its shock heating (sedov_2d 64^2 mfm: u from the fluxes 50x the
+// start's, set back to the adiabatic value; 27 such uses cost 6.8e-8 of the energy against 1.4e-9
+// with global steps). So, unless the interval ends here, a candidate of the switch is decided when its
+// next step's geometry gives its new volume (decide_entropy_switch): the same test on the mean
+// compression over the two geometries' interval.
 template <int Dim>
-void Meshless<Dim>::close_steps(Tick now) {
+void Meshless<Dim>::close_steps(Tick now, bool last) {
   std::int64_t switched = 0;
   for (const std::uint32_t i : active_) {
     const double dt = tl_.span(bins_.begin(i), now);
@@ -127,7 +133,6 @@ void Meshless<Dim>::close_steps(Tick now) {
     E_[i] += d[Dim + 1];
     d = Cons{};
     if (set_.entropy_switch) {
-      switched += apply_entropy_switch(i, u0, dt);
       // A step that would end with u <= 0 takes the switch's adiabatic value whatever its shock test.
       // In a cold converging flow (noh_2d) E - KE is a small difference that a long step's summed
       // fluxes can overshoot, and the shock test declines there because any compression is
@@ -135,6 +140,10 @@ void Meshless<Dim>::close_steps(Tick now) {
       if (!(u_of(i) > 0) && u0 > 0) {
         take_adiabatic(i, u0, dt);
         ++switched;
+      } else if (last) {
+        switched += apply_entropy_switch(i, u0, dt);
+      } else if (switch_candidate(i, u0, ws_.divv[i])) {
+        pending_switch_.push_back({i, u0, dt});
       }
     }
     for (int a = 0; a < Dim; ++a) {
@@ -145,6 +154,26 @@ void Meshless<Dim>::close_steps(Tick now) {
     wall_reflections_ += fold_particle(i);
   }
   entropy_uses_ += switched;
+  std::sort(pending_switch_.begin(), pending_switch_.end(),
+            [](const PendingSwitch& a, const PendingSwitch& b) { return a.i < b.i; });
+}
+
+// A candidate of the entropy switch (close_steps) decided at its new geometry, at time tg: shocked if
+// its mean compression since its last geometry, ln(rho_new / rho_old) / (tg - t_old), is faster than
+// the test's 0.5 c0 / H (H15 §2.5, as apply_entropy_switch); else the adiabatic value of its step.
+template <int Dim>
+void Meshless<Dim>::decide_entropy_switch(std::uint32_t i, double tg) {
+  const auto it = std::lower_bound(pending_switch_.begin(), pending_switch_.end(), i,
+                                   [](const PendingSwitch& p, std::uint32_t k) { return p.i < k; });
+  if (it == pending_switch_.end() || it->i != i) return;
+  const double rho_old = base_[i].w[0], rho_new = m_[i] / ws_.vol[i], span = tg - t_geometry_[i];
+  const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * it->u0);
+  const bool shocked = std::log(rho_new / rho_old) * H_[i] > 0.5 * c0 * span;
+  if (!shocked) {
+    take_adiabatic(i, it->u0, it->dt);
+    ++entropy_uses_;
+  }
+  pending_switch_.erase(it);
 }
 
 // The geometry of the active particles of one bin (`members`, with their slots in the active set) at
@@ -178,6 +207,7 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
     }
   }
   for (const std::uint32_t i : members) {
+    if (!pending_switch_.empty()) decide_entropy_switch(i, tg);
     t_geometry_[i] = tg;
     primitive_of(i, ws_.vol[i], ws_.pk[i]);
   }
@@ -282,6 +312,7 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
     }
   };
   geometry_of(all);
+  if (!pending_switch_.empty()) throw std::logic_error("mfm: an entropy-switch candidate without a new geometry");
   // the symmetric lists, from the gather lists in slot order, one part per thread (the joins thread
   // their counting over the parts; the lists are the same for any number)
   const int nthp = na >= kParallelMinActive ? omp_get_max_threads() : 1;
@@ -425,7 +456,7 @@ double Meshless<Dim>::advance_individual(double t_stop) {
     is_active_[active_[k]] = 1;
     ap_.slot[active_[k]] = std::uint32_t(k);
   }
-  close_steps(now);
+  close_steps(now, now == TimeLine::kTicks);
   health_check(&active_);  // only the active particles' conserved states changed
   sec_update_ += cpu_seconds() - c1;
   const bool last = now == TimeLine::kTicks;

@@ -257,7 +257,9 @@ class Meshless final : public ParticleBase {
   void group_positions(double h);
   NeighbourEntry tick_frame(std::uint32_t i, NeighbourEntry e, double h) const;
   static int aligned_bin(Tick now, int bin) { return TimeLine::aligned_bin(now, bin); }
-  void close_steps(Tick now);
+  void close_steps(Tick now, bool last);
+  bool switch_candidate(std::size_t i, double u0, double divv) const;
+  void decide_entropy_switch(std::uint32_t i, double tg);
   void active_fluxes(Tick now);
   Pack predicted(const Pack& base, double h_state, double h_geometry, const Vec3& x) const;
   bool fold_particle(std::size_t i);
@@ -289,6 +291,11 @@ class Meshless final : public ParticleBase {
   std::vector<char> folded_;                                // xg_ folded back into the box (a side crossed)
   double xg_h_ = std::numeric_limits<double>::quiet_NaN();  // the drift xg_ holds, within one open_steps
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0, mass_caps_ = 0;
+  struct PendingSwitch {
+    std::uint32_t i;
+    double u0, dt;  // the closed step's start thermal energy and length
+  };
+  std::vector<PendingSwitch> pending_switch_;  // by particle index, from close_steps to their next geometry
 };
 
 }  // namespace

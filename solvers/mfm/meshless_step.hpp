@@ -41,13 +41,19 @@ void Meshless<Dim>::signal_speeds(const std::vector<Vec3>& pos, Workspace& w) co
 // step. Returns whether it did.
 template <int Dim>
 bool Meshless<Dim>::apply_entropy_switch(std::size_t i, double u0, double dt) {
-  const double u = u_of(i);
-  const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u0, 0.0));
-  const bool cold = !(u > 0.005 * ws_.vrel2[i]);
-  const bool shocked = -ws_.divv[i] * H_[i] > 0.5 * c0;
-  if (!(cold && !shocked && u0 > 0)) return false;
+  if (!switch_candidate(i, u0, ws_.divv[i])) return false;
   take_adiabatic(i, u0, dt);
   return true;
+}
+
+// Cold (the thermal energy from E - KE a small fraction of the kinetic energy of the flow across
+// the kernel) and not shocked (compression slower than supersonic over the kernel, from div v).
+template <int Dim>
+bool Meshless<Dim>::switch_candidate(std::size_t i, double u0, double divv) const {
+  const double c0 = std::sqrt(gamma_ * (gamma_ - 1) * std::max(u0, 0.0));
+  const bool cold = !(u_of(i) > 0.005 * ws_.vrel2[i]);
+  const bool shocked = -divv * H_[i] > 0.5 * c0;
+  return cold && !shocked && u0 > 0;
 }
 
 // Particle i's thermal energy set to u0 exp(-(gamma-1) dt div v), its momentum kept.

@@ -3,14 +3,16 @@
 //  - Sedov 2D at 64^2 to t_end: every pair's flux is applied to both particles, so mass and momentum
 //    are conserved to round-off, and so is energy where the entropy switch (which replaces E by its
 //    adiabatic value, a deliberate non-conservation) is off. With the switch (the default) the energy
-//    error is measured, not bounded: 6.8e-8 (mfm) against 1.4e-9 with global steps, from the few
-//    dozen particles ahead of the shock whose thermal energy the switch restores.
+//    error is no larger than with global steps (issue 22): measured 0 against 1.4e-9 (mfm) and 4.3e-9
+//    (mfv). It was 6.8e-8 / 1.5e-7 while the switch's shock test read div v of a long step's start:
+//    the particles the shock reached within their step lost their shock heating; the candidates are
+//    now decided on their compression over the step (Meshless::decide_entropy_switch).
 //  - Sedov 3D at 32^3 (issue 22's cost runs): density jump within 0.02 and shock radius within half a
 //    mean spacing of the global-step run's (measured mfm 0.8890 / 0.3630 against 0.8925 / 0.3627, mfv
 //    0.9616 / 0.3754 against 0.9513 / 0.3753). At 2D 64^2 the jumps differ more (mfm -0.006, mfv
 //    -0.024: the jump of a few particles at that resolution), at 128^2 less (mfm -0.004, mfv +0.004).
 //  - Without the limiter and wake-up, cold particles in the coarsest bin take the blast's fluxes at
-//    once: the energy error grows from 7e-8 to 0.39 (mfm), the test proves the limiter matters.
+//    once: the energy error grows from 0 to 0.39 (mfm), the test proves the limiter matters.
 //  - The active-update ratio over Sedov 3D at 16^3 (deterministic): at least 2.5x fewer element
 //    updates than global steps (measured mfm 4.5).
 //  - A smooth flow forced into mixed bins (option mixed_bins=3: the step limit divided by 1, 2, 4, 8 in
@@ -22,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "harness/runner.hpp"
@@ -65,6 +68,7 @@ TEST_P(MeshlessIndividualSteps, SedovConservesExactlyAndMatchesGlobalSteps) {
     EXPECT_LE(summary(*r, "mass_rel_err"), 1e-14);
   }
   EXPECT_LE(summary(exact, "energy_rel_err"), 1e-13);
+  EXPECT_LE(summary(bins, "energy_rel_err"), std::max(summary(global, "energy_rel_err"), 1e-13));
   EXPECT_GT(bins.results["counters"]["woken"].get<std::int64_t>(), 0);
   EXPECT_GT(bins.results["outputs"].back()["ideal_speedup"].get<double>(), 2.0);
   for (const char* k : {"energy_rel_err", "density_jump", "shock_radius"}) {
@@ -206,7 +210,7 @@ TEST(MeshlessIndividualStepsLimiter, WithoutItColdParticlesTakeTheBlastAtOnce) {
   const RunResult loose = run(r);
   // either the run fails (negative thermal energy) or its energy error is far larger
   if (loose.status == "completed") {
-    EXPECT_GT(summary(loose, "energy_rel_err"), 1e3 * summary(bins, "energy_rel_err"));
+    EXPECT_GT(summary(loose, "energy_rel_err"), std::max(1e3 * summary(bins, "energy_rel_err"), 1e-3));
   }
   ::testing::Test::RecordProperty("status_no_limiter", loose.status);
 }

@@ -111,9 +111,24 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     return;
   }
   // Some particles inactive: one evaluation per pair, stored, then the accumulators in one serial
-  // pass (an inactive partner's accumulator is written from many active particles).
-  fit(pair_amount_, ne);
-  fit(pair_vsig_, ne);
+  // pass (an inactive partner's accumulator is written from many active particles). Between two active
+  // particles the pair's owner evaluates it (as the global step's lists), so only the evaluated entries
+  // are stored, back to back in entry order (half the entries on an interval's first tick).
+  auto evaluated = [&](std::uint32_t i, NeighbourEntry e) {
+    const std::uint32_t j = neighbour_index(e);
+    return !is_active_[j] || owner(i, j, neighbour_image(e));
+  };
+  fit(pair_start_, na + 1);
+  pair_start_[0] = 0;
+#pragma omp parallel for schedule(static) if (na >= kParallelMinActive)
+  for (std::size_t k = 0; k < na; ++k) {
+    std::uint32_t m = 0;
+    for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) m += evaluated(active_[k], ap_.nb[e]);
+    pair_start_[k + 1] = m;
+  }
+  for (std::size_t k = 0; k < na; ++k) pair_start_[k + 1] += pair_start_[k];
+  fit(pair_amount_, pair_start_[na]);
+  fit(pair_vsig_, pair_start_[na]);
 #pragma omp parallel reduction(+ : ex, ff, sf, mc) if (na >= kParallelMinActive)
   {
     Counters c;
@@ -121,15 +136,12 @@ void Meshless<Dim>::active_fluxes(Tick now) {
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];
+      std::uint32_t s = pair_start_[k];
       for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
+        if (!evaluated(i, ap_.nb[e])) continue;
         const std::uint32_t j = neighbour_index(ap_.nb[e]);
-        const std::uint8_t code = neighbour_image(ap_.nb[e]);
-        // between two active particles, the pair's owner evaluates it (as the global step's lists)
-        if (is_active_[j] && !owner(i, j, code)) {
-          pair_vsig_[e] = -1;
-          continue;
-        }
-        pair_vsig_[e] = amount(k, i, j, code, c, scratch, pair_amount_[e], mc);
+        pair_vsig_[s] = amount(k, i, j, neighbour_image(ap_.nb[e]), c, scratch, pair_amount_[s], mc);
+        ++s;
       }
     }
     ex += c.exact_fallbacks;
@@ -140,15 +152,17 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   for (const std::uint32_t i : active_) ws_.vsig[i] = 0;
   for (std::size_t k = 0; k < na; ++k) {
     const std::uint32_t i = active_[k];
+    std::uint32_t s = pair_start_[k];
     for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
-      if (pair_vsig_[e] < 0) continue;
+      if (!evaluated(i, ap_.nb[e])) continue;
       const std::uint32_t j = neighbour_index(ap_.nb[e]);
-      const Cons& amt = pair_amount_[e];
+      const Cons& amt = pair_amount_[s];
+      const double vs = pair_vsig_[s++];
       for (int q = 0; q < Dim + 2; ++q) acc_[i][q] -= amt[q];
-      ws_.vsig[i] = std::max(ws_.vsig[i], pair_vsig_[e]);
+      ws_.vsig[i] = std::max(ws_.vsig[i], vs);
       if (ParticleDomain::mirrored(neighbour_image(ap_.nb[e]))) continue;
       for (int q = 0; q < Dim + 2; ++q) acc_[j][q] += amt[q];
-      ws_.vsig[j] = std::max(ws_.vsig[j], pair_vsig_[e]);
+      ws_.vsig[j] = std::max(ws_.vsig[j], vs);
     }
   }
 }

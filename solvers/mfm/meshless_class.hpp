@@ -277,8 +277,9 @@ class Meshless final : public ParticleBase {
   std::vector<double> t_geometry_;  // the time of each particle's last geometry (the middle of its step)
   std::vector<Cons> acc_;
   std::vector<Vec3> vdrift_;
-  ScratchVector<Cons> pair_amount_;         // per entry of ap_: the flux times the pair's step, if evaluated here
-  ScratchVector<double> pair_vsig_;         // its signal speed, < 0 where the partner evaluates the pair
+  ScratchVector<Cons> pair_amount_;  // per entry of ap_ evaluated here (active_fluxes): the flux times the pair's step
+  ScratchVector<double> pair_vsig_;  // its signal speed
+  std::vector<std::uint32_t> pair_start_;   // active slot k's first evaluated entry in those two
   std::vector<Pack> own_pk_;                // per active slot: its record predicted to the middle of its own step
   struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group
     std::vector<NeighbourEntry> flat;       // appended group by group, member by member

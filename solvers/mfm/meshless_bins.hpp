@@ -83,7 +83,7 @@ typename Meshless<Dim>::Pack Meshless<Dim>::predicted(const Pack& base, double h
 
 // MFV with individual steps: a pair's mass exchange over its step, dm (from o to p when positive),
 // takes at most a tenth of the donor's mass, as GIZMO limits each pair's mass flux in MFV
-// (hydra_evaluate.h, dmass_limiter); only the mass, momentum and energy fluxes are left as they are.
+// (hydra_evaluate.h, dmass_limiter): the mass only, the momentum and energy fluxes are left as they are.
 // Returns 1 if it capped. A particle on a long step is drained by the fluxes of its neighbours' several
 // shorter steps while its own state is predicted, not refreshed; at the far edge of an outflow buffer
 // (outflow_buffer.hpp, outside the measured box) that took einfeldt_123's outermost particle to

@@ -193,22 +193,27 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
 // particle ahead of the shock read that of its own, up to 4x longer, step before, and took the
 // Cullen & Dehnen alpha_loc and decay of a quiet neighbourhood into the shock (sedov_2d 64^2: density
 // jump 1.002 against 0.777 with global steps, energy error 2.01e-3 = 3.0x; now 0.761, 1.74e-3 =
-// 2.6x). Serial, in list order; a maximum, so the same for any number of threads.
+// 2.6x). A maximum, taken with atomic compare-exchange: the same for any number of threads.
 template <int Dim>
 void Sph<Dim>::take_neighbour_signals() {
-  fit(vsig_tick_, x_.size());
-  touched_.clear();
-  for (std::size_t k = 0; k < active_.size(); ++k)
+  const std::size_t n = x_.size(), na = active_.size();
+  fit(vsig_tick_, n);  // zero outside this function
+#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMinActive)
+  for (std::size_t k = 0; k < na; ++k)
     for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
       const std::uint32_t j = neighbour_index(al_.nb[e]);
       if (is_active_[j] || !(pair_vs_[e] > 0)) continue;
-      if (vsig_tick_[j] == 0) touched_.push_back(j);
-      vsig_tick_[j] = std::max(vsig_tick_[j], pair_vs_[e]);
+      std::atomic_ref<double> slot(vsig_tick_[j]);
+      double seen = slot.load(std::memory_order_relaxed);
+      while (pair_vs_[e] > seen && !slot.compare_exchange_weak(seen, pair_vs_[e], std::memory_order_relaxed)) {
+      }
     }
-  for (const std::uint32_t j : touched_) {
-    vsig_[j] = vsig_tick_[j];
-    vsig_tick_[j] = 0;
-  }
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t j = 0; j < n; ++j)
+    if (vsig_tick_[j] > 0) {
+      vsig_[j] = vsig_tick_[j];
+      vsig_tick_[j] = 0;
+    }
 }
 
 template <int Dim>

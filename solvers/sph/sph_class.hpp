@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <cmath>
 #include <ctime>
@@ -96,7 +97,6 @@ class Sph final : public ParticleBase {
   std::vector<double> s_, ds_, alpha_, divv_old_, vsig_;
   ScratchVector<double> pair_vs_;  // individual steps: each active pair's signal speed of the tick
   std::vector<double> vsig_tick_;  // an inactive particle's largest of them (0 where none)
-  std::vector<std::uint32_t> touched_;
   Workspace ws_;
   std::vector<Vec3> vp_;  // predicted velocities
   std::vector<double> sp_;

@@ -186,36 +186,6 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
   floors_ += floors;
 }
 
-// The signal speed an inactive particle's viscosity switch reads when its step ends (alpha_of, before
-// its own force pass) is the latest known: its own force pass's at the start of its step, or, once an
-// active neighbour has met it, the largest over that latest tick's pairs with active neighbours. With
-// global steps the switch reads the signal speed of one global step before; with individual steps a
-// particle ahead of the shock read that of its own, up to 4x longer, step before, and took the
-// Cullen & Dehnen alpha_loc and decay of a quiet neighbourhood into the shock (sedov_2d 64^2: density
-// jump 1.002 against 0.777 with global steps, energy error 2.01e-3 = 3.0x; now 0.761, 1.74e-3 =
-// 2.6x). A maximum, taken with atomic compare-exchange: the same for any number of threads.
-template <int Dim>
-void Sph<Dim>::take_neighbour_signals() {
-  const std::size_t n = x_.size(), na = active_.size();
-  fit(vsig_tick_, n);  // zero outside this function
-#pragma omp parallel for schedule(dynamic, 64) if (na >= kParallelMinActive)
-  for (std::size_t k = 0; k < na; ++k)
-    for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
-      const std::uint32_t j = neighbour_index(al_.nb[e]);
-      if (is_active_[j] || !(pair_vs_[e] > 0)) continue;
-      std::atomic_ref<double> slot(vsig_tick_[j]);
-      double seen = slot.load(std::memory_order_relaxed);
-      while (pair_vs_[e] > seen && !slot.compare_exchange_weak(seen, pair_vs_[e], std::memory_order_relaxed)) {
-      }
-    }
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t j = 0; j < n; ++j)
-    if (vsig_tick_[j] > 0) {
-      vsig_[j] = vsig_tick_[j];
-      vsig_tick_[j] = 0;
-    }
-}
-
 template <int Dim>
 double Sph<Dim>::advance_individual(double t_stop) {
   if (!(t_ < t_stop)) return t_;
@@ -268,12 +238,9 @@ double Sph<Dim>::advance_individual(double t_stop) {
   pp.psph = psph();
   pp.alpha_conduction = set_.alpha_conduction;
   const std::size_t na = active_.size();
-  fit(pair_vs_, al_.nb.size());
 #pragma omp parallel for schedule(dynamic, 16) if (na >= kParallelMinActive)
   for (std::size_t k = 0; k < na; ++k)
-    force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp,
-             pair_vs_.data() + al_.off[k]);
-  take_neighbour_signals();
+    force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp);
   const double c3 = cpu_seconds();
   sec_forces_ += c3 - c2;
   close_and_reopen(now, now == TimeLine::kTicks);

@@ -5,7 +5,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <array>
 #include <cmath>
 #include <ctime>
@@ -21,7 +20,6 @@
 #include "solvers/common/particle_base.hpp"
 #include "solvers/common/smoothing_length.hpp"
 #include "solvers/common/active_pairs.hpp"
-#include "solvers/common/default_init.hpp"
 #include "solvers/common/time_bins.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/sph/interactions.hpp"
@@ -70,9 +68,8 @@ class Sph final : public ParticleBase {
   void update_alpha(double dt, Workspace& w);
   void alpha_of(std::size_t i, double dt, Workspace& w);
   void forces(const std::vector<Vec3>& pos, Workspace& w);
-  void take_neighbour_signals();
   void force_on(std::size_t i, const std::vector<Vec3>& pos, const Workspace& w, const NeighbourEntry* b,
-                const NeighbourEntry* e, const Kernel& kernel, const PairParams& pp, double* pair_vs);
+                const NeighbourEntry* e, const Kernel& kernel, const PairParams& pp);
   void image_part(Part& p, std::uint8_t code) const;
   bool settles(const Scene& scene, const ElementSet& e) const;
   void settle(const Scene& scene, const ElementSet& e);
@@ -95,8 +92,6 @@ class Sph final : public ParticleBase {
   // x_, m_, H_ and the effects' state are the particle base's (solvers/common/particle_base.hpp).
   std::vector<Vec3> v_, acc_;
   std::vector<double> s_, ds_, alpha_, divv_old_, vsig_;
-  ScratchVector<double> pair_vs_;  // individual steps: each active pair's signal speed of the tick
-  std::vector<double> vsig_tick_;  // an inactive particle's largest of them (0 where none)
   Workspace ws_;
   std::vector<Vec3> vp_;  // predicted velocities
   std::vector<double> sp_;

@@ -72,16 +72,14 @@ void Sph<Dim>::forces(const std::vector<Vec3>& pos, Workspace& w) {
   pp.alpha_conduction = set_.alpha_conduction;
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i)
-    force_on(i, pos, w, w.lists.nb.data() + w.lists.off[i], w.lists.nb.data() + w.lists.off[i + 1], kernel, pp,
-             nullptr);
+    force_on(i, pos, w, w.lists.nb.data() + w.lists.off[i], w.lists.nb.data() + w.lists.off[i + 1], kernel, pp);
 }
 
 // The force, du/dt (or dA/dt) and signal speed of particle i from its symmetric list [b, e). Each
-// pair is evaluated with the lower index as A, so i's share is exactly minus its partner's. pair_vs,
-// if given, takes each entry's pair signal speed (0 out of reach and for images of itself or a wall's).
+// pair is evaluated with the lower index as A, so i's share is exactly minus its partner's.
 template <int Dim>
 void Sph<Dim>::force_on(std::size_t i, const std::vector<Vec3>& pos, const Workspace& w, const NeighbourEntry* b,
-                        const NeighbourEntry* e_end, const Kernel& kernel, const PairParams& pp, double* pair_vs) {
+                        const NeighbourEntry* e_end, const Kernel& kernel, const PairParams& pp) {
   const double gm1 = gamma_ - 1;
   std::array<double, Dim> F{};
   double e = 0, vs = 2 * w.pk[i].c;
@@ -91,7 +89,6 @@ void Sph<Dim>::force_on(std::size_t i, const std::vector<Vec3>& pos, const Works
     const std::uint8_t code = neighbour_image(*it);
     const Vec3 d = dom_.displacement(pos[i], pos[j], code);
     const double r2 = dot(d, d), Hm = std::max(Hi, w.pk[j].H);
-    if (pair_vs) pair_vs[it - b] = 0;
     if (!(r2 < Hm * Hm)) continue;
     if (xf_[code].mirror || j == i) {
       // wall ghost (or a periodic image of itself): evaluated from this side only
@@ -114,7 +111,6 @@ void Sph<Dim>::force_on(std::size_t i, const std::vector<Vec3>& pos, const Works
       for (int a = 0; a < Dim; ++a) F[a] -= r.F[a];
       e += r.eB;
     }
-    if (pair_vs) pair_vs[it - b] = r.vsig;
     vs = std::max(vs, r.vsig);
   }
   const double im = 1 / m_[i];

@@ -17,6 +17,18 @@ import subprocess
 import sys
 
 
+def sweep_time_line(sweep, meta):
+    # the sweep's wall time over all its pieces (sweep.json) and the CPU seconds of every run, finished
+    # or checkpointed (the merged results.json), against issue 25's 12 hours of the two cores
+    wall = meta.get("wall_seconds", 0.0)
+    cpu = 0.0
+    merged = os.path.join(sweep, "results.json")
+    if os.path.exists(merged):
+        cpu = json.load(open(merged)).get("cpu_seconds", 0.0)
+    return (f"Time so far, all pieces: {wall / 3600:.2f} h of wall ({wall:.0f} s) of the 12 h, "
+            f"{cpu:.0f} CPU s in the runs (finished and checkpointed).")
+
+
 def main():
     args = sys.argv[1:]
     out, built_at = "docs/standard-tier", ""
@@ -65,6 +77,8 @@ def main():
         + f". {len(rows)} of {len(plan['runs'])} planned runs "
         "finished; their results.json files are in `runs/`. Predicted: the cost model "
         "(harness/cost_model.hpp) from the committed quick-tier calibration, which holds no standard-tier run.",
+        "",
+        sweep_time_line(sweep, meta),
         "",
         "| run | status | CPU s | predicted CPU s | error | steps |",
         "|---|---|---|---|---|---|",

@@ -5,6 +5,7 @@
 // Defaults follow the thesis (Kimmig 2018 §3.6.2: cubic kernel, 32 neighbours in 3D) and, where it is
 // silent, SPHENIX (Borrow et al. 2022) and GADGET-2; each option's help text names its source.
 #pragma once
+#include <bit>
 #include <vector>
 
 #include "solvers/common/kernels.hpp"
@@ -29,8 +30,15 @@ struct Settings {
   double wall_layer = 2.0;  // effect gravity.uniform: frozen wall layer thickness in support radii H
   int settle = 300;         // relaxation sweeps of a multi-D glass in uniform pressure (sph_solver.cpp settle)
   TimeStepping timestep = TimeStepping::global;
-  bool timestep_limiter = true;
-  int mixed_bins = 0;  // test device: the step limit divided by 2^k in the k-th of mixed_bins + 1 slabs along x  // individual steps: the limiter and wake-up (off only to show they matter)
+  bool timestep_limiter = true;  // individual steps: the limiter and wake-up (off only to show they matter)
+  // individual steps: the largest ratio of two neighbours' steps, 4 as SWIFT's (and the meshless and mesh
+  // families' here). Measured over sedov_2d 64^2 (docs/sph.md): 4 keeps momentum within 0.97e-4 of sum m|v|
+  // (issue 22's bound 1e-4) and misses its energy bound, 2.008e-3 against 2e-3; 2 meets the energy bound,
+  // 1.739e-3, and misses the momentum bound, 1.16e-4. GADGET-2's KDK with inactive partners conserves
+  // neither exactly, and the two errors trade against each other.
+  int limiter_ratio = 4;
+  int limiter_bins() const { return std::countr_zero(unsigned(limiter_ratio)); }  // as a difference of bins
+  int mixed_bins = 0;  // test device: the step limit divided by 2^k in the k-th of mixed_bins + 1 slabs along x
 
   static Settings from(const SolverOptions& o);
 };

@@ -56,22 +56,28 @@ const OptionTable<Settings>& option_table() {
               "done only for smooth ICs in uniform pressure without gravity (KHI, cold_flow); 0 = off. "
               "The shared glass is no SPH equilibrium: at rest it develops velocity noise of 2-3% of c_s "
               "(docs/sph.md)");
-    o.choice("timestep", &Settings::timestep,
-             {{"global", TimeStepping::global}, {"individual", TimeStepping::individual}},
-             "global: every particle on the smallest CFL step; individual: power-of-two time bins on an "
-             "integer timeline with KDK kicks per bin (Springel 2005, GADGET-2), inactive particles drifted and "
-             "predicted, the limiter and wake-up of Saitoh & Makino 2009 (steps within 4x of a neighbour's); "
-             "outputs synchronise (solvers/common/time_bins.hpp). Hydro and scalar only so far");
+    o.choice(
+        "timestep", &Settings::timestep, {{"global", TimeStepping::global}, {"individual", TimeStepping::individual}},
+        "global: every particle on the smallest CFL step; individual: power-of-two time bins on an "
+        "integer timeline with KDK kicks per bin (Springel 2005, GADGET-2), inactive particles drifted and "
+        "predicted, the limiter and wake-up of Saitoh & Makino 2009 (steps within limiter_ratio of a neighbour's); "
+        "outputs synchronise (solvers/common/time_bins.hpp). Hydro and scalar only so far");
     o.boolean("timestep_limiter", &Settings::timestep_limiter,
-              "timestep=individual: the limiter (no step above 4x a neighbour's) and the wake-up of a "
+              "timestep=individual: the limiter (no step above limiter_ratio times a neighbour's) and the wake-up of a "
               "neighbour of a particle that takes a much smaller step (Saitoh & Makino 2009; Durier & Dalla "
               "Vecchia 2012); off only to measure what they are for");
+    o.integer("limiter_ratio", &Settings::limiter_ratio, closed(2, 8),
+              "timestep=individual: the largest ratio of two neighbours' steps the limiter allows (2, 4 or 8; 4 as "
+              "SWIFT's). Over sedov_2d 64^2, 2 takes the energy error from 2.0e-3 to 1.7e-3 and the momentum "
+              "error from 0.97e-4 to 1.16e-4 of sum m|v| (docs/sph.md)");
     o.integer("mixed_bins", &Settings::mixed_bins, closed(0, 20),
               "test device for time steps on smooth flows: the step limit of a particle in the k-th of "
               "mixed_bins + 1 equal slabs along x is divided by 2^k (global steps take the smallest); "
               "0 = off");
     o.check([](const Settings& s) {
       if (s.alpha_min > s.alpha_max) throw ConfigError("command line", "opt.alpha_min", "alpha_min <= alpha_max");
+      if (!std::has_single_bit(unsigned(s.limiter_ratio)))
+        throw ConfigError("command line", "opt.limiter_ratio", "2, 4 or 8");
     });
     return o;
   }();

@@ -15,10 +15,11 @@
 // inactive partners are not kicked by the reaction now (they get their own force when active), so
 // momentum and energy are conserved only to the time-integration error, as in GADGET-2.
 //
-// Bins: the largest power-of-two step not above C H_i / v_sig,i, no larger than 4 times any
-// neighbour's (Saitoh & Makino 2009); a neighbour of an active particle whose step is more than 4
-// times the new one is woken (Durier & Dalla Vecchia 2012): its step is cut to the next boundary of
-// the allowed bin and its opening kick corrected to the new midpoint (time_bins.hpp).
+// Bins: the largest power-of-two step not above C H_i / v_sig,i, no larger than limiter_ratio (4 by
+// default, as SWIFT's; settings.hpp has what 2 does) times any neighbour's (Saitoh & Makino 2009); a
+// neighbour of an active particle whose step is more than that ratio times the new one is woken
+// (Durier & Dalla Vecchia 2012): its step is cut to the next boundary of the allowed bin and its
+// opening kick corrected to the new midpoint (time_bins.hpp).
 // Part of the one translation unit sph_solver.cpp, which includes it once, in its order.
 #pragma once
 #include "solvers/sph/sph_class.hpp"
@@ -67,8 +68,8 @@ void Sph<Dim>::open_interval() {
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
         const std::uint32_t j = nb[k];
-        if (b[j] < b[i] - TimeLine::kLimiterBins) b[j] = b[i] - TimeLine::kLimiterBins, changed = true;
-        if (b[i] < b[j] - TimeLine::kLimiterBins) b[i] = b[j] - TimeLine::kLimiterBins, changed = true;
+        if (b[j] < b[i] - set_.limiter_bins()) b[j] = b[i] - set_.limiter_bins(), changed = true;
+        if (b[i] < b[j] - set_.limiter_bins()) b[i] = b[j] - set_.limiter_bins(), changed = true;
       }
   }
   std::int64_t floors = 0;
@@ -144,20 +145,20 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
       b[k] = tl_.bin_for(dt_limit(active_[k]));
       if (b[k] < 0) fail(active_[k], "dt", dt_limit(active_[k]));
     }
-    // the limiter: within 4x of every neighbour's step (an active neighbour's new one)
+    // the limiter: within limiter_ratio (4) of every neighbour's step (an active neighbour's new one)
     std::vector<int> lim(b);
     for (std::size_t k = 0; k < na && set_.timestep_limiter; ++k)
       for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
         const std::uint32_t j = neighbour_index(al_.nb[e]);
         const int bj = is_active_[j] ? b[al_.slot[j]] : bins_.bin(j);
-        lim[k] = std::max(lim[k], bj - TimeLine::kLimiterBins);
+        lim[k] = std::max(lim[k], bj - set_.limiter_bins());
       }
     for (std::size_t k = 0; k < na; ++k) bins_.start_step(active_[k], now, lim[k]);
-    // the wake-up: a neighbour whose step is more than 4x an active particle's new one (serial: a
-    // max over pairs, then one pass in index order, so the result does not depend on threads)
+    // the wake-up: a neighbour whose step is more than limiter_ratio times an active particle's new one
+    // (serial: a max over pairs, then one pass in index order, so the result does not depend on threads)
     std::vector<std::pair<std::uint32_t, int>> need;
     for (std::size_t k = 0; k < na && set_.timestep_limiter; ++k) {
-      const int bi = bins_.bin(active_[k]) - TimeLine::kLimiterBins;
+      const int bi = bins_.bin(active_[k]) - set_.limiter_bins();
       for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
         const std::uint32_t j = neighbour_index(al_.nb[e]);
         if (bins_.bin(j) < bi) need.push_back({j, bi});

@@ -125,5 +125,17 @@ TEST(SphIndividualSteps, EffectsBeyondHydroAndScalarAreRefused) {
   EXPECT_THROW(run(request("sph", "hydrostatic_box", 16, {"timestep=individual"})), ConfigError);
 }
 
+// limiter_ratio=2 keeps neighbours' steps within 2x: more particles are woken and more updates taken than
+// with the default 4 (sedov_2d 64^2: 210 k against 151 k, docs/sph.md); 3 is no ratio of power-of-two steps
+// and is refused.
+TEST(SphIndividualSteps, LimiterRatioTightensTheBins) {
+  const RunResult r4 = run(request("sph", "sedov_2d", 32, {"timestep=individual"}));
+  const RunResult r2 = run(request("sph", "sedov_2d", 32, {"timestep=individual", "limiter_ratio=2"}));
+  ASSERT_EQ(r2.status, "completed");
+  EXPECT_GT(r2.results["element_updates"].get<std::int64_t>(), r4.results["element_updates"].get<std::int64_t>());
+  EXPECT_GT(r2.results["counters"]["woken"].get<std::int64_t>(), r4.results["counters"]["woken"].get<std::int64_t>());
+  EXPECT_THROW(run(request("sph", "sedov_2d", 16, {"timestep=individual", "limiter_ratio=3"})), ConfigError);
+}
+
 }  // namespace
 }  // namespace hb

@@ -103,7 +103,8 @@ void CellGrid::build(const ParticleDomain& domain, const std::vector<Vec3>& x, d
     n_[a] = a < dim ? std::max(1, int(std::floor((hi_[a] - lo_[a]) * inv_cell_)) + 1) : 1;
     cells *= std::size_t(n_[a]);
   }
-  std::vector<std::uint32_t> cell_of(n);
+  std::vector<std::uint32_t>& cell_of = cell_of_;
+  cell_of.resize(n);
   start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t c = 0, mul = 1;
@@ -118,7 +119,8 @@ void CellGrid::build(const ParticleDomain& domain, const std::vector<Vec3>& x, d
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
   order_.resize(n);
   xs_.resize(n);
-  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  std::vector<std::uint32_t>& fill = fill_;
+  fill.assign(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t s = fill[cell_of[i]]++;
     order_[s] = std::uint32_t(i);

@@ -131,6 +131,13 @@ struct ParticleDomain {
   // crossing of an outflow wall is left outside (for a solver that removes such particles).
   // Returns the number of crossings folded.
   int fold(Vec3& x, Vec3* v, bool fold_outflow = true) const;
+  // Whether x lies in [lo, hi) along every axis: then wrap() and fold() leave it as it is, so a drift
+  // loop over every particle skips their call for all but the few that crossed a side.
+  bool inside(const Vec3& x) const {
+    bool in = true;
+    for (int a = 0; a < dim; ++a) in = in && x[a] >= lo[a] && x[a] < hi[a];
+    return in;
+  }
 };
 
 // A neighbour entry packs a particle index and an image code: (index << 7) | code. Sorting entries
@@ -150,7 +157,7 @@ class CellGrid {
   void build(const ParticleDomain& domain, const std::vector<Vec3>& x, double cell);
   const ParticleDomain& domain() const { return dom_; }
   std::size_t bytes() const {
-    return start_.capacity() * sizeof(std::uint32_t) + order_.capacity() * sizeof(std::uint32_t) +
+    return (start_.capacity() + order_.capacity() + cell_of_.capacity() + fill_.capacity()) * sizeof(std::uint32_t) +
            xs_.capacity() * sizeof(Vec3);
   }
   template <class F>
@@ -197,6 +204,9 @@ class CellGrid {
   std::vector<std::uint32_t> start_;  // cell c holds slots start_[c] .. start_[c + 1]
   std::vector<std::uint32_t> order_;  // particle index of each slot
   std::vector<Vec3> xs_;              // positions by slot
+  // build()'s scratch, kept between builds: a grid rebuilt every tick over every particle took fresh
+  // pages for them each time
+  std::vector<std::uint32_t> cell_of_, fill_;
 };
 
 template <int D, bool Each, class F>

@@ -30,7 +30,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   // The flux of pair (o, p through image `code`) times the pair's step, in the orientation of o (the
   // pair's owner, at active slot ko): the same bits from whichever side computes it. Returns the
   // signal speed, 0 for a pair drifted apart by the face's time (both kernels vanish there: no face).
-  auto amount = [&](std::size_t ko, std::uint32_t o, std::uint32_t p, std::uint8_t code, Counters& c, Pack& scratch,
+  auto amount = [&](std::size_t ko, std::uint32_t o, std::uint32_t p, std::uint8_t code, Counters& c, Pack* scratch,
                     Cons& amt, std::int64_t& caps) {
     // a mirror image's face is the particle's own: over its own step
     const bool mirror = ParticleDomain::mirrored(code);
@@ -48,10 +48,14 @@ void Meshless<Dim>::active_fluxes(Tick now) {
       return 0.0;
     }
     const double tf = tl_.time(now) + h;  // the face's time
-    const Pack& pa = end == bins_.end(o) ? own_pk_[ko] : (scratch = at_face(o, tf));
-    Pack pb = is_active_[p] && end == bins_.end(p) ? own_pk_[ap_.slot[p]] : at_face(p, tf);
-    if (xf_[code].mirror) transform_image(pb, code);
-    const PairFlux<Dim> f = pair_flux(pa, pb, code, c);
+    const Pack& pa = end == bins_.end(o) ? own_pk_[ko] : (scratch[0] = at_face(o, tf));
+    // p's record read in place where it is p's own (most pairs), copied only to be predicted or mirrored
+    const Pack* pb = is_active_[p] && end == bins_.end(p) ? &own_pk_[ap_.slot[p]] : &(scratch[1] = at_face(p, tf));
+    if (xf_[code].mirror) {
+      if (pb != &scratch[1]) pb = &(scratch[1] = *pb);
+      transform_image(scratch[1], code);
+    }
+    const PairFlux<Dim> f = pair_flux(pa, *pb, code, c);
     amt[0] = dt * f.mass;
     if (set_.motion == FaceMotion::mfv) caps += cap_mass_exchange(o, p, amt[0]);
     for (int a = 0; a < Dim; ++a) amt[1 + a] = dt * f.mom[a];
@@ -84,7 +88,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     {
       Counters c, dummy;
       std::int64_t mc_dummy = 0;
-      Pack scratch;
+      Pack scratch[2];
       Cons amt;
 #pragma omp for schedule(dynamic, 16)
       for (std::size_t k = 0; k < na; ++k) {
@@ -132,7 +136,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
 #pragma omp parallel reduction(+ : ex, ff, sf, mc) if (na >= kParallelMinActive)
   {
     Counters c;
-    Pack scratch;
+    Pack scratch[2];
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];

@@ -4,7 +4,7 @@
 # reports/latest pointing at it), then the report from it (`hydrobench report`: report.md,
 # index.html, figures/). Runs that fail are findings recorded in the report, not errors here.
 # Budget: the quick tier within 20 minutes on 2 cores (issue 25; measured 17:34 wall, 675 runs, 2026-12-24 morning;
-# 25:03, 693 runs, that evening in a VM window where the same runs took 1.41x the CPU seconds).
+# 25:03, 693 runs, that evening in a VM window where the runs with unchanged results took 1.38x the CPU seconds).
 set -eu
 BUILD=${1:-build}
 TIER=${2:-quick}

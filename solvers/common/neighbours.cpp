@@ -53,7 +53,7 @@ void ParticleDomain::wrap(Vec3& x) const {
   }
 }
 
-int ParticleDomain::fold(Vec3& x, Vec3* v, bool fold_outflow) const {
+int ParticleDomain::fold_outside(Vec3& x, Vec3* v, bool fold_outflow) const {
   int folds = 0;
   wrap(x);
   for (int a = 0; a < dim; ++a) {

@@ -130,9 +130,13 @@ struct ParticleDomain {
   // velocity or momentum *v, if given, reversed at reflective walls). With fold_outflow false a
   // crossing of an outflow wall is left outside (for a solver that removes such particles).
   // Returns the number of crossings folded.
-  int fold(Vec3& x, Vec3* v, bool fold_outflow = true) const;
-  // Whether x lies in [lo, hi) along every axis: then wrap() and fold() leave it as it is, so a drift
-  // loop over every particle skips their call for all but the few that crossed a side.
+  // Inline for the test that spares the drift loops over every particle the call for all but the few
+  // that crossed a side.
+  int fold(Vec3& x, Vec3* v, bool fold_outflow = true) const {
+    return inside(x) ? 0 : fold_outside(x, v, fold_outflow);
+  }
+  int fold_outside(Vec3& x, Vec3* v, bool fold_outflow) const;  // fold() of a point not inside()
+  // Whether x lies in [lo, hi) along every axis: then wrap() and fold() leave it as it is.
   bool inside(const Vec3& x) const {
     bool in = true;
     for (int a = 0; a < dim; ++a) in = in && x[a] >= lo[a] && x[a] < hi[a];

@@ -104,7 +104,7 @@ int Meshless<Dim>::cap_mass_exchange(std::uint32_t o, std::uint32_t p, double& d
 template <int Dim>
 bool Meshless<Dim>::fold_particle(std::size_t i) {
   Vec3 sgn{1, 1, 1};
-  if (dom_.inside(x_[i]) || !dom_.fold(x_[i], &sgn, false)) return false;
+  if (!dom_.fold(x_[i], &sgn, false)) return false;
   for (int a = 0; a < Dim; ++a) {
     p_[i][a] *= sgn[a];
     vdrift_[i][a] *= sgn[a];
@@ -228,7 +228,7 @@ void Meshless<Dim>::group_positions(double h) {
     Vec3 y = x_[j];
     for (int a = 0; a < Dim; ++a) y[a] += h * vdrift_[j][a];
     const Vec3 unfolded = y;
-    if (!dom_.inside(y)) dom_.fold(y, nullptr, true);
+    dom_.fold(y, nullptr, true);
     xg_[j] = y;
     folded_[j] = y != unfolded;  // crossed a side within the drift (tick_frame)
   }

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 
 #include "harness/args.hpp"
@@ -32,25 +33,42 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+std::optional<CostSample> cost_sample(const std::string& scene, const std::string& label, int n, const json& R) {
+  if (!R.is_object() || R.value("status", "") != "completed") return std::nullopt;
+  CostSample c;
+  c.scene = scene;
+  c.label = label;
+  c.solver = R.value("solver", label.substr(0, label.find('[')));
+  c.n = n;
+  c.dim = R.value("dimension", 0);
+  c.elements = R.value("elements", 0.0);
+  c.steps = R.value("steps", 0.0);
+  c.cpu = R.value("cpu_seconds", 0.0);
+  c.rss = R.value("peak_rss_bytes", 0.0);
+  if (!(c.n > 0 && c.dim > 0 && c.elements > 0 && c.cpu > 0)) return std::nullopt;
+  return c;
+}
+
 CostModel CostModel::from_results(const json& merged) {
   std::vector<CostSample> s;
   for (auto& r : merged.value("runs", json::array())) {
-    if (!r.contains("results") || !r["results"].is_object()) continue;
-    const json& R = r["results"];
-    if (R.value("status", "") != "completed") continue;
-    CostSample c;
-    c.scene = r.value("scene", "");
-    c.label = r.value("label", "");
-    c.solver = R.value("solver", c.label.substr(0, c.label.find('[')));
-    c.n = r.value("n", 0);
-    c.dim = R.value("dimension", 0);
-    c.elements = R.value("elements", 0.0);
-    c.steps = R.value("steps", 0.0);
-    c.cpu = R.value("cpu_seconds", 0.0);
-    c.rss = R.value("peak_rss_bytes", 0.0);
-    if (c.n > 0 && c.dim > 0 && c.elements > 0 && c.cpu > 0) s.push_back(c);
+    if (!r.contains("results")) continue;
+    if (auto c = cost_sample(r.value("scene", ""), r.value("label", ""), r.value("n", 0), r["results"]))
+      s.push_back(*c);
   }
   return CostModel(std::move(s));
+}
+
+double speed_factor(const CostModel& calibration, const std::vector<CostSample>& finished, const CostSample* held_out) {
+  std::vector<double> ratio;
+  for (auto& c : finished) {
+    if (c.cpu < 2) continue;  // runs under 2 s: timer and start-up noise
+    if (held_out && c.scene == held_out->scene && c.label == held_out->label && c.n == held_out->n) continue;
+    const CostPrediction p = calibration.predict(c.scene, c.label, c.dim, c.n, c.elements);
+    if (std::isfinite(p.cpu) && p.cpu > 0) ratio.push_back(c.cpu / p.cpu);
+  }
+  if (ratio.size() < 3) return 1.0;
+  return median(ratio);
 }
 
 CostModel CostModel::from_json(const json& j, const std::string& origin) {

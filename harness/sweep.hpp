@@ -39,4 +39,8 @@ nlohmann::json merge_sweep(const std::string& dir);
 // 4 its directory is another sweep's; 5 stopped by SIGTERM / SIGUSR1 / SIGINT, --resume goes on).
 int sweep_cli(const std::vector<std::string>& args);
 
+// `hydrobench sweep ... --dry-run` (harness/sweep_dry_run.cpp): the plan priced by the cost model of
+// the calibration at `calibration`; with opt.out an existing sweep, its finished runs measured.
+int sweep_dry_run(const SweepOptions& opt, const std::string& calibration);
+
 }  // namespace hb

@@ -41,14 +41,6 @@ int parse_positive(const std::string& flag, const std::string& v) {
 
 }  // namespace
 
-namespace {
-std::string fmt_seconds(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, x < 10 ? "%.2f" : "%.0f", x);
-  return b;
-}
-}  // namespace
-
 int sweep_cli(const std::vector<std::string>& a) {
   using K = FlagSpec::Kind;
   const Args args(a,
@@ -97,45 +89,8 @@ int sweep_cli(const std::vector<std::string>& a) {
   const bool dry_run = args.has("--dry-run");
   if (dry_run) {
     if (launcher_rank() > 0) return 0;  // under mpirun: rank 0 prints the plan once
-    // The plan only: what would run (largest first, with its relative cost) and what is skipped.
-    // With the cost model's calibration (harness/cost_model.hpp): each run's CPU s and memory, the
-    // total, and the wall time on the jobs x threads asked for.
-    const SweepPlan plan = plan_sweep(opt, load_suites());
-    const std::string cal_path = args.get("--calibration").value_or(default_calibration_path());
-    const CostModel model = load_calibration(cal_path);
-    std::vector<double> cpu;
-    double total = 0, peak = 0;
-    int unknown = 0;
-    for (auto& r : plan.runs) {
-      const CostPrediction p = model.predict(r.scene, r.config.label, r.dim, r.n, r.elements);
-      std::cout << r.dir << "  cost " << r.cost;
-      if (std::isfinite(p.cpu)) {
-        std::cout << "  predicted " << fmt_seconds(p.cpu) << " CPU s";
-        if (std::isfinite(p.rss)) std::cout << ", " << fmt_seconds(p.rss / 1048576.0) << " MB";
-        std::cout << " (" << p.how << ")";
-        cpu.push_back(p.cpu);
-        total += p.cpu;
-        if (std::isfinite(p.rss)) peak = std::max(peak, p.rss);
-      } else {
-        ++unknown;
-      }
-      std::cout << "\n";
-    }
-    for (auto& x : plan.skipped) std::cout << "skipped: " << x << "\n";
-    for (auto& c : plan.configs)
-      if (!c.available) std::cout << "not available: " << c.config.label << ": " << c.reason << "\n";
-    std::cout << plan.runs.size() << " runs planned\n";
-    if (!model.samples().empty()) {
-      const int threads = std::max(1, opt.threads);
-      std::cout << "predicted (" << cal_path << ", " << model.samples().size()
-                << " calibration runs): " << fmt_seconds(total) << " CPU s in all, largest run "
-                << fmt_seconds(peak / 1048576.0) << " MB, wall "
-                << SweepProgress::clock(predicted_wall(cpu, opt.jobs, threads)) << " on " << opt.jobs << " job(s) x "
-                << threads << " thread(s)";
-      if (unknown) std::cout << "; " << unknown << " run(s) without a calibration (not counted)";
-      std::cout << "\n";
-    }
-    return 0;
+    // The plan only, priced by the cost model (harness/sweep_dry_run.cpp).
+    return sweep_dry_run(opt, args.get("--calibration").value_or(default_calibration_path()));
   }
   // Under mpirun every rank gets here with the same arguments; rank 0 sweeps, the others run what
   // it hands them (harness/mpi_sweep.hpp).

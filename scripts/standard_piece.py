@@ -5,8 +5,9 @@
 
 Copies every finished run's results.json (completed or failed) of SWEEP_DIR into
 OUT/runs/<run dir>/results.json, and writes OUT/README.md: per run its CPU seconds against the cost
-model's prediction (`HYDROBENCH sweep --dry-run` with the sweep's own plan, from the committed
-calibration, which holds no standard-tier run, so every prediction is held out), and the totals.
+model's prediction (`HYDROBENCH sweep --dry-run --out SWEEP_DIR` with the sweep's own plan, from the
+committed calibration, which holds no standard-tier run, alone and at the speed of the sweep's other
+finished runs, so every prediction is held out), and the totals.
 The sweep itself goes on with `hydrobench sweep ... --resume --out SWEEP_DIR`.
 """
 import json
@@ -46,13 +47,17 @@ def main():
     plan = json.load(open(os.path.join(sweep, "plan.json")))
     meta = json.load(open(os.path.join(sweep, "sweep.json")))
     scenes = ",".join(s["name"] for s in plan["scenes"])
-    dry = subprocess.run([exe, "sweep", "--tier", plan["tier"], "--scenes", scenes, "--dry-run"],
+    # the dry run with --out the sweep itself: each finished run measured, and held out (its own
+    # scene, configuration and N left out) both from the calibration alone and at the speed the
+    # sweep's other finished runs found against it (harness/cost_model.hpp speed_factor)
+    dry = subprocess.run([exe, "sweep", "--tier", plan["tier"], "--scenes", scenes, "--dry-run", "--out", sweep],
                          capture_output=True, text=True, check=True).stdout
-    predicted = {}
+    predicted, corrected = {}, {}
     for line in dry.splitlines():
         f = line.split()
-        if len(f) >= 5 and f[1] == "cost" and "predicted" in f:
-            predicted[f[0]] = float(f[f.index("predicted") + 1])
+        if len(f) >= 5 and f[1] == "cost" and "calibration" in f and "speed" in f:
+            predicted[f[0]] = float(f[f.index("calibration") + 1])
+            corrected[f[0]] = (float(f[f.index("speed") + 1]), float(f[f.index("speed") + 3]))
     rows, commits = [], set()
     for r in plan["runs"]:
         src = os.path.join(sweep, r["dir"], "results.json")
@@ -65,7 +70,8 @@ def main():
         os.makedirs(os.path.dirname(dst), exist_ok=True)
         shutil.copyfile(src, dst)
         commits.add(R.get("build", {}).get("git_commit", "?"))
-        rows.append((r["dir"], R["status"], R.get("cpu_seconds", 0.0), predicted.get(r["dir"]), R.get("steps", 0)))
+        rows.append((r["dir"], R["status"], R.get("cpu_seconds", 0.0), predicted.get(r["dir"]), corrected.get(r["dir"]),
+                     R.get("steps", 0)))
     lines = [
         "# The standard tier, measured in pieces (issue 25)",
         "",
@@ -80,20 +86,35 @@ def main():
         "",
         sweep_time_line(sweep, meta),
         "",
-        "| run | status | CPU s | predicted CPU s | error | steps |",
-        "|---|---|---|---|---|---|",
+        "Predicted, held out (the run's own scene, configuration and N left out): from the calibration alone, "
+        "and times the speed of this machine against the calibration's, the median of measured over predicted "
+        "CPU s of the sweep's other finished runs (`hydrobench sweep --dry-run --out SWEEP_DIR`; "
+        "harness/cost_model.hpp `speed_factor`).",
+        "",
+        "| run | status | CPU s | predicted, calibration | error | speed | predicted x speed | error | steps |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
-    errs, tot_m, tot_p = [], 0.0, 0.0
-    for d, st, cpu, p, steps in rows:
-        e = "" if p is None or cpu <= 0 else f"{(p - cpu) / cpu:+.0%}"
-        if p is not None and cpu >= 2:
-            errs.append(abs(p - cpu) / cpu)
-            tot_m += cpu
-            tot_p += p
-        lines.append(f"| {d} | {st} | {cpu:.1f} | {'—' if p is None else f'{p:.1f}'} | {e} | {steps} |")
-    if errs:
-        lines += ["", f"Runs of 2 CPU s or more: {len(errs)}; median |error| {statistics.median(errs):.0%}; "
-                  f"total {tot_p:.0f} predicted against {tot_m:.0f} measured CPU s ({(tot_p - tot_m) / tot_m:+.0%})."]
+    stats = {"calibration": ([], 0.0, 0.0), "x speed": ([], 0.0, 0.0)}
+
+    def err(p, cpu, key):
+        if p is None or cpu <= 0:
+            return ""
+        if cpu >= 2:
+            e, m, q = stats[key]
+            e.append(abs(p - cpu) / cpu)
+            stats[key] = (e, m + cpu, q + p)
+        return f"{(p - cpu) / cpu:+.0%}"
+
+    for d, st, cpu, p, c, steps in rows:
+        e0 = err(p, cpu, "calibration")
+        e1 = err(c[1] if c else None, cpu, "x speed")
+        lines.append(f"| {d} | {st} | {cpu:.1f} | {'—' if p is None else f'{p:.1f}'} | {e0} | "
+                     f"{f'{c[0]:.3g}' if c else ''} | {f'{c[1]:.1f}' if c else '—'} | {e1} | {steps} |")
+    for key, (e, m, q) in stats.items():
+        if e:
+            lines += ["", f"Held out, {key}: {len(e)} runs of 2 CPU s or more; median |error| "
+                      f"{statistics.median(e):.0%}; total {q:.0f} predicted against {m:.0f} measured CPU s "
+                      f"({(q - m) / m:+.0%})."]
     os.makedirs(out, exist_ok=True)
     if os.path.exists(os.path.join(out, "report.md")):
         lines += ["", "The report's thesis table and accuracy-against-cost figure as far as the sweep ran: "

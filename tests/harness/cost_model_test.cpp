@@ -5,6 +5,8 @@
 //    scene took with another configuration, scaled by the two configurations' step ratio elsewhere.
 //  - The wall time of a sweep: largest first onto the first free job.
 //  - `calibrate` writes a calibration that `sweep --dry-run --calibration` reads back.
+//  - A sweep's machine speed against the calibration's comes from its other finished runs (median),
+//    and `sweep --dry-run --out DIR` shows a part-swept DIR's finished runs measured and held out.
 // The model's accuracy on real runs is measured by every report ("Every run": held-out median error
 // and total) rather than here, since CI-sized runs are below the 2 s where timing noise dominates.
 #include <gtest/gtest.h>
@@ -129,5 +131,69 @@ TEST(CostModel, DryRunPrintsPredictionsFromTheCalibrationGiven) {
   EXPECT_NE(out.find("sod/cartesian/n320  cost"), std::string::npos) << out;
   EXPECT_NE(out.find("predicted 0.20 CPU s"), std::string::npos) << out;  // 2 * 320 steps x 320 cells / 1e6
   EXPECT_NE(out.find("on 2 job(s) x 1 thread(s)"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
+// A sweep on a machine 1.5x slower than the calibration's: the speed factor from its finished runs
+// is 1.5, a run's own held-out factor does not use that run (nor its seeds), and with fewer than three
+// runs of 2 CPU s or more the calibration is taken as it is.
+TEST(CostModel, TheSpeedOfASweepsMachineComesFromItsOtherFinishedRuns) {
+  std::vector<CostSample> cal;
+  for (int n : {16, 32, 64})
+    for (const char* label : {"mfm", "sph", "voronoi"}) cal.push_back(sample("gresho", label, n, 2, 10, 1e5));
+  const CostModel m(cal);
+  std::vector<CostSample> finished;
+  for (const char* label : {"mfm", "sph", "voronoi"}) {
+    CostSample c = sample("gresho", label, 256, 2, 10, 1e5 / 1.5);
+    finished.push_back(c);
+  }
+  EXPECT_NEAR(speed_factor(m, finished), 1.5, 1e-9);
+  // the sph run 4x slower still: its own factor leaves it out, the others' median moves
+  finished[1].cpu *= 4;
+  EXPECT_NEAR(speed_factor(m, finished, &finished[1]), 1.0, 1e-12);  // two others left: too few
+  finished.push_back(sample("gresho", "mfm", 128, 2, 10, 1e5 / 1.5));
+  EXPECT_NEAR(speed_factor(m, finished, &finished[1]), 1.5, 1e-9);
+  EXPECT_NEAR(speed_factor(m, finished), 1.5, 1e-9);  // the median, not the mean: one outlier
+  // runs under 2 CPU s carry start-up noise, not the machine's speed
+  std::vector<CostSample> tiny;
+  for (int k = 0; k < 5; ++k) tiny.push_back(sample("gresho", "mfm", 16, 2, 10, 1e5 / 3));
+  ASSERT_LT(tiny[0].cpu, 2);
+  EXPECT_EQ(speed_factor(m, tiny), 1.0);
+}
+
+// `sweep --dry-run --out DIR` on a sweep that ran in part: its finished runs are shown measured with
+// their held-out prediction, the summary says how many, and a run's results.json that is not a
+// finished run is priced, not read.
+TEST(CostModel, DryRunOnAPartSweepShowsItsFinishedRunsMeasured) {
+  const fs::path dir = fs::temp_directory_path() / ("hb_cost_part_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "sweep");
+  std::vector<CostSample> s;
+  for (int n : {32, 64, 128}) s.push_back(sample("sod", "cartesian", n, 1, 2, 1e5));
+  const fs::path cal = dir / "cal.json";
+  std::ofstream(cal) << CostModel(s).to_json().dump();
+  auto write_run = [&](const std::string& run, const std::string& status, double cpu) {
+    fs::create_directories(dir / "sweep" / run);
+    std::ofstream(dir / "sweep" / run / "results.json")
+        << nlohmann::json{{"status", status}, {"dimension", 1}, {"elements", 320}, {"steps", 640}, {"cpu_seconds", cpu}}
+               .dump();
+  };
+  write_run("sod/cartesian/n320", "completed", 4.5);
+  write_run("sod/cartesian/n640", "interrupted", 1.0);
+  const std::string cmd = std::string(HB_BINARY_DIR) +
+                          "/hydrobench sweep --tier quick --scenes sod --solvers cartesian --ladder 320,640 "
+                          "--dry-run --calibration " +
+                          cal.string() + " --out " + (dir / "sweep").string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  EXPECT_EQ(pclose(p), 0) << out;
+  // 2 x 320 steps x 320 cells / 1e5 = 2.05 predicted; one finished run: too few for a speed factor
+  EXPECT_NE(out.find("sod/cartesian/n320  cost 102400  measured 4.50 CPU s; held out: calibration 2.05 x speed 1"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("sod/cartesian/n640  cost 409600  predicted"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 runs finished in"), std::string::npos) << out;
+  EXPECT_NE(out.find("held out, over the 1 finished runs of 2 CPU s or more"), std::string::npos) << out;
   fs::remove_all(dir);
 }

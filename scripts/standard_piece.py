@@ -26,8 +26,12 @@ def sweep_time_line(sweep, meta):
     merged = os.path.join(sweep, "results.json")
     if os.path.exists(merged):
         cpu = json.load(open(merged)).get("cpu_seconds", 0.0)
-    return (f"Time so far, all pieces: {wall / 3600:.2f} h of wall ({wall:.0f} s) of the 12 h, "
+    line = (f"Time so far, all pieces: {wall / 3600:.2f} h of wall ({wall:.0f} s) of the 12 h, "
             f"{cpu:.0f} CPU s in the runs (finished and checkpointed).")
+    if wall >= 12 * 3600 - 60:
+        line += (" The 12 hours are used, so the sweep stops here; the same `--resume` command would go on "
+                 "with the runs not finished, from their checkpoints.")
+    return line
 
 
 def main():
@@ -82,7 +86,8 @@ def main():
            if built_at else "")
         + f". {len(rows)} of {len(plan['runs'])} planned runs "
         "finished; their results.json files are in `runs/`. Predicted: the cost model "
-        "(harness/cost_model.hpp) from the committed quick-tier calibration, which holds no standard-tier run.",
+        "(harness/cost_model.hpp) from the committed quick-tier calibration, which holds no standard-tier run, "
+        "alone and at the speed of the sweep's other finished runs (below).",
         "",
         sweep_time_line(sweep, meta),
         "",

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <string_view>
 
 #include "problems/json_text.hpp"
@@ -71,17 +72,24 @@ const RunRef* SweepData::find(const std::string& scene, const std::string& label
 }
 
 std::vector<const RunRef*> SweepData::ladder(const std::string& scene, const std::string& label) const {
+  // One run per N: the unseeded one, else the least seed that completed there, else the least seed
+  // (whose status the tables then show). A tier run in pieces leaves some seeds interrupted at their
+  // walltime while others of the same N completed; the least seed alone would show the N as
+  // interrupted although it was measured.
+  std::map<int, const RunRef*> at;
+  auto better = [](const RunRef* a, const RunRef& b) {  // b replaces a
+    if ((a->seed < 0) != (b.seed < 0)) return b.seed < 0;
+    const bool ca = a->status == "completed", cb = b.status == "completed";
+    if (ca != cb) return cb;
+    return b.seed < a->seed;
+  };
+  for (auto& r : runs)
+    if (r.scene == scene && r.label == label && r.results) {
+      auto it = at.find(r.n);
+      if (it == at.end() || better(it->second, r)) at[r.n] = &r;
+    }
   std::vector<const RunRef*> v;
-  int least = -1;  // the seed the ladder takes: unseeded runs, else the least seed (find())
-  for (auto& r : runs)
-    if (r.scene == scene && r.label == label && r.results && r.seed >= 0 && (least < 0 || r.seed < least))
-      least = r.seed;
-  bool unseeded = false;
-  for (auto& r : runs) unseeded = unseeded || (r.scene == scene && r.label == label && r.seed < 0 && r.results);
-  const int want = unseeded ? -1 : least;
-  for (auto& r : runs)
-    if (r.scene == scene && r.label == label && r.seed == want && r.results) v.push_back(&r);
-  std::sort(v.begin(), v.end(), [](auto* a, auto* b) { return a->n < b->n; });
+  for (auto& [n, r] : at) v.push_back(r);
   return v;
 }
 

@@ -41,7 +41,8 @@ struct SweepData {
 
   // The run at (scene, label, n, seed); n = 0 picks the "tier" run. nullptr if absent.
   const RunRef* find(const std::string& scene, const std::string& label, int n = 0, int seed = -1) const;
-  // Runs of the ladder (and the tier run) of (scene, label) with results, sorted by N; seed -1 only.
+  // Runs of the ladder (and the tier run) of (scene, label) with results, one per N, sorted by N: the
+  // unseeded run, else the least seed that completed at that N, else the least seed.
   std::vector<const RunRef*> ladder(const std::string& scene, const std::string& label) const;
   const nlohmann::json* scene_info(const std::string& scene) const;  // the plan's entry for a scene
   std::vector<std::string> scene_names() const;                      // in plan order

@@ -401,3 +401,41 @@ TEST(SweepPlan, NamedSeedsReplaceTheTiers) {
   EXPECT_EQ(p.runs[0].seed, 1);
   EXPECT_EQ(p.runs[0].dir, "sod_toro1/exact/n16_seed1");
 }
+
+// A tier run in pieces leaves some seeds interrupted at their walltime where others of the same N
+// completed: the ladder (the cost table, the convergence fits) takes at each N the least seed that
+// completed, and shows an interrupted N only where no seed completed.
+TEST(SweepResults, LadderTakesTheLeastCompletedSeedAtEachN) {
+  const fs::path dir = test::fresh_dir("ladder_seeds");
+  nlohmann::json runs = nlohmann::json::array();
+  auto run = [&](int n, int seed, const std::string& status, double cpu) {
+    const std::string d = "gresho/sph/n" + std::to_string(n) + "_seed" + std::to_string(seed);
+    runs.push_back({{"scene", "gresho"},
+                    {"label", "sph"},
+                    {"solver", "sph"},
+                    {"n", n},
+                    {"seed", seed},
+                    {"dir", d},
+                    {"status", status},
+                    {"results", {{"status", status}, {"cpu_seconds", cpu}}}});
+  };
+  run(128, 1, "completed", 10);
+  run(128, 2, "completed", 11);
+  run(256, 1, "interrupted", 40);
+  run(256, 3, "completed", 83);
+  run(256, 2, "completed", 82);
+  run(512, 2, "interrupted", 90);
+  run(512, 1, "interrupted", 91);
+  std::ofstream(dir / "results.json") << nlohmann::json{{"tier", "standard"}, {"runs", runs}}.dump();
+  const SweepData d = load_sweep_data(dir.string());
+  const auto v = d.ladder("gresho", "sph");
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0]->n, 128);
+  EXPECT_EQ(v[0]->seed, 1);
+  EXPECT_EQ(v[1]->n, 256);
+  EXPECT_EQ(v[1]->seed, 2);  // seed 1 interrupted there: the least seed that completed
+  EXPECT_EQ(v[1]->status, "completed");
+  EXPECT_EQ(v[2]->n, 512);
+  EXPECT_EQ(v[2]->seed, 1);  // none completed: the least seed, with its status
+  EXPECT_EQ(v[2]->status, "interrupted");
+}

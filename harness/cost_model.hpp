@@ -14,8 +14,8 @@
 // Memory: the configuration's peak RSS per element in that dimension times the elements.
 #pragma once
 #include <limits>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,10 +59,11 @@ std::optional<CostSample> cost_sample(const std::string& scene, const std::strin
 
 // How much slower (> 1) the machine a sweep runs on is than the calibration's: the median, over the
 // sweep's finished runs of 2 CPU s or more, of measured over predicted CPU s; 1 with fewer than three
-// such runs. A calibration made on one machine, or in one window of a shared VM, prices another to
-// within this factor: the quick tier's 629 unchanged runs took 1.38x their CPU s in a window twelve
-// hours after the calibration's (2026-12-24). `held_out`: leave out the runs of its scene, configuration and N,
-// so that a run's own prediction never uses its own time (nor its seeds').
+// such runs. A calibration made on one machine, or in one window of a shared VM, prices another only
+// to within this factor: this VM ran the quick tier's unchanged runs at 1.38x the calibration's CPU s
+// twelve hours after it (2026-12-24) and at 1.76x the next night. `held_out`: leave out the runs of
+// its scene, configuration and N, so that a run's own prediction never uses its own time (nor its
+// seeds').
 double speed_factor(const CostModel& calibration, const std::vector<CostSample>& finished,
                     const CostSample* held_out = nullptr);
 

@@ -106,8 +106,9 @@ int sweep_dry_run(const SweepOptions& opt, const std::string& cal_path) {
   if (!done.empty())
     std::cout << "; " << done.size() << " runs finished in " << opt.out
               << ", measured, and the others priced at their speed, x" << fmt_num(speed, 3) << " the calibration's";
-  std::cout << "): " << fmt_seconds(total) << " CPU s in all, largest run " << fmt_seconds(peak / 1048576.0)
-            << " MB, wall " << SweepProgress::clock(predicted_wall(cpu, opt.jobs, threads)) << " on " << opt.jobs
+  std::cout << "): " << fmt_seconds(total) << " CPU s in all";
+  if (peak > 0) std::cout << ", largest run " << fmt_seconds(peak / 1048576.0) << " MB";
+  std::cout << ", wall " << SweepProgress::clock(predicted_wall(cpu, opt.jobs, threads)) << " on " << opt.jobs
             << " job(s) x " << threads << " thread(s)" << (done.empty() ? "" : " for the runs not finished");
   if (unknown) std::cout << "; " << unknown << " run(s) without a calibration (not counted)";
   std::cout << "\n";

@@ -68,13 +68,16 @@ int sweep_dry_run(const SweepOptions& opt, const std::string& cal_path) {
     if (auto it = done.find(r.dir); it != done.end()) {
       // measured; and what the model would have said without it: the calibration at the speed of the
       // other finished runs (its own scene, configuration and N left out)
+      // (left out of the calibration as well: a calibration made from an earlier sweep of the same
+      // tier holds this very run's configuration)
       const CostSample& c = it->second;
       std::cout << "  measured " << fmt_seconds(c.cpu) << " CPU s";
       total += c.cpu;
-      if (std::isfinite(p.cpu)) {
+      const CostPrediction q = model.predict(r.scene, r.config.label, r.dim, r.n, r.elements, r.n);
+      if (std::isfinite(q.cpu)) {
         const double f = speed_factor(model, finished, &c);
-        const double held = p.cpu * f;
-        std::cout << "; held out: calibration " << fmt_seconds(p.cpu) << " x speed " << fmt_num(f, 3) << " = "
+        const double held = q.cpu * f;
+        std::cout << "; held out: calibration " << fmt_seconds(q.cpu) << " x speed " << fmt_num(f, 3) << " = "
                   << fmt_seconds(held) << " CPU s (" << (held >= c.cpu ? "+" : "")
                   << fmt_num(100 * (held / c.cpu - 1), 2) << "%)";
         if (c.cpu >= 2) {

@@ -195,6 +195,9 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log, RunPool* p
   SweepOptions opt = opt_in;
   const SuitesFile suites = load_suites();
   const SweepPlan plan = plan_sweep(opt, suites);
+  // the ETA's prices (a bad calibration file is refused here, before anything is written)
+  const std::vector<double> price =
+      run_prices(plan, load_calibration(opt.calibration.empty() ? default_calibration_path() : opt.calibration));
   if (opt.jobs < 1) throw ConfigError("command line", "jobs", "expected an integer >= 1");
   std::unique_ptr<RunPool> own_pool;
   if (!pool_in) own_pool = local_pool(opt.jobs);
@@ -246,7 +249,7 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log, RunPool* p
   sum.out = opt.out;
   sum.total = int(plan.runs.size());
   std::map<std::string, double> cost_by_solver;
-  for (auto& r : plan.runs) cost_by_solver[r.config.solver] += r.cost;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) cost_by_solver[plan.runs[i].config.solver] += price[i];
   SweepProgress progress(sum.total, cost_by_solver, opt.jobs);
   if (!opt.quiet) {
     int unavailable = 0;
@@ -274,7 +277,7 @@ SweepSummary run_sweep(const SweepOptions& opt_in, std::ostream& log, RunPool* p
     else
       ++sum.failed;
     sum.cpu_seconds += cpu;
-    progress.finished(r.config.solver, r.cost, cpu, calibrate);
+    progress.finished(r.config.solver, price[i], cpu, calibrate);
     if (!opt.quiet) {
       char cpus[32];
       std::snprintf(cpus, sizeof cpus, "%.3g CPU s", cpu);

@@ -43,4 +43,12 @@ int sweep_cli(const std::vector<std::string>& args);
 // the calibration at `calibration`; with opt.out an existing sweep, its finished runs measured.
 int sweep_dry_run(const SweepOptions& opt, const std::string& calibration);
 
+class CostModel;
+// Each planned run's price in the calibration's CPU s, for the sweep's ETA: the cost model's
+// prediction where it has one; else the run's elements x N priced at its solver's ratio of
+// prediction to elements x N over the plan's predicted runs (the plan's, if the solver has none;
+// elements x N itself with no calibration at all). The progress line measures the machine's speed
+// against these as runs finish, so the ETA is in this machine's seconds.
+std::vector<double> run_prices(const SweepPlan& plan, const CostModel& model);
+
 }  // namespace hb

@@ -86,11 +86,12 @@ int sweep_cli(const std::vector<std::string>& a) {
   if (auto v = args.get("--checkpoints")) opt.checkpoints = *v == "0" ? 0 : parse_positive("checkpoints", *v);
   opt.quiet = args.has("--quiet");
   if (auto v = args.get("--threads")) opt.threads = parse_positive("threads", *v);
+  if (auto v = args.get("--calibration")) opt.calibration = *v;
   const bool dry_run = args.has("--dry-run");
   if (dry_run) {
     if (launcher_rank() > 0) return 0;  // under mpirun: rank 0 prints the plan once
     // The plan only, priced by the cost model (harness/sweep_dry_run.cpp).
-    return sweep_dry_run(opt, args.get("--calibration").value_or(default_calibration_path()));
+    return sweep_dry_run(opt, opt.calibration.empty() ? default_calibration_path() : opt.calibration);
   }
   // Under mpirun every rank gets here with the same arguments; rank 0 sweeps, the others run what
   // it hands them (harness/mpi_sweep.hpp).

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 
 #include "harness/cost_model.hpp"
@@ -51,6 +52,30 @@ double median_of(std::vector<double> v) {
 }
 
 }  // namespace
+
+std::vector<double> run_prices(const SweepPlan& plan, const CostModel& model) {
+  std::vector<double> price(plan.runs.size(), std::numeric_limits<double>::quiet_NaN());
+  std::map<std::string, std::pair<double, double>> ratio;  // solver -> (predicted CPU s, elements x N)
+  std::pair<double, double> all{0, 0};
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const PlannedRun& r = plan.runs[i];
+    if (model.samples().empty()) break;
+    const double p = model.predict(r.scene, r.config.label, r.dim, r.n, r.elements).cpu;
+    if (!std::isfinite(p) || !(r.cost > 0)) continue;
+    price[i] = p;
+    ratio[r.config.solver].first += p;
+    ratio[r.config.solver].second += r.cost;
+    all.first += p;
+    all.second += r.cost;
+  }
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    if (std::isfinite(price[i])) continue;
+    const auto it = ratio.find(plan.runs[i].config.solver);
+    const std::pair<double, double> q = it != ratio.end() ? it->second : all;
+    price[i] = plan.runs[i].cost * (q.second > 0 ? q.first / q.second : 1.0);
+  }
+  return price;
+}
 
 int sweep_dry_run(const SweepOptions& opt, const std::string& cal_path) {
   const SweepPlan plan = plan_sweep(opt, load_suites());

@@ -31,6 +31,7 @@ struct SweepOptions {
   std::vector<int> seeds;         // IC seeds of the particle solvers' runs; empty: the tier's
   bool quiet = false;
   int threads = 0;  // > 0: every run gets --threads T (OpenMP); 0: one thread each (OMP_NUM_THREADS if set)
+  std::string calibration;  // the cost model's calibration for the ETA; empty: the committed one
 };
 
 struct PlanConfig {
@@ -58,7 +59,7 @@ struct PlannedRun {
                                    // largest N under the budget when the tier's N is over it
   bool snapshots = false;          // only tier runs keep snapshots (the figures read them)
   std::string dir;                 // relative to the sweep directory: <scene>/<label>/n<N>[_seed<k>]
-  double cost = 0;                 // elements x N: relative cost estimate for ordering and the ETA
+  double cost = 0;                 // elements x N: relative cost for ordering (and the ETA off-calibration)
   double elements = 0;             // cells or particles at n (the cost model's input)
   int dim = 0;
   double checkpoint_every = 0;  // > 0: --checkpoint-every (simulated time), so --resume can restart

@@ -1,6 +1,7 @@
 // The sweep's progress line: runs done / total, elapsed, and an ETA from the CPU seconds the
-// finished runs took per unit of estimated cost (elements x N), priced per solver because an
-// `exact` run costs nothing next to a real solver on the same scene.
+// finished runs took per unit of price (run_prices: the cost model's CPU s where the calibration
+// has the run, elements x N on its scale where not), measured per solver because the machine's
+// speed against the calibration differs between them (memory-bound mfm, compute-bound sph).
 #pragma once
 #include <algorithm>
 #include <chrono>
@@ -12,7 +13,7 @@ namespace hb {
 
 class SweepProgress {
  public:
-  // remaining: solver -> summed cost estimate of its planned runs.
+  // remaining: solver -> summed price of its planned runs.
   SweepProgress(int total, std::map<std::string, double> remaining, int jobs)
       : total_(total), remaining_(std::move(remaining)), jobs_(jobs) {}
 

@@ -25,7 +25,7 @@ ROWS = [  # scene, metric, N, row label
     ("blob_2d", "t_half_tau_kh", 64, "blob_2d · t_half / τ_KH"),
     ("einfeldt_123", "l1_density", 128, "einfeldt_123 · L1(ρ)"),
     ("leblanc", "shock_position_err", 450, "leblanc · shock position error (x_s ≈ 8)"),
-    ("noh_2d", "postshock_density", 100, "noh_2d · post-shock ρ (exact 16)"),
+    ("noh_2d", "postshock_density", 80, "noh_2d · post-shock ρ (exact 16)"),
     ("cold_flow", "pressure_deviation_max", 32, "cold_flow · max|P/P0 − 1|"),
     ("hydrostatic_box", "velocity_max_over_cs", 32, "hydrostatic_box (t = 5) · max|v|/c_s"),
     ("rayleigh_taylor", "mixing_layer_height", 32, "rayleigh_taylor (t = 3.6) · mixing-layer height"),

@@ -18,6 +18,7 @@
 #include <fstream>
 
 #include "harness/cost_model.hpp"
+#include "harness/sweep.hpp"
 #include "problems/vocabulary/errors.hpp"
 
 using namespace hb;
@@ -93,6 +94,39 @@ TEST(CostModel, WallTimeHandsOutTheLargestRunsFirst) {
   EXPECT_DOUBLE_EQ(predicted_wall({5, 3, 3, 1}, 2, 1), 6.0);  // {5, 1} and {3, 3}
   EXPECT_DOUBLE_EQ(predicted_wall({5, 3, 3, 1}, 1, 1), 12.0);
   EXPECT_DOUBLE_EQ(predicted_wall({8}, 1, 2), 8.0 / (2 * 0.8));
+}
+
+// The sweep's ETA prices a run by the model where the calibration has it, and by elements x N on the
+// scale of its solver's predicted runs where not: a 3D Voronoi run costs what it measured, not what its
+// element count says.
+TEST(CostModel, TheSweepsEtaPricesRunsByTheModelAndTheRestOnItsScale) {
+  std::vector<CostSample> s;
+  for (int n : {16, 32}) s.push_back(sample("gresho", "mfm", n, 2, 10, 1e5));
+  const CostModel m(s);
+  SweepPlan plan;
+  auto run = [&](const std::string& scene, const std::string& label, int n) {
+    PlannedRun r;
+    r.scene = scene;
+    r.config.label = label;
+    r.config.solver = label;
+    r.n = n;
+    r.dim = 2;
+    r.elements = double(n) * n;
+    r.cost = r.elements * n;
+    plan.runs.push_back(r);
+  };
+  run("gresho", "mfm", 24);
+  run("sod_2d", "mfm", 24);  // no calibration for the scene
+  run("sod_2d", "sph", 24);  // none for the solver either
+  const std::vector<double> price = run_prices(plan, m);
+  ASSERT_EQ(price.size(), 3u);
+  const double p = m.predict("gresho", "mfm", 2, 24, 576).cpu;
+  EXPECT_DOUBLE_EQ(price[0], p);
+  EXPECT_DOUBLE_EQ(price[1], p);  // the same elements x N, at mfm's ratio
+  EXPECT_DOUBLE_EQ(price[2], p);  // at the plan's ratio
+  // no calibration: elements x N, as before the model
+  const std::vector<double> crude = run_prices(plan, CostModel());
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(crude[i], plan.runs[i].cost);
 }
 
 TEST(CostModel, CalibrationRoundTripsAndBadFilesNameTheKey) {

@@ -48,7 +48,7 @@ usage:
   hydrobench sweep --tier quick|standard|thesis [--scenes a,b] [--solvers x,y] [--suite accuracy|stability|effects|ci|stability_ci]
                    [--jobs J] [--out DIR] [--resume] [--n N] [--ladder N1,N2,..] [--set key.path=value]...
                    [--walltime HH:MM:SS] [--checkpoints K] [--seeds K1,K2,..] [--threads T]
-                   [--dry-run [--calibration FILE]]
+                   [--dry-run] [--calibration FILE]
   mpirun -n K hydrobench sweep ...                 # one sweep over K MPI ranks (docs/cluster.md)
   hydrobench report DIR                            # DIR/report.md, DIR/index.html, DIR/figures/ (PNG + data + .gp)
   hydrobench calibrate SWEEP_DIR... --out FILE     # the cost model's calibration from finished runs
@@ -94,7 +94,7 @@ const std::map<std::string, std::string> kCommandHelp = {
   --seeds K1,K2        IC seeds of the particle runs
   --dry-run            the plan only, nothing runs: each run's predicted CPU s and memory, the total and
                        the wall time on the jobs x threads given, from the cost model's calibration
-                       (--calibration FILE, default problems/suites/calibration.json)
+  --calibration FILE   that calibration (default problems/suites/calibration.json); a sweep's ETA uses it too
 )"},
     {"report", "  DIR: a sweep directory (hydrobench sweep); writes DIR/report.md, DIR/index.html, DIR/report.json\n"},
     {"check", "  RESULTS: a sweep's results.json; exit 1 lists every metric worse than the baseline's tolerance\n"},

@@ -57,9 +57,8 @@ std::vector<double> run_prices(const SweepPlan& plan, const CostModel& model) {
   std::vector<double> price(plan.runs.size(), std::numeric_limits<double>::quiet_NaN());
   std::map<std::string, std::pair<double, double>> ratio;  // solver -> (predicted CPU s, elements x N)
   std::pair<double, double> all{0, 0};
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+  for (std::size_t i = 0; i < plan.runs.size() && !model.samples().empty(); ++i) {
     const PlannedRun& r = plan.runs[i];
-    if (model.samples().empty()) break;
     const double p = model.predict(r.scene, r.config.label, r.dim, r.n, r.elements).cpu;
     if (!std::isfinite(p) || !(r.cost > 0)) continue;
     price[i] = p;

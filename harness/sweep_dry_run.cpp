@@ -91,9 +91,8 @@ int sweep_dry_run(const SweepOptions& opt, const std::string& cal_path) {
     std::cout << r.dir << "  cost " << r.cost;
     if (auto it = done.find(r.dir); it != done.end()) {
       // measured; and what the model would have said without it: the calibration at the speed of the
-      // other finished runs (its own scene, configuration and N left out)
-      // (left out of the calibration as well: a calibration made from an earlier sweep of the same
-      // tier holds this very run's configuration)
+      // other finished runs, its own scene, configuration and N left out of both (a calibration made
+      // from an earlier sweep of the same tier holds this very run)
       const CostSample& c = it->second;
       std::cout << "  measured " << fmt_seconds(c.cpu) << " CPU s";
       total += c.cpu;

@@ -89,12 +89,15 @@ struct ActivePairs {
     // a sort per list, for less (sedov_thesis 64^3 mfm, a first tick's lists: 0.18 -> 0.12 CPU s)
     std::vector<std::uint32_t> len(glen);
     all_.build(nth, parts, len, parallel);
-    off.swap(all_.off);
-    nb.swap(all_.nb);
-    slot.resize(n);
-    for (std::size_t k = 0; k < n; ++k) slot[k] = std::uint32_t(k);
+    take_all(n);
   }
-
+  // The same from each slot's gather list wherever it is (lists[k], glen[k + 1] long).
+  void build_all_active(std::size_t n, const NeighbourEntry* const* lists, const std::vector<std::uint32_t>& glen,
+                        int nth, bool parallel) {
+    std::vector<std::uint32_t> len(glen);
+    all_.build(nth, lists, len, parallel);
+    take_all(n);
+  }
   std::size_t bytes() const {
     std::size_t s = 0;
     for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
@@ -104,6 +107,13 @@ struct ActivePairs {
 
  private:
   PairLists all_;  // build_all_active's scratch, kept between intervals
+
+  void take_all(std::size_t n) {
+    off.swap(all_.off);
+    nb.swap(all_.nb);
+    slot.resize(n);
+    for (std::size_t k = 0; k < n; ++k) slot[k] = std::uint32_t(k);
+  }
 
   // Each list sorted, its repeats removed, the lists packed back to back: the same lists for any
   // number of threads.

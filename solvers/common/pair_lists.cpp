@@ -18,6 +18,19 @@ void PairLists::build(int nth, const std::vector<std::vector<NeighbourEntry>>& p
     const std::size_t ib = n * t / nth, ie = n * (t + 1) / nth;
     for (std::size_t i = ib; i < ie; ++i) gp[i] = parts[t].data() + (goff[i] - goff[ib]);
   }
+  join(nth, goff, par);
+}
+
+void PairLists::build(int nth, const NeighbourEntry* const* lists, std::vector<std::uint32_t>& goff, bool par) {
+  const std::size_t n = goff.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) goff[i + 1] += goff[i];
+  gptr.assign(lists, lists + n);
+  join(nth, goff, par);
+}
+
+void PairLists::join(int nth, std::vector<std::uint32_t>& goff, bool par) {
+  const std::size_t n = goff.size() - 1;
+  const std::vector<const NeighbourEntry*>& gp = gptr;
   // transpose: a counting sort in which every target receives its sources in increasing order. Each
   // thread counts its own (contiguous) block of sources per target; a target's slots are then laid
   // out block after block, so the result is the serial one for any number of threads.
@@ -29,7 +42,8 @@ void PairLists::build(int nth, const std::vector<std::vector<NeighbourEntry>>& p
     const int t = omp_get_thread_num();
     std::vector<std::uint32_t>& c = cnt[t];
     c.assign(n, 0);
-    for (NeighbourEntry e : parts[t]) ++c[neighbour_index(e)];
+    for (std::size_t i = n * t / nth; i < n * (t + 1) / nth; ++i)
+      for (const NeighbourEntry* e = gp[i]; e != gp[i] + (goff[i + 1] - goff[i]); ++e) ++c[neighbour_index(*e)];
   }
   for (std::size_t j = 0; j < n; ++j) {
     std::uint32_t s = toff[j];

@@ -37,7 +37,13 @@ struct PairLists {
   // over particles (below a few thousand particles one thread is faster).
   void build(int nth, const std::vector<std::vector<NeighbourEntry>>& parts, std::vector<std::uint32_t>& glen,
              bool parallel);
+  // The same from each particle's sorted gather list wherever it is: lists[i], glen[i + 1] long (a caller
+  // whose lists are already in one array need not copy them into parts).
+  void build(int nth, const NeighbourEntry* const* lists, std::vector<std::uint32_t>& glen, bool parallel);
   std::size_t bytes() const;
+
+ private:
+  void join(int nth, std::vector<std::uint32_t>& goff, bool parallel);  // from gptr and the offsets goff
 };
 
 }  // namespace hb

@@ -186,6 +186,20 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
   group_positions(h);
   compute_geometry(xg_, H_, ws_, &members);
   const int nth = nm < kParallelMinActive ? 1 : omp_get_max_threads();  // as compute_geometry chose
+  // room for the group's lists at once: growing by doubling would write each list up to twice more,
+  // into fresh pages (an interval's first tick appends almost every particle's list here)
+  // The tick-frame copy is made only once a group's drift has moved a particle by a fold: until then
+  // it would equal flat (a blast's first tick: 32 MB at 64^3 spared).
+  Gathered& ga = gathered_;
+  if (xg_folded_ && ga.tick_same) {
+    ga.flat_tick.assign(ga.flat.begin(), ga.flat.end());
+    ga.tick_same = false;
+  }
+  std::size_t total = 0;
+  for (std::size_t m = 0; m < nm; ++m) total += ws_.goff[m + 1];
+  for (auto* v : {&ga.flat, &ga.flat_tick})
+    if ((v == &ga.flat || !ga.tick_same) && v->size() + total > v->capacity())
+      v->reserve(v->size() + total + (v->size() + total) / 8);
   for (int t = 0; t < nth; ++t) {
     std::size_t pos = 0;
     for (std::size_t m = nm * t / nth; m < nm * (t + 1) / nth; ++m) {
@@ -193,6 +207,10 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
       gathered_.start[k] = std::uint32_t(gathered_.flat.size());
       gathered_.len[k] = len;
       gathered_.flat.insert(gathered_.flat.end(), ws_.parts[t].begin() + pos, ws_.parts[t].begin() + pos + len);
+      if (ga.tick_same) {
+        pos += len;
+        continue;
+      }
       bool moved = false;
       const std::uint32_t i = members[m];
       for (std::uint32_t q = 0; q < len; ++q) {
@@ -223,7 +241,8 @@ void Meshless<Dim>::group_positions(double h) {
   xg_h_ = h;
   xg_.resize(n);
   folded_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  bool any = false;
+#pragma omp parallel for schedule(static) reduction(|| : any) if (n >= kParallelMin)
   for (std::size_t j = 0; j < n; ++j) {
     Vec3 y = x_[j];
     for (int a = 0; a < Dim; ++a) y[a] += h * vdrift_[j][a];
@@ -231,7 +250,9 @@ void Meshless<Dim>::group_positions(double h) {
     dom_.fold(y, nullptr, true);
     xg_[j] = y;
     folded_[j] = y != unfolded;  // crossed a side within the drift (tick_frame)
+    any = any || folded_[j];
   }
+  xg_folded_ = any;
 }
 
 // A gather entry (j, code) of particle i from a group's geometry, whose positions xg_ are the tick's
@@ -285,6 +306,7 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   t_geometry_.resize(n);
   gathered_.flat.clear();
   gathered_.flat_tick.clear();
+  gathered_.tick_same = true;
   gathered_.start.resize(na);
   gathered_.len.resize(na);
   std::vector<int> b(na);
@@ -316,22 +338,25 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   // the symmetric lists, from the gather lists in slot order, one part per thread (the joins thread
   // their counting over the parts; the lists are the same for any number)
   const int nthp = na >= kParallelMinActive ? omp_get_max_threads() : 1;
-  gathered_.part.resize(std::size_t(nthp));
   gathered_.glen.assign(na + 1, 0);
   for (std::size_t k = 0; k < na; ++k) gathered_.glen[k + 1] = gathered_.len[k];
+  if (na == n) {  // every particle active: the lists are the gather lists and their transpose, read in place
+    gathered_.at.resize(na);
+    for (std::size_t k = 0; k < na; ++k) gathered_.at[k] = gathered_.tick_lists() + gathered_.start[k];
+    ap_.build_all_active(n, gathered_.at.data(), gathered_.glen, nthp, na >= kParallelMinActive);
+  } else {
+    gathered_.part.resize(std::size_t(nthp));
 #pragma omp parallel for schedule(static, 1) num_threads(nthp) if (nthp > 1)
-  for (int t = 0; t < nthp; ++t) {
-    auto& part = gathered_.part[t];
-    part.clear();
-    for (std::size_t k = na * t / nthp; k < na * (t + 1) / nthp; ++k)
-      part.insert(part.end(), gathered_.flat_tick.begin() + gathered_.start[k],
-                  gathered_.flat_tick.begin() + gathered_.start[k] + gathered_.len[k]);
-  }
-  if (na == n)  // every particle active: the lists are the gather lists and their transpose
-    ap_.build_all_active(n, gathered_.part, gathered_.glen, nthp, na >= kParallelMinActive);
-  else
+    for (int t = 0; t < nthp; ++t) {
+      auto& part = gathered_.part[t];
+      part.clear();
+      for (std::size_t k = na * t / nthp; k < na * (t + 1) / nthp; ++k)
+        part.insert(part.end(), gathered_.tick_lists() + gathered_.start[k],
+                    gathered_.tick_lists() + gathered_.start[k] + gathered_.len[k]);
+    }
     ap_.build(dom_, x_, active_, gathered_.part, gathered_.glen, nthp, n < kParallelMin ? 1 : omp_get_max_threads(),
               na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
+  }
   // the limiter over the lists until no bin changes (an active neighbour's new bin, an inactive one's
   // current bin); the particles it moves get their geometry again
   const std::vector<int> b_cfl = b;
@@ -372,20 +397,20 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
     std::vector<std::uint32_t> sorted(na);
     for (std::size_t k = 0; k < na; ++k) sorted[k] = std::uint32_t(k);
     const auto g = groups_by_bin(b, sorted);
-    std::vector<std::uint32_t> members, off, seen;
+    std::vector<std::uint32_t> members, begin, end, seen;
     for (std::size_t q = 0; q < g.size();) {
       std::size_t r = q;
       members.clear();
-      off.assign(1, 0);
-      std::vector<NeighbourEntry>& nb = gathered_.part[0];  // reused: this group's lists back to back
-      nb.clear();
+      // this group's lists read in place in flat
+      begin.clear();
+      end.clear();
       seen.clear();
       for (; r < g.size() && g[r].first == g[q].first; ++r) {
         const std::uint32_t k = g[r].second;
         members.push_back(active_[k]);
+        begin.push_back(gathered_.start[k]);
+        end.push_back(gathered_.start[k] + gathered_.len[k]);
         const auto s0 = gathered_.flat.begin() + gathered_.start[k];
-        nb.insert(nb.end(), s0, s0 + gathered_.len[k]);
-        off.push_back(std::uint32_t(nb.size()));
         for (auto e = s0; e != s0 + gathered_.len[k]; ++e) {
           const std::uint32_t j = neighbour_index(*e);
           if (!is_active_[j]) is_active_[j] = 2, seen.push_back(j);  // marked as seen until below
@@ -399,7 +424,7 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
       }
       for (const std::uint32_t j : seen) is_active_[j] = 0;
       group_positions(h);
-      gradients(xg_, H_, ws_, &members, off.data(), nb.data());
+      gradients(xg_, H_, ws_, &members, begin.data(), end.data(), gathered_.flat.data());
       q = r;
     }
   }

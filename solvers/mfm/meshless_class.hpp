@@ -171,10 +171,10 @@ class Meshless final : public ParticleBase {
   void build_lists(int nth, Workspace& w) const;
   void primitives(Workspace& w) const;
   void primitive_of(std::size_t i, double vol, Pack& pk) const;
-  // With `subset`, the gradients of those particles, the list of subset[k] in sub_nb[sub_off[k] .. sub_off[k+1]).
+  // With `subset`, the gradients of those particles, the list of subset[k] in sub_nb[sub_begin[k] .. sub_end[k]).
   void gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
-                 const std::vector<std::uint32_t>* subset = nullptr, const std::uint32_t* sub_off = nullptr,
-                 const NeighbourEntry* sub_nb = nullptr) const;
+                 const std::vector<std::uint32_t>* subset = nullptr, const std::uint32_t* sub_begin = nullptr,
+                 const std::uint32_t* sub_end = nullptr, const NeighbourEntry* sub_nb = nullptr) const;
   void predict(double dt, Workspace& w) const;
   void fluxes(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w, Counters& cnt) const;
   PairFlux<Dim> pair_flux(const Pack& pa, const Pack& pb, std::uint8_t code, Counters& cnt) const;
@@ -261,6 +261,9 @@ class Meshless final : public ParticleBase {
   bool switch_candidate(std::size_t i, double u0, double divv) const;
   void decide_entropy_switch(std::uint32_t i, double tg);
   void active_fluxes(Tick now);
+  template <class Amount, class Owner>
+  bool all_active_fluxes(const Amount& amount, const Owner& owner, std::int64_t& ex, std::int64_t& ff,
+                         std::int64_t& sf, std::int64_t& mc);
   Pack predicted(const Pack& base, double h_state, double h_geometry, const Vec3& x) const;
   bool fold_particle(std::size_t i);
   double dt_limit(std::size_t i) const;
@@ -280,17 +283,25 @@ class Meshless final : public ParticleBase {
   ScratchVector<Cons> pair_amount_;  // per entry of ap_ evaluated here (active_fluxes): the flux times the pair's step
   ScratchVector<double> pair_vsig_;  // its signal speed
   std::vector<std::uint32_t> pair_start_;   // active slot k's first evaluated entry in those two
-  std::vector<Pack> own_pk_;                // per active slot: its record predicted to the middle of its own step
+  struct CrossAmount {
+    Cons amt;
+    double vsig;
+  };
+  std::vector<std::vector<CrossAmount>> cross_;  // per thread: a first tick's pairs into a later block
   struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group
     std::vector<NeighbourEntry> flat;       // appended group by group, member by member
-    std::vector<NeighbourEntry> flat_tick;  // the same entries with image codes of the tick's positions
+    std::vector<NeighbourEntry> flat_tick;  // the same entries with image codes of the tick's positions,
+    bool tick_same = true;                  // unless no fold moved a drifted particle: then flat is that
+    const NeighbourEntry* tick_lists() const { return tick_same ? flat.data() : flat_tick.data(); }
     std::vector<std::uint32_t> start, len;  // of active slot k's list in flat
     std::vector<std::uint32_t> glen;        // len by slot, glen[k + 1], as ActivePairs::build reads
-    std::vector<std::vector<NeighbourEntry>> part;  // one part: the lists in slot order
+    std::vector<std::vector<NeighbourEntry>> part;  // per thread: the lists in slot order (some particles inactive)
+    std::vector<const NeighbourEntry*> at;          // slot k's list in flat_tick (every particle active)
   } gathered_;
   std::vector<Vec3> xg_;                                    // positions at a group's geometry time
   std::vector<char> folded_;                                // xg_ folded back into the box (a side crossed)
   double xg_h_ = std::numeric_limits<double>::quiet_NaN();  // the drift xg_ holds, within one open_steps
+  bool xg_folded_ = false;                                  // some particle of xg_ folded
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0, mass_caps_ = 0;
   struct PendingSwitch {
     std::uint32_t i;

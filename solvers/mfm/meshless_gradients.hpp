@@ -50,8 +50,8 @@ void Meshless<Dim>::image_state(std::uint32_t j, std::uint8_t code, const Worksp
 // relative speed for the entropy switch.
 template <int Dim>
 void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<double>& H, Workspace& w,
-                              const std::vector<std::uint32_t>* subset, const std::uint32_t* sub_off,
-                              const NeighbourEntry* sub_nb) const {
+                              const std::vector<std::uint32_t>* subset, const std::uint32_t* sub_begin,
+                              const std::uint32_t* sub_end, const NeighbourEntry* sub_nb) const {
   const std::size_t n = pos.size(), count = subset ? subset->size() : n;
 
   w.divv.resize(n);
@@ -61,7 +61,7 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
 #pragma omp parallel for schedule(dynamic, 256) if (count >= (subset ? kParallelMinActive : kParallelMin))
   for (std::size_t slot = 0; slot < count; ++slot) {
     const std::size_t i = subset ? (*subset)[slot] : slot;
-    const std::uint32_t* off = subset ? sub_off + slot : w.lists.off.data() + i;
+    const std::uint32_t kb = subset ? sub_begin[slot] : w.lists.off[i], ke = subset ? sub_end[slot] : w.lists.off[i + 1];
     const NeighbourEntry* nb = subset ? sub_nb : w.lists.nb.data();
     const Prim& qi = w.pk[i].w;
     const double hi = H[i], h2 = hi * hi, inv_h = 1 / hi, norm = kernel.norm(hi) / w.omega[i];
@@ -69,7 +69,7 @@ void Meshless<Dim>::gradients(const std::vector<Vec3>& pos, const std::vector<do
     Grad g{};
     Prim qmax = qi, qmin = qi;
     double vrel2 = 0;
-    for (std::uint32_t k = off[0]; k < off[1]; ++k) {
+    for (std::uint32_t k = kb; k < ke; ++k) {
       const std::uint32_t j = neighbour_index(nb[k]);
       const std::uint8_t code = neighbour_image(nb[k]);
       const Pack& pj = w.pk[j];

@@ -55,9 +55,11 @@ OptionTable<Settings> make_table(FaceMotion motion) {
            "stored: each pair's flux computed once and kept for both particles (more memory); "
            "recomputed: computed identically from both sides; auto: stored in 1D/2D, recomputed "
            "in 3D (keeps 3D under 1 KiB per particle). Both give bit-identical results. With "
-           "timestep=individual it chooses for an interval's first tick (every particle active): auto "
-           "stores up to 1 GiB of pair amounts; the two ways agree (bit for bit but for a particle's pairs "
-           "with its own periodic images)");
+           "timestep=individual it chooses for an interval's first tick (every particle active): stored "
+           "and auto evaluate each pair once, keeping only the pairs across the threads' blocks of "
+           "particles (none with one thread; auto evaluates from both sides instead beyond 1 GiB of "
+           "them); the two ways agree (bit for bit but for a particle's pairs with its own periodic "
+           "images)");
   o.choice("timestep", &Settings::timestep,
            {{"global", TimeStepping::global}, {"individual", TimeStepping::individual}},
            "global: every particle on the smallest CFL step; individual: power-of-two time bins on an integer "

@@ -83,38 +83,28 @@ struct ActivePairs {
   // joined with its transpose (j in k's gather list puts k, through the inverse image, in j's), so the
   // query of all n particles into a grid of all n, a second neighbour search, is not needed. The
   // lists then hold the pairs within max(H_i, H_j) at the positions the gather lists were built at.
-  void build_all_active(std::size_t n, const std::vector<std::vector<NeighbourEntry>>& parts,
-                        const std::vector<std::uint32_t>& glen, int nth, bool parallel) {
+  // lists[k], glen[k + 1] long: slot k's gather list; `scratch` builds them (its own lists and ours are
+  // swapped after: a caller can lend lists it does not need now, whose memory is in use already).
+  void build_all_active(std::size_t n, const NeighbourEntry* const* lists, const std::vector<std::uint32_t>& glen,
+                        int nth, bool parallel, PairLists& scratch) {
     // the global step's merge of sorted lists (pair_lists.hpp): the same sorted, repeat-free lists as
     // a sort per list, for less (sedov_thesis 64^3 mfm, a first tick's lists: 0.18 -> 0.12 CPU s)
     std::vector<std::uint32_t> len(glen);
-    all_.build(nth, parts, len, parallel);
-    take_all(n);
-  }
-  // The same from each slot's gather list wherever it is (lists[k], glen[k + 1] long).
-  void build_all_active(std::size_t n, const NeighbourEntry* const* lists, const std::vector<std::uint32_t>& glen,
-                        int nth, bool parallel) {
-    std::vector<std::uint32_t> len(glen);
-    all_.build(nth, lists, len, parallel);
-    take_all(n);
-  }
-  std::size_t bytes() const {
-    std::size_t s = 0;
-    for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
-    return s + grid.bytes() + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
-           xa.capacity() * sizeof(Vec3) + all_.bytes();
-  }
-
- private:
-  PairLists all_;  // build_all_active's scratch, kept between intervals
-
-  void take_all(std::size_t n) {
-    off.swap(all_.off);
-    nb.swap(all_.nb);
+    scratch.build(nth, lists, len, parallel);
+    off.swap(scratch.off);
+    nb.swap(scratch.nb);
     slot.resize(n);
     for (std::size_t k = 0; k < n; ++k) slot[k] = std::uint32_t(k);
   }
 
+  std::size_t bytes() const {
+    std::size_t s = 0;
+    for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
+    return s + grid.bytes() + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
+           xa.capacity() * sizeof(Vec3);
+  }
+
+ private:
   // Each list sorted, its repeats removed, the lists packed back to back: the same lists for any
   // number of threads.
   void sort_unique(std::size_t na, bool parallel_sort) {

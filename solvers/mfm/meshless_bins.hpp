@@ -343,7 +343,8 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   if (na == n) {  // every particle active: the lists are the gather lists and their transpose, read in place
     gathered_.at.resize(na);
     for (std::size_t k = 0; k < na; ++k) gathered_.at[k] = gathered_.tick_lists() + gathered_.start[k];
-    ap_.build_all_active(n, gathered_.at.data(), gathered_.glen, nthp, na >= kParallelMinActive);
+    // built in the global step's lists, which individual steps do not use after the set-up
+    ap_.build_all_active(n, gathered_.at.data(), gathered_.glen, nthp, na >= kParallelMinActive, ws_.lists);
   } else {
     gathered_.part.resize(std::size_t(nthp));
 #pragma omp parallel for schedule(static, 1) num_threads(nthp) if (nthp > 1)

@@ -28,6 +28,9 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
   const int nth = na >= kParallelMinActive ? omp_get_max_threads() : 1;
   std::vector<std::size_t> bound(std::size_t(nth) + 1);
   for (int t = 0; t <= nth; ++t) bound[t] = na * std::size_t(t) / std::size_t(nth);
+  auto block_of = [&](std::size_t k) {
+    return int(std::upper_bound(bound.begin(), bound.end(), k) - bound.begin()) - 1;
+  };
   if (nth > 1 && set_.pair_storage < 0) {
     constexpr std::size_t kMaxStored = (std::size_t(1) << 30) / sizeof(CrossAmount);
     std::size_t stored = 0;
@@ -68,21 +71,18 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
           if (kj < bound[t + 1]) return;
           CrossAmount x;
           x.vsig = amount(i, j, code, c, scratch, x.amt, mc);
+          x.j = j;
+          x.block = block_of(kj);
           mine.push_back(x);
         });
 #pragma omp barrier
     // 2. what the earlier blocks' stored pairs bring to this block's particles, in their order
-    for (int u = 0; u < t; ++u) {
-      std::size_t s = 0;
-      for (std::size_t k = bound[u]; k < bound[u + 1]; ++k)
-        each_pair(k, [&](std::uint32_t, std::uint32_t j, std::uint8_t, std::size_t kj) {
-          if (kj < bound[u + 1]) return;
-          const CrossAmount& x = cross_[std::size_t(u)][s++];
-          if (kj < bound[t] || kj >= bound[t + 1]) return;
-          for (int q = 0; q < Dim + 2; ++q) acc_[j][q] += x.amt[q];
-          ws_.vsig[j] = std::max(ws_.vsig[j], x.vsig);
-        });
-    }
+    for (int u = 0; u < t; ++u)
+      for (const CrossAmount& x : cross_[std::size_t(u)]) {
+        if (x.block != t) continue;
+        for (int q = 0; q < Dim + 2; ++q) acc_[x.j][q] += x.amt[q];
+        ws_.vsig[x.j] = std::max(ws_.vsig[x.j], x.vsig);
+      }
     // 3. this block's pairs in order: its own stored ones taken back, the others evaluated now
     std::size_t s = 0;
     for (std::size_t k = bound[t]; k < bound[t + 1]; ++k)

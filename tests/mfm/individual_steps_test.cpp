@@ -172,6 +172,26 @@ TEST_P(MeshlessIndividualSteps, ThreadCountDoesNotChangeTheResult) {
   expect_thread_independent(GetParam(), {"timestep=individual"});
 }
 
+// An interval's first tick adds the pairs within a thread's block of particles at once and stores
+// only those into later blocks, which the later blocks' threads add first (all_active_fluxes). With
+// eight threads on 16^2 particles (blocks of two rows) a particle takes stored pairs from two earlier
+// blocks, in their order (taking them in the other order fails this). The first interval (to t =
+// 0.01: its first tick and the ticks after) must give one thread's bits.
+TEST_P(MeshlessIndividualSteps, FirstTickAcrossManyThreadBlocksIsTheSerialSum) {
+  const Scene sc = testing_support::load("sedov_2d", 16);
+  Snapshot ref;
+  for (int threads : {1, 8}) {
+    omp_set_num_threads(threads);
+    auto s = testing_support::make(GetParam(), sc, {"timestep=individual"});
+    s->advance(0.01);
+    if (threads == 1)
+      ref = s->view();
+    else
+      testing_support::expect_identical(ref, s->view());
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
 // An interval's first tick without stored pair amounts (pair_fluxes=recomputed; auto does this above
 // 1 GiB of them, e.g. sedov_thesis 128^3): each pair evaluated from both sides in its owner's
 // orientation. Conservation as with stored amounts and the same result: each accumulator sums in its

@@ -224,8 +224,11 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
       pos += len;
     }
   }
-  for (const std::uint32_t i : members) {
-    if (!pending_switch_.empty()) decide_entropy_switch(i, tg);
+  if (!pending_switch_.empty())
+    for (const std::uint32_t i : members) decide_entropy_switch(i, tg);
+#pragma omp parallel for schedule(static) if (nm >= kParallelMinActive)
+  for (std::size_t m = 0; m < nm; ++m) {
+    const std::uint32_t i = members[m];
     t_geometry_[i] = tg;
     primitive_of(i, ws_.vol[i], ws_.pk[i]);
   }
@@ -412,6 +415,7 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
         begin.push_back(gathered_.start[k]);
         end.push_back(gathered_.start[k] + gathered_.len[k]);
         const auto s0 = gathered_.flat.begin() + gathered_.start[k];
+        if (na == n) continue;  // no inactive neighbour to predict
         for (auto e = s0; e != s0 + gathered_.len[k]; ++e) {
           const std::uint32_t j = neighbour_index(*e);
           if (!is_active_[j]) is_active_[j] = 2, seen.push_back(j);  // marked as seen until below

@@ -17,7 +17,7 @@ namespace {
 // thread adds it before its own pairs. Every accumulator so takes the additions of the serial pass of
 // active_fluxes in their order (an owner's slot is below its partner's, so a particle's pairs from
 // earlier blocks precede its own block's), for any number of threads; with one thread nothing is
-// stored. sedov_thesis 64^3: 190 MB of amounts, 47 k fresh pages, a seventh of the tick's time.
+// stored (sedov_thesis 64^3 stored 190 MB of amounts before, 47 k page faults of the tick).
 // Returns false, having done nothing, with pair_fluxes=auto where the stored pairs would take more than
 // 1 GiB (the caller then evaluates each pair from both sides).
 template <int Dim>
@@ -46,7 +46,8 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
   }
   if (int(cross_.size()) < nth) cross_.resize(std::size_t(nth));
   for (const std::uint32_t i : active_) ws_.vsig[i] = 0;
-#pragma omp parallel num_threads(nth) reduction(+ : ex, ff, sf, mc)
+  bool misordered = false;  // thrown after the parallel region (an exception must not leave it)
+#pragma omp parallel num_threads(nth) reduction(+ : ex, ff, sf, mc) reduction(|| : misordered)
   {
     const int t = omp_get_thread_num();
     Counters c;
@@ -67,7 +68,7 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
     if (nth > 1)
       for (std::size_t k = bound[t]; k < bound[t + 1]; ++k)
         each_pair(k, [&](std::uint32_t i, std::uint32_t j, std::uint8_t code, std::size_t kj) {
-          if (kj < bound[t]) throw std::logic_error("mfm: a pair's owner after its partner on a first tick");
+          misordered = misordered || kj < bound[t];
           if (kj < bound[t + 1]) return;
           CrossAmount x;
           x.vsig = amount(i, j, code, c, scratch, x.amt, mc);
@@ -100,6 +101,7 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
     ff += c.face_fallbacks;
     sf += c.sph_faces;
   }
+  if (misordered) throw std::logic_error("mfm: a pair's owner after its partner on a first tick");
   return true;
 }
 

@@ -186,8 +186,6 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
   group_positions(h);
   compute_geometry(xg_, H_, ws_, &members);
   const int nth = nm < kParallelMinActive ? 1 : omp_get_max_threads();  // as compute_geometry chose
-  // room for the group's lists at once: growing by doubling would write each list up to twice more,
-  // into fresh pages (an interval's first tick appends almost every particle's list here)
   // The tick-frame copy is made only once a group's drift has moved a particle by a fold: until then
   // it would equal flat (a blast's first tick: 32 MB at 64^3 spared).
   Gathered& ga = gathered_;
@@ -195,6 +193,8 @@ void Meshless<Dim>::group_geometry(Tick now, int bin, const std::vector<std::uin
     ga.flat_tick.assign(ga.flat.begin(), ga.flat.end());
     ga.tick_same = false;
   }
+  // room for the group's lists at once: growing by doubling would write each list up to twice more,
+  // into fresh pages (an interval's first tick appends almost every particle's list here)
   std::size_t total = 0;
   for (std::size_t m = 0; m < nm; ++m) total += ws_.goff[m + 1];
   for (auto* v : {&ga.flat, &ga.flat_tick})

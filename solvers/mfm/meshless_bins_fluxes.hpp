@@ -28,8 +28,15 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
   const int nth = na >= kParallelMinActive ? omp_get_max_threads() : 1;
   std::vector<std::size_t> bound(std::size_t(nth) + 1);
   for (int t = 0; t <= nth; ++t) bound[t] = na * std::size_t(t) / std::size_t(nth);
-  auto block_of = [&](std::size_t k) {
-    return int(std::upper_bound(bound.begin(), bound.end(), k) - bound.begin()) - 1;
+  // the evaluated pairs of slot k: (owner, partner, image code) and the partner's slot (a mirror
+  // image's, the owner's own: never stored)
+  auto each_pair = [&](std::size_t k, auto&& f) {
+    const std::uint32_t i = active_[k];
+    for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
+      const std::uint32_t j = neighbour_index(ap_.nb[e]);
+      const std::uint8_t code = neighbour_image(ap_.nb[e]);
+      if (owner(i, j, code)) f(i, j, code, ParticleDomain::mirrored(code) ? k : std::size_t(ap_.slot[j]));
+    }
   };
   if (nth > 1 && set_.pair_storage < 0) {
     constexpr std::size_t kMaxStored = (std::size_t(1) << 30) / sizeof(CrossAmount);
@@ -37,11 +44,7 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
 #pragma omp parallel for schedule(static, 1) num_threads(nth) reduction(+ : stored)
     for (int t = 0; t < nth; ++t)
       for (std::size_t k = bound[t]; k < bound[t + 1]; ++k)
-        for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
-          const std::uint32_t j = neighbour_index(ap_.nb[e]);
-          const std::uint8_t code = neighbour_image(ap_.nb[e]);
-          stored += owner(active_[k], j, code) && !ParticleDomain::mirrored(code) && ap_.slot[j] >= bound[t + 1];
-        }
+        each_pair(k, [&](std::uint32_t, std::uint32_t, std::uint8_t, std::size_t kj) { stored += kj >= bound[t + 1]; });
     if (stored > kMaxStored) return false;
   }
   if (int(cross_.size()) < nth) cross_.resize(std::size_t(nth));
@@ -55,15 +58,6 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
     Cons amt;
     std::vector<CrossAmount>& mine = cross_[std::size_t(t)];
     mine.clear();
-    // the evaluated pairs of slot k: (partner, image code), its partner's slot, and whether stored
-    auto each_pair = [&](std::size_t k, auto&& f) {
-      const std::uint32_t i = active_[k];
-      for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
-        const std::uint32_t j = neighbour_index(ap_.nb[e]);
-        const std::uint8_t code = neighbour_image(ap_.nb[e]);
-        if (owner(i, j, code)) f(i, j, code, ParticleDomain::mirrored(code) ? k : std::size_t(ap_.slot[j]));
-      }
-    };
     // 1. the pairs into later blocks, stored in slot and list order
     if (nth > 1)
       for (std::size_t k = bound[t]; k < bound[t + 1]; ++k)
@@ -73,14 +67,14 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
           CrossAmount x;
           x.vsig = amount(i, j, code, c, scratch, x.amt, mc);
           x.j = j;
-          x.block = block_of(kj);
           mine.push_back(x);
         });
 #pragma omp barrier
     // 2. what the earlier blocks' stored pairs bring to this block's particles, in their order
     for (int u = 0; u < t; ++u)
       for (const CrossAmount& x : cross_[std::size_t(u)]) {
-        if (x.block != t) continue;
+        const std::size_t kj = ap_.slot[x.j];
+        if (kj < bound[t] || kj >= bound[t + 1]) continue;
         for (int q = 0; q < Dim + 2; ++q) acc_[x.j][q] += x.amt[q];
         ws_.vsig[x.j] = std::max(ws_.vsig[x.j], x.vsig);
       }
@@ -173,7 +167,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   };
   // An interval's first tick, where every particle is active: pairs stored only across the threads'
   // blocks (all_active_fluxes), unless pair_fluxes=recomputed, or auto and they would take more than
-  // 1 GiB (48 bytes an entry, about 22 M entries).
+  // 1 GiB (56 bytes a stored pair in 3D, about 19 M of them).
   if (na == x_.size() && set_.pair_storage != 0 && all_active_fluxes(amount, owner, ex, ff, sf, mc)) {
     add_counts();
     return;

@@ -286,8 +286,7 @@ class Meshless final : public ParticleBase {
   struct CrossAmount {
     Cons amt;
     double vsig;
-    std::uint32_t j;  // the partner, in the later block `block`
-    int block;
+    std::uint32_t j;  // the partner, in a later block
   };
   std::vector<std::vector<CrossAmount>> cross_;  // per thread: a first tick's pairs into a later block
   struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group

@@ -291,13 +291,13 @@ class Meshless final : public ParticleBase {
   std::vector<std::vector<CrossAmount>> cross_;  // per thread: a first tick's pairs into a later block
   struct Gathered {                         // the active set's gather lists, from the geometry of each bin's group
     std::vector<NeighbourEntry> flat;       // appended group by group, member by member
-    std::vector<NeighbourEntry> flat_tick;  // the same entries with image codes of the tick's positions,
-    bool tick_same = true;                  // unless no fold moved a drifted particle: then flat is that
+    std::vector<NeighbourEntry> flat_tick;  // the same entries with image codes of the tick's positions
+    bool tick_same = true;                  // no drift of this tick folded a particle: flat_tick not made, flat is it
     const NeighbourEntry* tick_lists() const { return tick_same ? flat.data() : flat_tick.data(); }
     std::vector<std::uint32_t> start, len;  // of active slot k's list in flat
     std::vector<std::uint32_t> glen;        // len by slot, glen[k + 1], as ActivePairs::build reads
     std::vector<std::vector<NeighbourEntry>> part;  // per thread: the lists in slot order (some particles inactive)
-    std::vector<const NeighbourEntry*> at;          // slot k's list in flat_tick (every particle active)
+    std::vector<const NeighbourEntry*> at;          // slot k's list in tick_lists() (every particle active)
   } gathered_;
   std::vector<Vec3> xg_;                                    // positions at a group's geometry time
   std::vector<char> folded_;                                // xg_ folded back into the box (a side crossed)

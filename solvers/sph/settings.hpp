@@ -16,6 +16,8 @@ namespace hb::sph {
 
 enum class Formulation { psph, tsph };
 enum class ViscositySwitch { cullen_dehnen, morris_monaghan, none };
+// Individual steps: what an inactive partner receives from an active particle's pairs.
+enum class Reactions { gadget2, exchanged };
 
 struct Settings {
   Formulation formulation = Formulation::psph;
@@ -38,6 +40,9 @@ struct Settings {
   // neither exactly, and the two errors trade against each other.
   int limiter_ratio = 4;
   int limiter_bins() const { return std::countr_zero(unsigned(limiter_ratio)); }  // as a difference of bins
+  // individual steps: gadget2 = nothing (it takes its own force when it is next active, GADGET-2);
+  // exchanged = each pair's impulse at the smaller of the two steps, into both particles (sph_exchange.hpp)
+  Reactions reactions = Reactions::exchanged;
   int mixed_bins = 0;  // test device: the step limit divided by 2^k in the k-th of mixed_bins + 1 slabs along x
 
   static Settings from(const SolverOptions& o);

@@ -70,6 +70,12 @@ const OptionTable<Settings>& option_table() {
               "timestep=individual: the largest ratio of two neighbours' steps the limiter allows (2, 4 or 8; 4 as "
               "SWIFT's). Over sedov_2d 64^2, 2 takes the energy error from 2.0e-3 to 1.7e-3 and the momentum "
               "error from 0.97e-4 to 1.16e-4 of sum m|v| (docs/sph.md)");
+    o.choice("reactions", &Settings::reactions, {{"gadget2", Reactions::gadget2}, {"exchanged", Reactions::exchanged}},
+             "timestep=individual: gadget2 = an inactive neighbour of an active particle takes no share of their "
+             "pair now, only its own force when next active (GADGET-2; momentum and energy conserved to the "
+             "time-integration error); exchanged = each pair's impulse over the smaller of its two steps enters "
+             "both particles at once, as the meshless schemes' fluxes (momentum conserved to round-off; "
+             "solvers/sph/sph_exchange.hpp)");
     o.integer("mixed_bins", &Settings::mixed_bins, closed(0, 20),
               "test device for time steps on smooth flows: the step limit of a particle in the k-th of "
               "mixed_bins + 1 equal slabs along x is divided by 2^k (global steps take the smallest); "

@@ -54,12 +54,13 @@ void Sph<Dim>::open_interval() {
   // gather pairs {j' : r < H_i}; each pair is used both ways, so the relation is max(H_i, H_j)
   CellGrid grid;
   build_search_grid(grid, x_, H_);
-  std::vector<std::uint32_t> off(n + 1, 0), nb;
+  std::vector<std::uint32_t> off(n + 1, 0);
+  std::vector<NeighbourEntry> nb;
   for (std::size_t i = 0; i < n; ++i) {
     const double R2 = H_[i] * H_[i];
     grid.gather(x_[i], H_[i], [&](std::uint32_t j, std::uint8_t code) {
       const Vec3 d = dom_.displacement(x_[i], x_[j], code);
-      if (j != i && dot(d, d) < R2) nb.push_back(j);
+      if (j != i && dot(d, d) < R2) nb.push_back(pack_neighbour(j, code));
     });
     off[i + 1] = std::uint32_t(nb.size());
   }
@@ -67,17 +68,24 @@ void Sph<Dim>::open_interval() {
     changed = false;
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-        const std::uint32_t j = nb[k];
+        const std::uint32_t j = neighbour_index(nb[k]);
         if (b[j] < b[i] - set_.limiter_bins()) b[j] = b[i] - set_.limiter_bins(), changed = true;
         if (b[i] < b[j] - set_.limiter_bins()) b[i] = b[j] - set_.limiter_bins(), changed = true;
       }
   }
   std::int64_t floors = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    bins_.start_step(i, 0, b[i]);
-    const double h = tl_.span(0, bins_.mid(i));
-    for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
-    s_[i] = positive(s_[i], h * ds_[i], floors);
+  for (std::size_t i = 0; i < n; ++i) bins_.start_step(i, 0, b[i]);
+  if (exchanged()) {
+    kmid_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) kmid_[i] = bins_.mid(i);
+    inflight_.clear();
+    exchange_open_interval(off, nb, floors);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double h = tl_.span(0, bins_.mid(i));
+      for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
+      s_[i] = positive(s_[i], h * ds_[i], floors);
+    }
   }
   floors_ += floors;
   pk_base_ = ws_.pk;
@@ -93,11 +101,15 @@ void Sph<Dim>::predict_all() {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t j = 0; j < n; ++j) {
     std::int64_t dummy = 0;
-    const double h = t_ - tl_.time(bins_.mid(j));
+    const double h = t_ - tl_.time(kick_mid(j));
     Vec3 vp = v_[j];
     for (int a = 0; a < Dim; ++a) vp[a] += h * acc_[j][a];
     vp_[j] = vp;
     sp_[j] = positive(s_[j], h * ds_[j], dummy);
+  }
+  if (exchanged()) predict_inflight();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t j = 0; j < n; ++j) {
     if (is_active_[j]) continue;
     Part p = pk_base_[j];
     const double dt = t_ - tl_.time(bins_.begin(j)), divv = divv_base_[j];
@@ -106,11 +118,16 @@ void Sph<Dim>::predict_all() {
     p.v = vp_[j];
     const double s = sp_[j];
     if (psph()) {
+      const double xw_base = p.xw;
       p.xw = gm1 * m_[j] * s;
       // the smoothed pressure follows the compression only: it is a sum over the neighbours' u, which
       // a cold particle beside a hot one does not share (scaling it by the particle's own u, which a
       // hot neighbour raises by orders of magnitude within a step, blows it up)
       p.y = p.y * (rho / p.rho);
+      // ... and, where the pairs' heat reaches it while inactive (reactions=exchanged), its own term of
+      // the sum, x_j W(0, H_j): without it x_j / y_j, and with it the pair's force and heating, would
+      // grow in proportion to u_j, which they raise (a cold particle beside the Sedov blast runs away)
+      if (exchanged()) p.y += (p.xw - xw_base) * kernel_.norm(p.H) * (1 - da_eps_) * kernel_.f(0.0);
       p.P = p.y;
       p.c = std::sqrt(gamma_ * gm1 * std::max(s, 0.0));
     } else {
@@ -130,11 +147,14 @@ template <int Dim>
 void Sph<Dim>::close_and_reopen(Tick now, bool last) {
   const std::size_t na = active_.size();
   std::int64_t floors = 0;
+  if (exchanged()) exchange_close(floors);
   for (std::size_t k = 0; k < na; ++k) {
     const std::uint32_t i = active_[k];
-    const double h = t_ - tl_.time(bins_.mid(i));
-    for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
-    s_[i] = positive(s_[i], h * ds_[i], floors);
+    if (!exchanged()) {
+      const double h = t_ - tl_.time(bins_.mid(i));
+      for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
+      s_[i] = positive(s_[i], h * ds_[i], floors);
+    }
     pk_base_[i] = ws_.pk[i];
     divv_base_[i] = ws_.divv[i];
     divv_old_[i] = ws_.divv[i];
@@ -172,17 +192,30 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
       const bool inactive = bins_.begin(j) < now;
       if (!bins_.wake(j, now, need[q].second)) continue;
       ++woken_;
-      if (!inactive) continue;  // an active particle has not had its opening kick yet
+      // an active particle has not had its opening kick yet; with reactions=exchanged the partners took
+      // the same opening impulses, so cutting them for the woken particle alone would break momentum
+      // conservation (sph_exchange.hpp)
+      if (!inactive || exchanged()) continue;
       const double h = tl_.time(bins_.mid(j)) - tl_.time(mid_old);  // the opening kick to the new midpoint
       for (int a = 0; a < Dim; ++a) v_[j][a] += h * acc_[j][a];
       s_[j] = positive(s_[j], h * ds_[j], floors);
     }
-    for (std::size_t k = 0; k < na; ++k) {
-      const std::uint32_t i = active_[k];
-      const double h = tl_.span(now, bins_.mid(i));
-      for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
-      s_[i] = positive(s_[i], h * ds_[i], floors);
+    if (exchanged()) {
+      for (std::uint32_t i : active_) kmid_[i] = bins_.mid(i);
+      exchange_open(now, kernel_, pair_params(), floors);
+      exchange_reactions(now, floors);
+      renew_inflight();
+    } else {
+      for (std::size_t k = 0; k < na; ++k) {
+        const std::uint32_t i = active_[k];
+        const double h = tl_.span(now, bins_.mid(i));
+        for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
+        s_[i] = positive(s_[i], h * ds_[i], floors);
+      }
     }
+  } else if (exchanged()) {
+    if (!reactions_.empty()) throw std::logic_error("sph: an inactive particle at the end of a time-bin interval");
+    inflight_.clear();
   }
   floors_ += floors;
 }
@@ -235,13 +268,15 @@ double Sph<Dim>::advance_individual(double t_stop) {
   const double c2 = cpu_seconds();
   sec_density_ += c2 - c1;
   const Kernel kernel = kernel_;
-  PairParams pp;
-  pp.psph = psph();
-  pp.alpha_conduction = set_.alpha_conduction;
+  const PairParams pp = pair_params();
   const std::size_t na = active_.size();
+  if (exchanged()) {
+    exchange_forces(kernel, pp);
+  } else {
 #pragma omp parallel for schedule(dynamic, 16) if (na >= kParallelMinActive)
-  for (std::size_t k = 0; k < na; ++k)
-    force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp);
+    for (std::size_t k = 0; k < na; ++k)
+      force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp);
+  }
   const double c3 = cpu_seconds();
   sec_forces_ += c3 - c2;
   close_and_reopen(now, now == TimeLine::kTicks);

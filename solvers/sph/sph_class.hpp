@@ -68,8 +68,20 @@ class Sph final : public ParticleBase {
   void update_alpha(double dt, Workspace& w);
   void alpha_of(std::size_t i, double dt, Workspace& w);
   void forces(const std::vector<Vec3>& pos, Workspace& w);
+  enum class PairSeen { skip, own, pair };
+  struct PairShare {
+    std::array<double, Dim> F{};   // m_i dv_i/dt from the pair
+    double ei = 0, ej = 0, vsig = 0;  // m_i du_i/dt, m_j du_j/dt, the pair's signal speed
+  };
+  PairSeen pair_seen_from(std::size_t i, NeighbourEntry entry, const std::vector<Vec3>& pos, const Workspace& w,
+                          const Kernel& kernel, const PairParams& pp, PairShare& out) const;
+  template <class OnPair>
   void force_on(std::size_t i, const std::vector<Vec3>& pos, const Workspace& w, const NeighbourEntry* b,
-                const NeighbourEntry* e, const Kernel& kernel, const PairParams& pp);
+                const NeighbourEntry* e, const Kernel& kernel, const PairParams& pp, OnPair&& on_pair);
+  void force_on(std::size_t i, const std::vector<Vec3>& pos, const Workspace& w, const NeighbourEntry* b,
+                const NeighbourEntry* e, const Kernel& kernel, const PairParams& pp) {
+    force_on(i, pos, w, b, e, kernel, pp, [](std::uint32_t, PairSeen, const PairShare&) {});
+  }
   void image_part(Part& p, std::uint8_t code) const;
   bool settles(const Scene& scene, const ElementSet& e) const;
   void settle(const Scene& scene, const ElementSet& e);
@@ -142,6 +154,52 @@ class Sph final : public ParticleBase {
   std::vector<double> divv_base_;
   ActivePairs al_;  // the symmetric lists of the active set (solvers/common/active_pairs.hpp)
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
+
+  // reactions=exchanged (sph_exchange.hpp): per active slot the closing kick's weighted sums and half
+  // step, and the tick's pairs with an inactive partner (in slot order), whose shares it receives
+  bool exchanged() const { return individual() && set_.reactions == Reactions::exchanged; }
+  struct Reaction {
+    std::uint32_t k, j;         // active slot, inactive partner
+    std::array<double, Dim> F;  // m_i dv_i/dt of the pair (the partner receives -F)
+    double ej;                  // the partner's m_j du_j/dt
+  };
+  double s_rate(double e, std::size_t i) const;
+  PairParams pair_params() const {
+    PairParams pp;
+    pp.psph = psph();
+    pp.alpha_conduction = set_.alpha_conduction;
+    return pp;
+  }
+  void exchange_forces(const Kernel& kernel, const PairParams& pp);
+  void exchange_close(std::int64_t& floors);
+  void open_kick(std::size_t i, double h, const std::array<double, Dim>& Fs, const std::array<double, Dim>& Fo,
+                 double es, double eo, std::int64_t& floors);
+  void exchange_open(Tick now, const Kernel& kernel, const PairParams& pp, std::int64_t& floors);
+  void exchange_reactions(Tick now, std::int64_t& floors);
+  void exchange_open_interval(const std::vector<std::uint32_t>& off, const std::vector<NeighbourEntry>& nb,
+                              std::int64_t& floors);
+  // An impulse in flight: a pair's opening half kick that receiver recv took from source's step,
+  // whose midpoint is mid; recv's predicted velocity and s carry it on (a (t - t_mid), ds (t - t_mid))
+  // until source is next active.
+  struct InFlight {
+    std::uint32_t source, recv;
+    Tick mid;
+    std::array<double, Dim> a;
+    double ds;
+  };
+  std::vector<InFlight> inflight_;
+  std::vector<Tick> kmid_;  // the midpoint of the step each particle's last opening kick was for
+  Tick kick_mid(std::size_t i) const { return exchanged() ? kmid_[i] : bins_.mid(i); }
+  std::vector<std::vector<InFlight>> open_parts_;
+  InFlight in_flight(std::uint32_t source, std::uint32_t recv, const std::array<double, Dim>& F, double e) const;
+  void predict_inflight();
+  void load_exchange(const Checkpoint& c, const std::string& pre, std::size_t n);
+  void renew_inflight();
+  std::vector<std::array<double, Dim>> kc_;
+  std::vector<double> ec_, hp_;
+  std::vector<std::vector<Reaction>> react_parts_;
+  std::vector<Reaction> reactions_;
+  std::int64_t exchanged_ = 0;
 };
 
 }  // namespace

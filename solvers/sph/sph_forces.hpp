@@ -75,43 +75,64 @@ void Sph<Dim>::forces(const std::vector<Vec3>& pos, Workspace& w) {
     force_on(i, pos, w, w.lists.nb.data() + w.lists.off[i], w.lists.nb.data() + w.lists.off[i + 1], kernel, pp);
 }
 
-// The force, du/dt (or dA/dt) and signal speed of particle i from its symmetric list [b, e). Each
-// pair is evaluated with the lower index as A, so i's share is exactly minus its partner's.
+// One entry of particle i's symmetric list as i sees it: Fi = m_i dv_i/dt and ei = m_i du_i/dt from the
+// pair, ej the partner's m_j du_j/dt. Each pair is evaluated with the lower index as A, so i's share
+// is exactly minus its partner's. Returns skip (outside both supports), own (a wall ghost or a
+// periodic image of i itself, evaluated from this side only) or pair.
 template <int Dim>
+typename Sph<Dim>::PairSeen Sph<Dim>::pair_seen_from(std::size_t i, NeighbourEntry entry, const std::vector<Vec3>& pos,
+                                                     const Workspace& w, const Kernel& kernel, const PairParams& pp,
+                                                     PairShare& out) const {
+  const std::uint32_t j = neighbour_index(entry);
+  const std::uint8_t code = neighbour_image(entry);
+  const Vec3 d = dom_.displacement(pos[i], pos[j], code);
+  const double r2 = dot(d, d), Hm = std::max(w.pk[i].H, w.pk[j].H);
+  if (!(r2 < Hm * Hm)) return PairSeen::skip;
+  if (xf_[code].mirror || j == i) {
+    Part bp = w.pk[j];
+    image_part(bp, code);
+    const PairResult<Dim> r = pair_interaction<Dim>(w.pk[i], bp, d, kernel, pp);
+    out.F = r.F;
+    out.ei = r.eA;
+    out.ej = 0;
+    out.vsig = r.vsig;
+    return PairSeen::own;
+  }
+  if (i < j) {
+    const PairResult<Dim> r = pair_interaction<Dim>(w.pk[i], w.pk[j], d, kernel, pp);
+    out.F = r.F;
+    out.ei = r.eA;
+    out.ej = r.eB;
+    out.vsig = r.vsig;
+  } else {
+    const Vec3 dj = dom_.displacement(pos[j], pos[i], ParticleDomain::inverse(code));
+    const PairResult<Dim> r = pair_interaction<Dim>(w.pk[j], w.pk[i], dj, kernel, pp);
+    for (int a = 0; a < Dim; ++a) out.F[a] = -r.F[a];
+    out.ei = r.eB;
+    out.ej = r.eA;
+    out.vsig = r.vsig;
+  }
+  return PairSeen::pair;
+}
+
+// The force, du/dt (or dA/dt) and signal speed of particle i from its symmetric list [b, e).
+// on_pair(j, seen, share) sees every pair within the supports (the exchange of individual steps,
+// sph_exchange.hpp, weights and passes on each one).
+template <int Dim>
+template <class OnPair>
 void Sph<Dim>::force_on(std::size_t i, const std::vector<Vec3>& pos, const Workspace& w, const NeighbourEntry* b,
-                        const NeighbourEntry* e_end, const Kernel& kernel, const PairParams& pp) {
+                        const NeighbourEntry* e_end, const Kernel& kernel, const PairParams& pp, OnPair&& on_pair) {
   const double gm1 = gamma_ - 1;
   std::array<double, Dim> F{};
   double e = 0, vs = 2 * w.pk[i].c;
-  const double Hi = w.pk[i].H;
   for (const NeighbourEntry* it = b; it != e_end; ++it) {
-    const std::uint32_t j = neighbour_index(*it);
-    const std::uint8_t code = neighbour_image(*it);
-    const Vec3 d = dom_.displacement(pos[i], pos[j], code);
-    const double r2 = dot(d, d), Hm = std::max(Hi, w.pk[j].H);
-    if (!(r2 < Hm * Hm)) continue;
-    if (xf_[code].mirror || j == i) {
-      // wall ghost (or a periodic image of itself): evaluated from this side only
-      Part bp = w.pk[j];
-      image_part(bp, code);
-      const PairResult<Dim> r = pair_interaction<Dim>(w.pk[i], bp, d, kernel, pp);
-      for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
-      e += r.eA;
-      vs = std::max(vs, r.vsig);
-      continue;
-    }
-    PairResult<Dim> r;
-    if (i < j) {
-      r = pair_interaction<Dim>(w.pk[i], w.pk[j], d, kernel, pp);
-      for (int a = 0; a < Dim; ++a) F[a] += r.F[a];
-      e += r.eA;
-    } else {
-      const Vec3 dj = dom_.displacement(pos[j], pos[i], ParticleDomain::inverse(code));
-      r = pair_interaction<Dim>(w.pk[j], w.pk[i], dj, kernel, pp);
-      for (int a = 0; a < Dim; ++a) F[a] -= r.F[a];
-      e += r.eB;
-    }
-    vs = std::max(vs, r.vsig);
+    PairShare sh;
+    const PairSeen seen = pair_seen_from(i, *it, pos, w, kernel, pp, sh);
+    if (seen == PairSeen::skip) continue;
+    for (int a = 0; a < Dim; ++a) F[a] += sh.F[a];
+    e += sh.ei;
+    vs = std::max(vs, sh.vsig);
+    on_pair(neighbour_index(*it), seen, sh);
   }
   const double im = 1 / m_[i];
   Vec3 ai{0, 0, 0};

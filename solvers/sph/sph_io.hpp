@@ -49,11 +49,15 @@ StepStats Sph<Dim>::stats() const {
     st.counters["active_updates"] = active_updates_;
     st.counters["sync_points"] = sync_points_;
     st.counters["woken"] = woken_;
+    if (exchanged()) st.counters["exchanged_pairs"] = exchanged_;
     st.time_bins = bins_.histogram();
   }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(v_) + cap(acc_) + cap(s_) + cap(ds_) + cap(alpha_) + cap(divv_old_) +
-             cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_);
+             cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(reactions_) +
+             cap(inflight_) + cap(kmid_);
+  for (const auto& part : react_parts_) st.bytes += cap(part);
+  for (const auto& part : open_parts_) st.bytes += cap(part);
   return st;
 }
 
@@ -86,6 +90,19 @@ void Sph<Dim>::save(Checkpoint& c) const {
       for (double v : {p.v[0], p.v[1], p.v[2], p.m, p.H, p.xw, p.y, p.P, p.corr, p.rho, p.c, p.u, p.alpha})
         pb.push_back(v);
     c.put(pre + "part_base", pb);
+    if (exchanged()) {
+      c.put(pre + "kick_mid", std::vector<double>(kmid_.begin(), kmid_.end()));
+      std::vector<std::int64_t> fi;
+      std::vector<double> fr;
+      for (const InFlight& f : inflight_) {
+        fi.insert(fi.end(), {std::int64_t(f.source), std::int64_t(f.recv), f.mid});
+        fr.insert(fr.end(), f.a.begin(), f.a.end());
+        fr.push_back(f.ds);
+      }
+      c.put(pre + "inflight_ids", std::move(fi));
+      c.put_int(pre + "exchanged_pairs", exchanged_);
+      c.put(pre + "inflight_rates", std::move(fr));
+    }
   }
 }
 
@@ -125,10 +142,41 @@ void Sph<Dim>::load(const Checkpoint& c) {
       p.m = q[3], p.H = q[4], p.xw = q[5], p.y = q[6], p.P = q[7], p.corr = q[8], p.rho = q[9], p.c = q[10],
       p.u = q[11], p.alpha = q[12];
     }
+    if (exchanged()) load_exchange(c, pre, n);
   }
   // the time step reads the support radii of the workspace: bring it to the loaded state
   std::vector<double> H = H_;
   density(x_, v_, s_, H, ws_);
+}
+
+// reactions=exchanged: each particle's kick midpoint and the impulses in flight (sph_exchange.hpp)
+template <int Dim>
+void Sph<Dim>::load_exchange(const Checkpoint& c, const std::string& pre, std::size_t n) {
+  const auto km = get_reals(c, pre + "kick_mid", n);
+  kmid_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(km[i] >= 0 && km[i] <= double(TimeLine::kTicks)) || km[i] != std::floor(km[i]))
+      throw ConfigError(c.file, pre + "kick_mid", "ticks of the interval");
+    kmid_[i] = Tick(km[i]);
+  }
+  exchanged_ = c.counter(pre + "exchanged_pairs");
+  const auto& fi = c.ints(pre + "inflight_ids");
+  const auto& fr = c.reals(pre + "inflight_rates");
+  const std::size_t m = fi.size() / 3;
+  if (fi.size() != 3 * m || fr.size() != (Dim + 1) * m)
+    throw ConfigError(c.file, pre + "inflight_ids", "3 ids per impulse and Dim + 1 rates in inflight_rates");
+  inflight_.resize(m);
+  for (std::size_t q = 0; q < m; ++q) {
+    InFlight& f = inflight_[q];
+    if (fi[3 * q] < 0 || fi[3 * q] >= std::int64_t(n) || fi[3 * q + 1] < 0 || fi[3 * q + 1] >= std::int64_t(n) ||
+        fi[3 * q + 2] < 0 || fi[3 * q + 2] > TimeLine::kTicks)
+      throw ConfigError(c.file, pre + "inflight_ids", "particle indices below " + std::to_string(n) + " and ticks");
+    f.source = std::uint32_t(fi[3 * q]);
+    f.recv = std::uint32_t(fi[3 * q + 1]);
+    f.mid = fi[3 * q + 2];
+    for (int a = 0; a < Dim; ++a) f.a[a] = fr[(Dim + 1) * q + a];
+    f.ds = fr[(Dim + 1) * q + Dim];
+  }
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "solvers/sph/sph_effects.hpp"
 #include "solvers/sph/sph_step.hpp"
 #include "solvers/sph/sph_bins.hpp"
+#include "solvers/sph/sph_exchange.hpp"
 #include "solvers/sph/sph_io.hpp"
 
 namespace hb::sph {

@@ -1,20 +1,22 @@
 // SPH with individual time steps (timestep=individual; solvers/sph/sph_bins.hpp, the timeline of
 // solvers/common/time_bins.hpp): what the bins must keep and what they must save.
-//  - Sedov 2D at 64^2 to t_end: mass exact; momentum within 1e-4 of sum m|v| (issue 22's bound for
-//    SPH, which with inactive partners conserves neither momentum nor energy exactly); without the
-//    limiter and wake-up the energy error is far larger. Issue 22's energy bound (2e-3 and 3x the
-//    global-step run's) is NOT met yet and so not asserted: measured 2026-12-24, 2.008e-3 against
-//    global steps' 6.67e-4 (3.01x); at C = 0.05, 8.8e-4 against 1.95e-4 (the error is the time
-//    integration's, and falls as C^1.2 where global steps' falls as C^1.8). At 32^2: 1.6e-3 with
-//    the limiter, 0.30 without, 7.6e-4 with global steps.
+//  - Sedov 2D at 64^2 to t_end, default reactions=exchanged (solvers/sph/sph_exchange.hpp): mass
+//    exact, momentum to round-off (at most 1e-12 of sum m|v|; measured 9e-19), and issue 22's energy
+//    bound: at most 2e-3 and 3x the global-step run's (measured 2026-12-25: 6.95e-4 against 6.67e-4,
+//    1.04x). Without the limiter and wake-up the run breaks down (P < 0 at t = 0.0047) or, if it
+//    completed, would have to show a far larger energy error.
+//  - The same with reactions=gadget2 (GADGET-2: inactive partners take no share): momentum within 1e-4
+//    of sum m|v| (issue 22's bound for SPH without the exchange; measured 0.97e-4), energy 2.008e-3 —
+//    the bound it misses, hence the exchange.
 //  - The active-update ratio over Sedov 3D at 16^3 (deterministic): at least 3x fewer element
 //    updates than global steps (measured 3.84; 7.8 at 24^3); global steps are 1x by construction.
 //  - A smooth flow forced into mixed bins (option mixed_bins=3: the step limit divided by 1, 2, 4, 8
 //    in four slabs along x): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step run's with the
-//    same limits (measured 2026-12-24: 3.7864e-3 against 3.7872e-3, bins 8-11; at 64^2 1.0002x).
+//    same limits (measured 2026-12-25: 3.7867e-3 against 3.7872e-3; gadget2 3.7864e-3).
 //    The 1D sound wave, whose L1 at N = 256 is 2e-10 and so all time-integration error, does not
-//    hold it: 2.75e-10 against 2.11e-10 (1.30x), 1.28x the plain global run at the coarsest step.
-//  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run.
+//    hold it: 2.75e-10 against 2.11e-10 (1.30x, gadget2), 1.28x the plain global run at the coarsest step.
+//  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run
+//    (both reactions).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -31,11 +33,11 @@ namespace {
 
 using testing_support::request;
 
-RunResult sedov_2d(std::vector<std::string> opts) {
+RunResult sedov_2d(std::vector<std::string> opts, bool must_complete = true) {
   RunRequest r = request("sph", "sedov_2d", 64, std::move(opts));
   r.keep_snapshots_in_memory = true;
   RunResult res = run(r);
-  EXPECT_EQ(res.status, "completed") << res.results.dump();
+  if (must_complete) EXPECT_EQ(res.status, "completed") << res.results.dump();
   return res;
 }
 
@@ -46,30 +48,54 @@ double sum_m_abs_v(const Snapshot& s) {
   return double(t);
 }
 
+// the largest |sum m v| over the axes relative to sum m|v|, on the last snapshot (the blast starts at rest)
+double momentum_over_scale(const RunResult& r) {
+  EXPECT_FALSE(r.snapshots.empty());
+  if (r.snapshots.empty()) return 1;
+  const Snapshot& b = r.snapshots.back();
+  long double P[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < b.size(); ++i)
+    for (int d = 0; d < 3; ++d) P[d] += (long double)b.mass[i] * b.v[i][d];
+  double worst = 0;
+  for (int d = 0; d < 3; ++d) worst = std::max(worst, std::abs(double(P[d])));
+  return worst / sum_m_abs_v(b);
+}
+
 TEST(SphIndividualSteps, SedovConservationBoundsAndTheLimiterMatters) {
   const RunResult global = sedov_2d({"timestep=global"});
   const RunResult bins = sedov_2d({"timestep=individual"});
-  const RunResult loose = sedov_2d({"timestep=individual", "timestep_limiter=false"});
-  ASSERT_FALSE(bins.snapshots.empty());
-  const Snapshot& b = bins.snapshots.back();
-  long double P[3] = {0, 0, 0};
-  for (std::size_t i = 0; i < b.size(); ++i)
-    for (int d = 0; d < 3; ++d) P[d] += (long double)b.mass[i] * b.v[i][d];  // the blast starts at rest
+  const RunResult loose = sedov_2d({"timestep=individual", "timestep_limiter=false"}, false);
   EXPECT_EQ(bins.results["summary"]["mass_rel_err"].get<double>(), 0.0);
-  const double scale = sum_m_abs_v(b);
-  for (int d = 0; d < 3; ++d) {
-    EXPECT_LE(std::abs(double(P[d])), 1e-4 * scale) << "axis " << d;
-    ::testing::Test::RecordProperty("momentum_over_sum_m_abs_v_" + std::to_string(d),
-                                    std::to_string(std::abs(double(P[d])) / scale));
-  }
+  const double p = momentum_over_scale(bins);
+  EXPECT_LE(p, 1e-12);
   const double e_bins = bins.results["summary"]["energy_rel_err"].get<double>();
   const double e_global = global.results["summary"]["energy_rel_err"].get<double>();
-  const double e_loose = loose.results["summary"]["energy_rel_err"].get<double>();
-  EXPECT_GT(e_loose, 10 * e_bins);  // the test proves the limiter and wake-up matter
+  EXPECT_LE(e_bins, 2e-3);
+  EXPECT_LE(e_bins, 3 * e_global);
+  // the limiter and wake-up matter: without them the blast breaks down or conserves energy far worse
+  if (loose.status == "completed")
+    EXPECT_GT(loose.results["summary"]["energy_rel_err"].get<double>(), 10 * e_bins);
+  else
+    EXPECT_EQ(loose.status, "failed") << loose.results.dump();
   EXPECT_GT(bins.results["counters"]["woken"].get<std::int64_t>(), 0);
+  EXPECT_GT(bins.results["counters"]["exchanged_pairs"].get<std::int64_t>(), 0);
+  ::testing::Test::RecordProperty("momentum_over_sum_m_abs_v", std::to_string(p));
   ::testing::Test::RecordProperty("energy_rel_err_individual", std::to_string(e_bins));
   ::testing::Test::RecordProperty("energy_rel_err_global", std::to_string(e_global));
-  ::testing::Test::RecordProperty("energy_rel_err_no_limiter", std::to_string(e_loose));
+  ::testing::Test::RecordProperty("no_limiter", loose.status);
+}
+
+// GADGET-2's scheme, kept as an option: momentum only within issue 22's 1e-4 of sum m|v|, and a larger
+// energy error than the exchange's (2.008e-3 against 6.95e-4 measured)
+TEST(SphIndividualSteps, Gadget2ReactionsKeepMomentumWithinTheBound) {
+  const RunResult g2 = sedov_2d({"timestep=individual", "reactions=gadget2"});
+  const RunResult ex = sedov_2d({"timestep=individual", "reactions=exchanged"});
+  const double p = momentum_over_scale(g2);
+  EXPECT_LE(p, 1e-4);
+  EXPECT_GT(p, 1e-9);  // not conserved to round-off: the partners take no share
+  EXPECT_GT(g2.results["summary"]["energy_rel_err"].get<double>(),
+            2 * ex.results["summary"]["energy_rel_err"].get<double>());
+  ::testing::Test::RecordProperty("momentum_over_sum_m_abs_v", std::to_string(p));
 }
 
 std::int64_t element_updates(const std::string& timestep) {
@@ -107,18 +133,34 @@ TEST(SphIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {
 TEST(SphIndividualSteps, ThreadCountDoesNotChangeTheResult) {
   const Scene sc = testing_support::load("sedov_2d", 48);
   for (const char* f : {"psph", "tsph"})
-    testing_support::expect_thread_independent("sph", sc, {std::string("formulation=") + f, "timestep=individual"},
-                                               [](Solver& s) {
-                                                 for (int k = 0; k < 12; ++k) s.advance(0.01);
-                                               });
+    for (const char* r : {"exchanged", "gadget2"})
+      testing_support::expect_thread_independent(
+          "sph", sc, {std::string("formulation=") + f, "timestep=individual", std::string("reactions=") + r},
+          [](Solver& s) {
+            for (int k = 0; k < 12; ++k) s.advance(0.01);
+          });
+}
+
+// The blast's early ticks hold fewer than 256 active particles, below which the active set's passes
+// stay serial; two slabs of bins on the sound wave (mixed_bins=1) make half or all of 48^2 active at
+// each tick, with reactions across the slabs' boundary, so the exchange's parallel passes run.
+TEST(SphIndividualSteps, ThreadCountDoesNotChangeTheExchangeOverLargeActiveSets) {
+  const Scene sc = testing_support::load("sound_wave_2d", 48);
+  testing_support::expect_thread_independent("sph", sc, {"timestep=individual", "mixed_bins=1"}, [](Solver& s) {
+    for (int k = 0; k < 12; ++k) s.advance(1.0);
+    const StepStats st = s.stats();
+    EXPECT_GT(st.counters.at("exchanged_pairs"), 0);
+  });
 }
 
 TEST(SphIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
-  for (const char* f : {"psph", "tsph"}) {
-    RunRequest base = request("sph", "sedov_2d", 24, {std::string("formulation=") + f, "timestep=individual"},
-                              {"t_end=0.02", "outputs=[0.01, 0.02]"});
-    testing_support::expect_restart_bit_identical(base, 9, std::string("sph_bins_") + f);
-  }
+  for (const char* f : {"psph", "tsph"})
+    for (const char* r : {"exchanged", "gadget2"}) {
+      RunRequest base = request("sph", "sedov_2d", 24,
+                                {std::string("formulation=") + f, "timestep=individual", std::string("reactions=") + r},
+                                {"t_end=0.02", "outputs=[0.01, 0.02]"});
+      testing_support::expect_restart_bit_identical(base, 9, std::string("sph_bins_") + f + "_" + r);
+    }
 }
 
 TEST(SphIndividualSteps, EffectsBeyondHydroAndScalarAreRefused) {

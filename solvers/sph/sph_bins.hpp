@@ -11,9 +11,11 @@
 //
 // Pairs: an active particle's symmetric list {j' : r < max(H_i, H_j)} is its own gather list joined
 // with the particles whose (predicted) support holds it, found by one query of every particle into a
-// grid of the active ones. The force on an active particle is the one the global scheme gives; its
-// inactive partners are not kicked by the reaction now (they get their own force when active), so
-// momentum and energy are conserved only to the time-integration error, as in GADGET-2.
+// grid of the active ones. The force on an active particle is the one the global scheme gives. With
+// reactions=gadget2 its inactive partners are not kicked by the reaction now (they get their own
+// force when active), so momentum and energy are conserved only to the time-integration error, as in
+// GADGET-2; with reactions=exchanged (the default) each pair is integrated on the smaller of its two
+// steps and its impulses enter both particles at once (sph_exchange.hpp).
 //
 // Bins: the largest power-of-two step not above C H_i / v_sig,i, no larger than limiter_ratio (4 by
 // default, as SWIFT's; settings.hpp has what 2 does) times any neighbour's (Saitoh & Makino 2009); a

@@ -205,7 +205,7 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
     if (exchanged()) {
       for (std::uint32_t i : active_) kmid_[i] = bins_.mid(i);
       exchange_open(now, kernel_, pair_params(), floors);
-      exchange_reactions(now, floors);
+      exchange_reactions(floors);
       renew_inflight();
     } else {
       for (std::size_t k = 0; k < na; ++k) {

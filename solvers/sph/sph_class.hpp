@@ -175,7 +175,7 @@ class Sph final : public ParticleBase {
   void open_kick(std::size_t i, double h, const std::array<double, Dim>& Fs, const std::array<double, Dim>& Fo,
                  double es, double eo, std::int64_t& floors);
   void exchange_open(Tick now, const Kernel& kernel, const PairParams& pp, std::int64_t& floors);
-  void exchange_reactions(Tick now, std::int64_t& floors);
+  void exchange_reactions(std::int64_t& floors);
   void exchange_open_interval(const std::vector<std::uint32_t>& off, const std::vector<NeighbourEntry>& nb,
                               std::int64_t& floors);
   // An impulse in flight: a pair's opening half kick that receiver recv took from source's step,
@@ -184,6 +184,7 @@ class Sph final : public ParticleBase {
   struct InFlight {
     std::uint32_t source, recv;
     Tick mid;
+    double t_mid;  // its time
     std::array<double, Dim> a;
     double ds;
   };
@@ -196,7 +197,7 @@ class Sph final : public ParticleBase {
   void load_exchange(const Checkpoint& c, const std::string& pre, std::size_t n);
   void renew_inflight();
   std::vector<std::array<double, Dim>> kc_;
-  std::vector<double> ec_, hp_;
+  std::vector<double> ec_, hp_, hn_;  // hp_ / hn_: each active slot's closing and opening half step
   std::vector<std::vector<Reaction>> react_parts_;
   std::vector<Reaction> reactions_;
   std::int64_t exchanged_ = 0;

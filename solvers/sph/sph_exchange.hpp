@@ -54,21 +54,21 @@ void Sph<Dim>::exchange_forces(const Kernel& kernel, const PairParams& pp) {
   const int nth = omp_get_max_threads();
   if (int(react_parts_.size()) < nth) react_parts_.resize(nth);
   for (auto& part : react_parts_) part.clear();
+  for (std::size_t k = 0; k < na; ++k) hp_[k] = t_ - tl_.time(kick_mid(active_[k]));
 #pragma omp parallel if (na >= kParallelMinActive)
   {
     auto& out = react_parts_[omp_get_thread_num()];
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];
-      const double hi = t_ - tl_.time(kick_mid(i));
-      hp_[k] = hi;
+      const double hi = hp_[k];
       std::array<double, Dim> kc{};
       double ec = 0;
       force_on(i, x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp,
                [&](std::uint32_t j, PairSeen seen, const PairShare& sh) {
                  const bool partner = seen == PairSeen::pair;
                  double c = hi;
-                 if (partner && is_active_[j]) c = std::min(c, t_ - tl_.time(kick_mid(j)));
+                 if (partner && is_active_[j]) c = std::min(c, hp_[al_.slot[j]]);
                  for (int a = 0; a < Dim; ++a) kc[a] += sh.F[a] * c;
                  ec += sh.ei * c;
                  if (partner && !is_active_[j]) out.push_back({std::uint32_t(k), j, sh.F, sh.ej});
@@ -87,12 +87,16 @@ void Sph<Dim>::exchange_forces(const Kernel& kernel, const PairParams& pp) {
 // The closing kicks of the active particles from their pairs' weighted sums.
 template <int Dim>
 void Sph<Dim>::exchange_close(std::int64_t& floors) {
-  for (std::size_t k = 0; k < active_.size(); ++k) {
+  const std::size_t na = active_.size();
+  std::int64_t fl = 0;
+#pragma omp parallel for schedule(static) reduction(+ : fl) if (na >= kParallelMinActive)
+  for (std::size_t k = 0; k < na; ++k) {
     const std::uint32_t i = active_[k];
     const double im = 1 / m_[i];
     for (int a = 0; a < Dim; ++a) v_[i][a] += kc_[k][a] * im;
-    s_[i] = positive(s_[i], s_rate(ec_[k], i), floors);
+    s_[i] = positive(s_[i], s_rate(ec_[k], i), fl);
   }
+  floors += fl;
 }
 
 // Particle i's opening kick over its half step h, with Fs / es the sums of F and m du over its
@@ -116,6 +120,8 @@ void Sph<Dim>::exchange_open(Tick now, const Kernel& kernel, const PairParams& p
   const int nth = omp_get_max_threads();
   if (int(open_parts_.size()) < nth) open_parts_.resize(nth);
   for (auto& part : open_parts_) part.clear();
+  fit(hn_, na);
+  for (std::size_t k = 0; k < na; ++k) hn_[k] = tl_.span(now, bins_.mid(active_[k]));
 #pragma omp parallel reduction(+ : fl) if (na >= kParallelMinActive)
   {
     auto& out = open_parts_[omp_get_thread_num()];
@@ -129,7 +135,7 @@ void Sph<Dim>::exchange_open(Tick now, const Kernel& kernel, const PairParams& p
         if (!is_active_[j] || bins_.end(j) >= bins_.end(i)) continue;
         PairShare sh;
         if (pair_seen_from(i, al_.nb[e], x_, ws_, kernel, pp, sh) != PairSeen::pair) continue;
-        const double hj = tl_.span(now, bins_.mid(j));
+        const double hj = hn_[al_.slot[j]];
         for (int a = 0; a < Dim; ++a) {
           Fs[a] += sh.F[a];
           Fo[a] += sh.F[a] * hj;
@@ -138,7 +144,7 @@ void Sph<Dim>::exchange_open(Tick now, const Kernel& kernel, const PairParams& p
         eo += sh.ei * hj;
         out.push_back(in_flight(j, i, sh.F, sh.ei));
       }
-      open_kick(i, tl_.span(now, bins_.mid(i)), Fs, Fo, es, eo, fl);
+      open_kick(i, hn_[k], Fs, Fo, es, eo, fl);
     }
   }
   floors += fl;
@@ -153,6 +159,7 @@ typename Sph<Dim>::InFlight Sph<Dim>::in_flight(std::uint32_t source, std::uint3
   f.source = source;
   f.recv = recv;
   f.mid = bins_.mid(source);
+  f.t_mid = tl_.time(f.mid);
   const double im = 1 / m_[recv];
   for (int a = 0; a < Dim; ++a) f.a[a] = F[a] * im;
   f.ds = s_rate(e, recv);
@@ -163,7 +170,7 @@ typename Sph<Dim>::InFlight Sph<Dim>::in_flight(std::uint32_t source, std::uint3
 template <int Dim>
 void Sph<Dim>::predict_inflight() {
   for (const InFlight& f : inflight_) {
-    const double h = t_ - tl_.time(f.mid);
+    const double h = t_ - f.t_mid;
     for (int a = 0; a < Dim; ++a) vp_[f.recv][a] += h * f.a[a];
     sp_[f.recv] += h * f.ds;
   }
@@ -188,10 +195,10 @@ void Sph<Dim>::renew_inflight() {
 // The inactive partners' shares of the tick's pairs, in slot and list order (one serial pass: a
 // partner is written from many active particles).
 template <int Dim>
-void Sph<Dim>::exchange_reactions(Tick now, std::int64_t& floors) {
+void Sph<Dim>::exchange_reactions(std::int64_t& floors) {
   for (const Reaction& r : reactions_) {
-    const std::uint32_t i = active_[r.k], j = r.j;
-    const double w = hp_[r.k] + tl_.span(now, bins_.mid(i));
+    const std::uint32_t j = r.j;
+    const double w = hp_[r.k] + hn_[r.k];
     const double im = 1 / m_[j];
     for (int a = 0; a < Dim; ++a) v_[j][a] -= r.F[a] * w * im;
     s_[j] = positive(s_[j], s_rate(r.ej * w, j), floors);

@@ -54,7 +54,7 @@ StepStats Sph<Dim>::stats() const {
   }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(v_) + cap(acc_) + cap(s_) + cap(ds_) + cap(alpha_) + cap(divv_old_) +
-             cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(reactions_) +
+             cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(hn_) + cap(reactions_) +
              cap(inflight_) + cap(kmid_);
   for (const auto& part : react_parts_) st.bytes += cap(part);
   for (const auto& part : open_parts_) st.bytes += cap(part);
@@ -174,6 +174,7 @@ void Sph<Dim>::load_exchange(const Checkpoint& c, const std::string& pre, std::s
     f.source = std::uint32_t(fi[3 * q]);
     f.recv = std::uint32_t(fi[3 * q + 1]);
     f.mid = fi[3 * q + 2];
+    f.t_mid = tl_.time(f.mid);
     for (int a = 0; a < Dim; ++a) f.a[a] = fr[(Dim + 1) * q + a];
     f.ds = fr[(Dim + 1) * q + Dim];
   }

@@ -57,8 +57,9 @@ DocSection timestep_section(ReportContext& c) {
   s.paragraph(
       "The Lagrangian families as production codes run them: each element on its own power-of-two step "
       "(`timestep=individual`: an integer timeline, the Saitoh & Makino 2009 limiter with wake-up; GADGET-2's "
-      "kick-drift-kick for SPH, conservative pair fluxes at the smaller step for MFM/MFV as in SWIFT's GIZMO "
-      "scheme, AREPO's local time steps for `voronoi`, each tick's mesh built for the active cells only), beside "
+      "kick-drift-kick for SPH with each pair's impulse over the smaller of its two steps given to both "
+      "particles (`reactions=exchanged`), conservative pair fluxes at the smaller step for MFM/MFV as in SWIFT's "
+      "GIZMO scheme, AREPO's local time steps for `voronoi`, each tick's mesh built for the active cells only), beside "
       "the same configuration advancing every element on the smallest step. `cartesian` keeps one global step, "
       "as Athena++ does; `voronoi` runs with shaping_sound_speed=coldest in both columns, which its 3D blasts "
       "need with individual steps (docs/voronoi.md). Gain: CPU s global / individual; ideal: the largest "

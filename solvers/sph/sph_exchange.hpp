@@ -11,8 +11,9 @@
 // A pair's KDK on its step: at a tick where the pair's shorter particle i is active, its force F
 // (evaluated once, with the predicted state of an inactive partner j) gives the closing half kick of
 // the pair's step that ends and the opening half kick of the one that starts. Hence:
-//  - closing, with particle i's half step h_i = t - t_mid,i: F min(h_i, h_j) for an active partner,
-//    F h_i for an inactive one (whose step, on the aligned power-of-two bins, holds i's);
+//  - closing, with particle i's half step h_i = t - t_mid,i: F min(h_i, h_j) for an active partner
+//    (the half step of the one whose step began last, when a wake-up cut a step: below), F h_i for an
+//    inactive one (whose step, on the aligned power-of-two bins, holds i's);
 //  - opening, after the new bins: F h'_j for an active partner whose new step is shorter (h' the
 //    half of the new step), F h'_i for the others (an inactive partner's step holds i's new one);
 //  - an inactive partner j receives -F (h_i + h'_i) and the pair's m du_j (h_i + h'_i) at once.
@@ -68,7 +69,14 @@ void Sph<Dim>::exchange_forces(const Kernel& kernel, const PairParams& pp) {
                [&](std::uint32_t j, PairSeen seen, const PairShare& sh) {
                  const bool partner = seen == PairSeen::pair;
                  double c = hi;
-                 if (partner && is_active_[j]) c = std::min(c, hp_[al_.slot[j]]);
+                 if (partner && is_active_[j]) {
+                   // the pair's half step is that of the particle whose step began last (it opened the
+                   // pair's step); on the same tick the smaller opening of the two (a woken particle's
+                   // kick midpoint lies later). Without wake-ups: min(h_i, h_j).
+                   const Tick bi = bins_.begin(i), bj = bins_.begin(j);
+                   const double hj = hp_[al_.slot[j]];
+                   c = bi > bj ? hi : bj > bi ? hj : std::max(hi, hj);
+                 }
                  for (int a = 0; a < Dim; ++a) kc[a] += sh.F[a] * c;
                  ec += sh.ei * c;
                  if (partner && !is_active_[j]) out.push_back({std::uint32_t(k), j, sh.F, sh.ej});

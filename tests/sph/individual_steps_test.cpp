@@ -1,9 +1,9 @@
 // SPH with individual time steps (timestep=individual; solvers/sph/sph_bins.hpp, the timeline of
 // solvers/common/time_bins.hpp): what the bins must keep and what they must save.
 //  - Sedov 2D at 64^2 to t_end, default reactions=exchanged (solvers/sph/sph_exchange.hpp): mass
-//    exact, momentum to round-off (at most 1e-12 of sum m|v|; measured 9e-19), and issue 22's energy
-//    bound: at most 2e-3 and 3x the global-step run's (measured 2026-12-25: 6.95e-4 against 6.67e-4,
-//    1.04x). Without the limiter and wake-up the run breaks down (P < 0 at t = 0.0047) or, if it
+//    exact, momentum to round-off (at most 1e-12 of sum m|v|; measured 4e-19), and issue 22's energy
+//    bound: at most 2e-3 and 3x the global-step run's (measured 2026-12-25: 7.04e-4 against 6.67e-4,
+//    1.06x). Without the limiter and wake-up the run breaks down (P < 0 at t = 0.0047) or, if it
 //    completed, would have to show a far larger energy error.
 //  - The same with reactions=gadget2 (GADGET-2: inactive partners take no share): momentum within 1e-4
 //    of sum m|v| (issue 22's bound for SPH without the exchange; measured 0.97e-4), energy 2.008e-3 —
@@ -12,7 +12,7 @@
 //    updates than global steps (measured 3.84; 7.8 at 24^3); global steps are 1x by construction.
 //  - A smooth flow forced into mixed bins (option mixed_bins=3: the step limit divided by 1, 2, 4, 8
 //    in four slabs along x): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step run's with the
-//    same limits (measured 2026-12-25: 3.7867e-3 against 3.7872e-3; gadget2 3.7864e-3).
+//    same limits (measured 2026-12-25: 3.7851e-3 against 3.7872e-3; gadget2 3.7864e-3).
 //    The 1D sound wave, whose L1 at N = 256 is 2e-10 and so all time-integration error, does not
 //    hold it: 2.75e-10 against 2.11e-10 (1.30x, gadget2), 1.28x the plain global run at the coarsest step.
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run
@@ -86,7 +86,7 @@ TEST(SphIndividualSteps, SedovConservationBoundsAndTheLimiterMatters) {
 }
 
 // GADGET-2's scheme, kept as an option: momentum only within issue 22's 1e-4 of sum m|v|, and a larger
-// energy error than the exchange's (2.008e-3 against 6.95e-4 measured)
+// energy error than the exchange's (2.008e-3 against 7.04e-4 measured)
 TEST(SphIndividualSteps, Gadget2ReactionsKeepMomentumWithinTheBound) {
   const RunResult g2 = sedov_2d({"timestep=individual", "reactions=gadget2"});
   const RunResult ex = sedov_2d({"timestep=individual", "reactions=exchanged"});

@@ -68,8 +68,8 @@ const OptionTable<Settings>& option_table() {
               "Vecchia 2012); off only to measure what they are for");
     o.integer("limiter_ratio", &Settings::limiter_ratio, closed(2, 8),
               "timestep=individual: the largest ratio of two neighbours' steps the limiter allows (2, 4 or 8; 4 as "
-              "SWIFT's). Over sedov_2d 64^2, 2 takes the energy error from 2.0e-3 to 1.7e-3 and the momentum "
-              "error from 0.97e-4 to 1.16e-4 of sum m|v| (docs/sph.md)");
+              "SWIFT's). With reactions=gadget2, over sedov_2d 64^2, 2 takes the energy error from 2.0e-3 to 1.7e-3 "
+              "and the momentum error from 0.97e-4 to 1.16e-4 of sum m|v| (docs/sph.md)");
     o.choice("reactions", &Settings::reactions, {{"gadget2", Reactions::gadget2}, {"exchanged", Reactions::exchanged}},
              "timestep=individual: gadget2 = an inactive neighbour of an active particle takes no share of their "
              "pair now, only its own force when next active (GADGET-2; momentum and energy conserved to the "

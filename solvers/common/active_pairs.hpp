@@ -17,6 +17,7 @@
 
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/pair_lists.hpp"
+#include "solvers/common/thread_part.hpp"
 
 namespace hb {
 
@@ -55,7 +56,8 @@ struct ActivePairs {
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      auto& out = scatter[t];
+      ThreadPart<std::pair<std::uint32_t, NeighbourEntry>> part(scatter[t]);  // thread_part.hpp
+      auto& out = part.get();
       out.clear();
       for (std::size_t j = n * t / nt; j < n * (t + 1) / nt; ++j)
         grid.gather(x[j], support(j), [&](std::uint32_t k, std::uint8_t code) {

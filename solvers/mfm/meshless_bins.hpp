@@ -35,6 +35,7 @@
 // number of threads; everything a tick reads is in the checkpoint, so a restart is bit-identical.
 // Part of the one translation unit meshless.cpp, which includes it once, in its order.
 #pragma once
+#include "solvers/common/thread_part.hpp"
 #include "solvers/mfm/meshless_class.hpp"
 
 namespace hb::mfm {
@@ -242,7 +243,8 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
     gathered_.part.resize(std::size_t(nthp));
 #pragma omp parallel for schedule(static, 1) num_threads(nthp) if (nthp > 1)
     for (int t = 0; t < nthp; ++t) {
-      auto& part = gathered_.part[t];
+      ThreadPart<NeighbourEntry> own(gathered_.part[t]);  // not appended through the shared array (thread_part.hpp)
+      auto& part = own.get();
       part.clear();
       for (std::size_t k = na * t / nthp; k < na * (t + 1) / nthp; ++k)
         part.insert(part.end(), gathered_.tick_lists() + gathered_.start[k],

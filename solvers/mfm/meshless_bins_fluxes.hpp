@@ -6,6 +6,7 @@
 // sums its pairs from both sides in the owner's orientation.
 // Part of the one translation unit meshless.cpp, which includes it once, after meshless_bins.hpp.
 #pragma once
+#include "solvers/common/thread_part.hpp"
 #include "solvers/mfm/meshless_class.hpp"
 
 namespace hb::mfm {
@@ -56,8 +57,10 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
     Counters c;
     Pack scratch[2];
     Cons amt;
-    std::vector<CrossAmount>& mine = cross_[std::size_t(t)];
-    mine.clear();
+    // appended outside the shared array, back in it before the barrier for the later blocks (thread_part.hpp)
+    ThreadPart<CrossAmount> part(cross_[std::size_t(t)]);
+    std::vector<CrossAmount>& stored = part.get();
+    stored.clear();
     // 1. the pairs into later blocks, stored in slot and list order
     if (nth > 1)
       for (std::size_t k = bound[t]; k < bound[t + 1]; ++k)
@@ -67,9 +70,11 @@ bool Meshless<Dim>::all_active_fluxes(const Amount& amount, const Owner& owner, 
           CrossAmount x;
           x.vsig = amount(i, j, code, c, scratch, x.amt, mc);
           x.j = j;
-          mine.push_back(x);
+          stored.push_back(x);
         });
+    part.put_back();
 #pragma omp barrier
+    const std::vector<CrossAmount>& mine = cross_[std::size_t(t)];
     // 2. what the earlier blocks' stored pairs bring to this block's particles, in their order
     for (int u = 0; u < t; ++u)
       for (const CrossAmount& x : cross_[std::size_t(u)]) {

@@ -2,6 +2,7 @@
 // neighbour lists. Part of the one translation unit meshless.cpp, which includes it once, in its order: the rooms of a
 // solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
+#include "solvers/common/thread_part.hpp"
 #include "solvers/mfm/meshless_class.hpp"
 
 namespace hb::mfm {
@@ -43,7 +44,8 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
     std::vector<NeighbourEntry> kept;  // the gather list before sorting
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t ib = count * t / nt, ie = count * (t + 1) / nt;
-    std::vector<NeighbourEntry>& out = parts[t];
+    ThreadPart<NeighbourEntry> part(parts[t]);  // not appended through the shared array (thread_part.hpp)
+    std::vector<NeighbourEntry>& out = part.get();
     // room for this step's entries with headroom (their number hardly changes between steps)
     if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
     if (out.capacity() == 0) out.reserve(std::size_t(double(ie - ib) * n_target_));  // first geometry

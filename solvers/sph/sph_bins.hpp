@@ -169,23 +169,39 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
     }
     // the limiter: within limiter_ratio (4) of every neighbour's step (an active neighbour's new one)
     std::vector<int> lim(b);
-    for (std::size_t k = 0; k < na && set_.timestep_limiter; ++k)
+    const bool par = na >= kParallelMinActive;
+#pragma omp parallel for schedule(static) if (par && set_.timestep_limiter)
+    for (std::size_t k = 0; k < na; ++k) {
+      if (!set_.timestep_limiter) continue;
       for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
         const std::uint32_t j = neighbour_index(al_.nb[e]);
         const int bj = is_active_[j] ? b[al_.slot[j]] : bins_.bin(j);
         lim[k] = std::max(lim[k], bj - set_.limiter_bins());
       }
+    }
     for (std::size_t k = 0; k < na; ++k) bins_.start_step(active_[k], now, lim[k]);
     // the wake-up: a neighbour whose step is more than limiter_ratio times an active particle's new one
-    // (serial: a max over pairs, then one pass in index order, so the result does not depend on threads)
-    std::vector<std::pair<std::uint32_t, int>> need;
-    for (std::size_t k = 0; k < na && set_.timestep_limiter; ++k) {
-      const int bi = bins_.bin(active_[k]) - set_.limiter_bins();
-      for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
-        const std::uint32_t j = neighbour_index(al_.nb[e]);
-        if (bins_.bin(j) < bi) need.push_back({j, bi});
+    // (the candidates sorted, then one pass in index order, so the result does not depend on threads)
+    std::vector<std::pair<std::uint32_t, int>>& need = wake_need_;
+    const int nth = par ? omp_get_max_threads() : 1;
+    if (int(wake_parts_.size()) < nth) wake_parts_.resize(std::size_t(nth));
+#pragma omp parallel num_threads(nth) if (par && set_.timestep_limiter)
+    {
+      ThreadPart<std::pair<std::uint32_t, int>> part(wake_parts_[std::size_t(omp_get_thread_num())]);
+      auto& out = part.get();
+      out.clear();
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < na; ++k) {
+        if (!set_.timestep_limiter) continue;
+        const int bi = bins_.bin(active_[k]) - set_.limiter_bins();
+        for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
+          const std::uint32_t j = neighbour_index(al_.nb[e]);
+          if (bins_.bin(j) < bi) out.push_back({j, bi});
+        }
       }
     }
+    need.clear();
+    for (int t = 0; t < nth; ++t) need.insert(need.end(), wake_parts_[std::size_t(t)].begin(), wake_parts_[std::size_t(t)].end());
     std::sort(need.begin(), need.end());
     for (std::size_t q = 0; q < need.size(); ++q) {
       if (q + 1 < need.size() && need[q + 1].first == need[q].first) continue;  // the largest bin of j

@@ -18,6 +18,7 @@
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/particle_base.hpp"
+#include "solvers/common/slot_parts.hpp"
 #include "solvers/common/smoothing_length.hpp"
 #include "solvers/common/active_pairs.hpp"
 #include "solvers/common/time_bins.hpp"
@@ -153,6 +154,9 @@ class Sph final : public ParticleBase {
   std::vector<Part> pk_base_;
   std::vector<double> divv_base_;
   ActivePairs al_;  // the symmetric lists of the active set (solvers/common/active_pairs.hpp)
+  // the wake-up's candidates (neighbour, bin), per thread and joined (close_and_reopen)
+  std::vector<std::vector<std::pair<std::uint32_t, int>>> wake_parts_;
+  std::vector<std::pair<std::uint32_t, int>> wake_need_;
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
 
   // reactions=exchanged (sph_exchange.hpp): per active slot the closing kick's weighted sums and half
@@ -191,14 +195,15 @@ class Sph final : public ParticleBase {
   std::vector<InFlight> inflight_;
   std::vector<Tick> kmid_;  // the midpoint of the step each particle's last opening kick was for
   Tick kick_mid(std::size_t i) const { return exchanged() ? kmid_[i] : bins_.mid(i); }
-  std::vector<std::vector<InFlight>> open_parts_;
+  SlotParts<InFlight> open_slots_;    // this tick's opening corrections, per active slot
+  std::vector<InFlight> inflight_next_;  // renew_inflight's new list (swapped with inflight_)
   InFlight in_flight(std::uint32_t source, std::uint32_t recv, const std::array<double, Dim>& F, double e) const;
   void predict_inflight();
   void load_exchange(const Checkpoint& c, const std::string& pre, std::size_t n);
   void renew_inflight();
   std::vector<std::array<double, Dim>> kc_;
   std::vector<double> ec_, hp_, hn_;  // hp_ / hn_: each active slot's closing and opening half step
-  std::vector<std::vector<Reaction>> react_parts_;
+  SlotParts<Reaction> react_slots_;
   std::vector<Reaction> reactions_;
   std::int64_t exchanged_ = 0;
 };

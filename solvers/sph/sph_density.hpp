@@ -2,6 +2,7 @@
 // (geometry). Part of the one translation unit sph_solver.cpp, which includes it once, in its order: the rooms of a
 // solver are files by role (docs/ARCHITECTURE.md), its optimiser still sees one unit.
 #pragma once
+#include "solvers/common/thread_part.hpp"
 #include "solvers/sph/sph_class.hpp"
 
 namespace hb::sph {
@@ -56,7 +57,8 @@ void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& ve
     std::vector<double> rs;
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t ib = count * t / nt, ie = count * (t + 1) / nt;
-    std::vector<NeighbourEntry>& out = w.parts[t];
+    ThreadPart<NeighbourEntry> part(w.parts[t]);  // not appended through the shared array (thread_part.hpp)
+    std::vector<NeighbourEntry>& out = part.get();
     if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
     out.clear();
     for (std::size_t slot = ib; slot < ie; ++slot) {

@@ -28,6 +28,7 @@
 // each pair sum to the step it took.
 // Part of the one translation unit sph_solver.cpp, which includes it once, in its order.
 #pragma once
+#include "solvers/common/thread_part.hpp"
 #include "solvers/sph/sph_class.hpp"
 
 namespace hb::sph {
@@ -52,16 +53,16 @@ void Sph<Dim>::exchange_forces(const Kernel& kernel, const PairParams& pp) {
   fit(kc_, na);
   fit(ec_, na);
   fit(hp_, na);
-  const int nth = omp_get_max_threads();
-  if (int(react_parts_.size()) < nth) react_parts_.resize(nth);
-  for (auto& part : react_parts_) part.clear();
+  const bool par = na >= kParallelMinActive;
+  react_slots_.reset(na, omp_get_max_threads());
   for (std::size_t k = 0; k < na; ++k) hp_[k] = t_ - tl_.time(kick_mid(active_[k]));
-#pragma omp parallel if (na >= kParallelMinActive)
+#pragma omp parallel if (par)
   {
-    auto& out = react_parts_[omp_get_thread_num()];
+    typename SlotParts<Reaction>::Writer out(react_slots_, omp_get_thread_num());
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];
+      out.open(k);
       const double hi = hp_[k];
       std::array<double, Dim> kc{};
       double ec = 0;
@@ -81,14 +82,12 @@ void Sph<Dim>::exchange_forces(const Kernel& kernel, const PairParams& pp) {
                  ec += sh.ei * c;
                  if (partner && !is_active_[j]) out.push_back({std::uint32_t(k), j, sh.F, sh.ej});
                });
+      out.close();
       kc_[k] = kc;
       ec_[k] = ec;
     }
   }
-  reactions_.clear();
-  for (const auto& part : react_parts_) reactions_.insert(reactions_.end(), part.begin(), part.end());
-  std::stable_sort(reactions_.begin(), reactions_.end(),
-                   [](const Reaction& a, const Reaction& b) { return a.k < b.k; });
+  react_slots_.gather(reactions_, par);
   exchanged_ += std::int64_t(reactions_.size());
 }
 
@@ -125,17 +124,16 @@ template <int Dim>
 void Sph<Dim>::exchange_open(Tick now, const Kernel& kernel, const PairParams& pp, std::int64_t& floors) {
   const std::size_t na = active_.size();
   std::int64_t fl = 0;
-  const int nth = omp_get_max_threads();
-  if (int(open_parts_.size()) < nth) open_parts_.resize(nth);
-  for (auto& part : open_parts_) part.clear();
+  open_slots_.reset(na, omp_get_max_threads());
   fit(hn_, na);
   for (std::size_t k = 0; k < na; ++k) hn_[k] = tl_.span(now, bins_.mid(active_[k]));
 #pragma omp parallel reduction(+ : fl) if (na >= kParallelMinActive)
   {
-    auto& out = open_parts_[omp_get_thread_num()];
+    typename SlotParts<InFlight>::Writer out(open_slots_, omp_get_thread_num());
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];
+      out.open(k);
       std::array<double, Dim> Fs{}, Fo{};
       double es = 0, eo = 0;
       for (std::uint32_t e = al_.off[k]; e < al_.off[k + 1]; ++e) {
@@ -152,6 +150,7 @@ void Sph<Dim>::exchange_open(Tick now, const Kernel& kernel, const PairParams& p
         eo += sh.ei * hj;
         out.push_back(in_flight(j, i, sh.F, sh.ei));
       }
+      out.close();
       open_kick(i, hn_[k], Fs, Fo, es, eo, fl);
     }
   }
@@ -185,19 +184,41 @@ void Sph<Dim>::predict_inflight() {
 }
 
 // After a tick's kicks: the impulses whose source was active now have landed (its new pair
-// evaluations replace them); this tick's opening corrections and reactions are in flight.
+// evaluations replace them); this tick's opening corrections and reactions are in flight. In order:
+// the ones still in flight, the openings by receiver (the active slots' order), the reactions.
+// Threaded over blocks of the list, each block's survivors counted, then moved to their offsets.
 template <int Dim>
 void Sph<Dim>::renew_inflight() {
-  std::erase_if(inflight_, [&](const InFlight& f) { return is_active_[f.source] != 0; });
-  std::vector<InFlight> add;
-  for (const auto& part : open_parts_) add.insert(add.end(), part.begin(), part.end());
-  std::stable_sort(add.begin(), add.end(), [](const InFlight& a, const InFlight& b) { return a.recv < b.recv; });
-  inflight_.insert(inflight_.end(), add.begin(), add.end());
-  for (const Reaction& r : reactions_) {
+  const std::size_t m = inflight_.size();
+  const bool par = m + reactions_.size() >= kParallelMin;
+  const int nb = par ? omp_get_max_threads() : 1;
+  std::vector<std::size_t> kept(std::size_t(nb) + 1, 0);
+#pragma omp parallel for schedule(static, 1) num_threads(nb) if (par)
+  for (int b = 0; b < nb; ++b) {
+    std::size_t c = 0;
+    for (std::size_t q = m * b / nb; q < m * (b + 1) / nb; ++q) c += is_active_[inflight_[q].source] == 0;
+    kept[b + 1] = c;
+  }
+  for (int b = 0; b < nb; ++b) kept[b + 1] += kept[b];
+  std::vector<InFlight>& next = inflight_next_;
+  next.resize(kept[nb]);
+#pragma omp parallel for schedule(static, 1) num_threads(nb) if (par)
+  for (int b = 0; b < nb; ++b) {
+    std::size_t w = kept[b];
+    for (std::size_t q = m * b / nb; q < m * (b + 1) / nb; ++q)
+      if (is_active_[inflight_[q].source] == 0) next[w++] = inflight_[q];
+  }
+  open_slots_.gather(next, kept[nb], par, [](std::size_t, const InFlight& f) { return f; });
+  const std::size_t at = next.size();
+  next.resize(at + reactions_.size());
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t q = 0; q < reactions_.size(); ++q) {
+    const Reaction& r = reactions_[q];
     std::array<double, Dim> F;
     for (int a = 0; a < Dim; ++a) F[a] = -r.F[a];
-    inflight_.push_back(in_flight(active_[r.k], r.j, F, r.ej));
+    next[at + q] = in_flight(active_[r.k], r.j, F, r.ej);
   }
+  inflight_.swap(next);
 }
 
 // The inactive partners' shares of the tick's pairs, in slot and list order (one serial pass: a

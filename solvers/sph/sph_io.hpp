@@ -56,8 +56,7 @@ StepStats Sph<Dim>::stats() const {
   st.bytes = base_bytes() + ws_.bytes() + cap(v_) + cap(acc_) + cap(s_) + cap(ds_) + cap(alpha_) + cap(divv_old_) +
              cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(hn_) + cap(reactions_) +
              cap(inflight_) + cap(kmid_);
-  for (const auto& part : react_parts_) st.bytes += cap(part);
-  for (const auto& part : open_parts_) st.bytes += cap(part);
+  st.bytes += react_slots_.bytes() + open_slots_.bytes() + cap(inflight_next_);
   return st;
 }
 

@@ -108,7 +108,7 @@ inline void sort_by_key(std::vector<Face>& faces, std::size_t first) {
 
 // One slab's local build (tess2d_local.hpp): its own triangulation (the slabs are the parallelism),
 // search, certificate, face records and cells.
-struct LocalSlab2D {
+struct alignas(64) LocalSlab2D {  // a cache line of its own per slab (thread_part.hpp)
   DT dt;
   std::vector<int> act;  // indices into the build's active points
   std::vector<int> sel;

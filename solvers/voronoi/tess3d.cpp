@@ -27,6 +27,7 @@
 #include <type_traits>
 
 #include "problems/vocabulary/errors.hpp"
+#include "solvers/common/thread_part.hpp"
 #include "solvers/voronoi/mesh.hpp"
 #include "solvers/voronoi/point_grid.hpp"
 #include "solvers/voronoi/slabs.hpp"
@@ -232,7 +233,7 @@ class Tessellator3D final : public Tessellator {
     Vertex_handle w;
     Cell_handle c;  // a tetrahedron around the edge
   };
-  struct Local {
+  struct alignas(64) Local {  // a cache line of its own per thread (thread_part.hpp)
     std::vector<Cell_handle> star;
     std::vector<Edge> edges;
     std::vector<Vec3> q;

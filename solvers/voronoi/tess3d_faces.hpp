@@ -131,7 +131,8 @@ bool Tessellator3D<Tag>::extract(const std::vector<Vec3>& r, int n, Mesh& m) {
       const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
 #pragma omp single
       used = nt;
-      std::vector<Face>& out = tbuf_[tid];
+      ThreadPart<Face> part(tbuf_[tid]);  // not appended through the shared array (thread_part.hpp)
+      std::vector<Face>& out = part.get();
       out.clear();
       const int lo = a0 + int((long long)(a1 - a0) * tid / nt), hi = a0 + int((long long)(a1 - a0) * (tid + 1) / nt);
       Local& L = local_[tid];

@@ -33,7 +33,7 @@ constexpr int kGroupMin = 64;    // active points a slab of its own thread needs
 
 // One slab's local build: its own triangulation (sequential: the slabs are the parallelism), search,
 // certificate and face records.
-struct LocalSlab3D {
+struct alignas(64) LocalSlab3D {  // a cache line of its own per slab (thread_part.hpp)
   using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
   using Cb = CGAL::Triangulation_cell_base_with_info_3<int, K, CGAL::Delaunay_triangulation_cell_base_3<K>>;
   using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, CGAL::Sequential_tag>;

@@ -1,6 +1,8 @@
 // kd-tree neighbour search with periodic and mirror images (see neighbours.hpp).
 #include "solvers/common/neighbours.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -78,16 +80,33 @@ void CellGrid::build(const ParticleDomain& domain, const std::vector<Vec3>& x, d
   if (n >= kMaxNeighbourParticles)
     throw ConfigError("scene", "n", "fewer than 2^25 particles for the neighbour search");
   const int dim = dom_.dim;
-  lo_ = hi_ = Vec3{0, 0, 0};
+  // Threaded over contiguous blocks of particles (the grid of every particle is rebuilt each step or
+  // tick: on one core it held the other waiting, sph sedov 32^3 with individual steps 0.12 s of 4.3):
+  // each block counts its particles per cell, and block t's particles go after blocks < t's in each
+  // cell, so the order is the serial one's, index order within a cell, for any number of threads.
+  const int nt = n >= kParallelGrid && !omp_in_parallel() ? omp_get_max_threads() : 1;
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
   for (int a = 0; a < dim; ++a) {
-    lo_[a] = std::numeric_limits<double>::infinity();
-    hi_[a] = -lo_[a];
+    lo[a] = std::numeric_limits<double>::infinity();
+    hi[a] = -lo[a];
   }
-  for (const Vec3& p : x)
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    Vec3 l = lo, h = hi;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i)
+      for (int a = 0; a < dim; ++a) {
+        l[a] = std::min(l[a], x[i][a]);
+        h[a] = std::max(h[a], x[i][a]);
+      }
+#pragma omp critical(cellgrid_bounds)
     for (int a = 0; a < dim; ++a) {
-      lo_[a] = std::min(lo_[a], p[a]);
-      hi_[a] = std::max(hi_[a], p[a]);
+      lo[a] = std::min(lo[a], l[a]);
+      hi[a] = std::max(hi[a], h[a]);
     }
+  }
+  lo_ = lo;
+  hi_ = hi;
   if (n == 0) {
     order_.clear();
     return;
@@ -103,29 +122,68 @@ void CellGrid::build(const ParticleDomain& domain, const std::vector<Vec3>& x, d
     n_[a] = a < dim ? std::max(1, int(std::floor((hi_[a] - lo_[a]) * inv_cell_)) + 1) : 1;
     cells *= std::size_t(n_[a]);
   }
-  std::vector<std::uint32_t>& cell_of = cell_of_;
-  cell_of.resize(n);
-  start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t c = 0, mul = 1;
-    for (int a = 0; a < dim; ++a) {
-      const int k = std::min(n_[a] - 1, std::max(0, int((x[i][a] - lo_[a]) * inv_cell_)));
-      c += mul * std::size_t(k);
-      mul *= std::size_t(n_[a]);
-    }
-    cell_of[i] = std::uint32_t(c);
-    ++start_[c + 1];
-  }
-  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  cell_of_.resize(n);
   order_.resize(n);
   xs_.resize(n);
-  std::vector<std::uint32_t>& fill = fill_;
-  fill.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t s = fill[cell_of[i]]++;
-    order_[s] = std::uint32_t(i);
-    xs_[s] = x[i];
+  start_.assign(cells + 1, 0);
+  if (nt == 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of_[i] = cell_index(x[i]);
+      ++start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t s = fill_[cell_of_[i]]++;
+      order_[s] = std::uint32_t(i);
+      xs_[s] = x[i];
+    }
+    return;
   }
+  // block t's count of cell c at fill_[t * cells + c], then its first slot there
+  fill_.assign(std::size_t(nt) * cells, 0);
+#pragma omp parallel num_threads(nt)
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num());
+    std::uint32_t* cnt = fill_.data() + t * cells;
+    for (std::size_t i = n * t / nt; i < n * (t + 1) / nt; ++i) {
+      cell_of_[i] = cell_index(x[i]);
+      ++cnt[cell_of_[i]];
+    }
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < cells; ++c) {
+      std::uint32_t s = 0;
+      for (int u = 0; u < nt; ++u) s += fill_[std::size_t(u) * cells + c];
+      start_[c + 1] = s;
+    }
+#pragma omp single
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < cells; ++c) {
+      std::uint32_t s = start_[c];
+      for (int u = 0; u < nt; ++u) {
+        const std::uint32_t k = fill_[std::size_t(u) * cells + c];
+        fill_[std::size_t(u) * cells + c] = s;
+        s += k;
+      }
+    }
+    for (std::size_t i = n * t / nt; i < n * (t + 1) / nt; ++i) {
+      const std::uint32_t s = cnt[cell_of_[i]]++;
+      order_[s] = std::uint32_t(i);
+      xs_[s] = x[i];
+    }
+  }
+}
+
+std::uint32_t CellGrid::cell_index(const Vec3& p) const {
+  std::size_t c = 0, mul = 1;
+  for (int a = 0; a < dom_.dim; ++a) {
+    const int k = std::min(n_[a] - 1, std::max(0, int((p[a] - lo_[a]) * inv_cell_)));
+    c += mul * std::size_t(k);
+    mul *= std::size_t(n_[a]);
+  }
+  return std::uint32_t(c);
 }
 
 }  // namespace hb

@@ -211,6 +211,8 @@ class CellGrid {
   // build()'s scratch, kept between builds: a grid rebuilt every tick over every particle took fresh
   // pages for them each time
   std::vector<std::uint32_t> cell_of_, fill_;
+  std::uint32_t cell_index(const Vec3& p) const;  // the cell holding p (clamped to the grid)
+  static constexpr std::size_t kParallelGrid = 16384;  // fewer particles: one thread builds
 };
 
 template <int D, bool Each, class F>

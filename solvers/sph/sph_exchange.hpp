@@ -174,12 +174,18 @@ typename Sph<Dim>::InFlight Sph<Dim>::in_flight(std::uint32_t source, std::uint3
 }
 
 // Every particle's predicted velocity and s carry its impulses in flight on to the current time.
+// The predicted s is floored as the own rates' prediction is (predict_all): a woken neighbour's
+// closing half, measured from its longer step's midpoint, is negative and weights its new heating,
+// which the wake-up's cause (the blast arriving) has made far larger than the opening half's, so
+// the sum of a cold particle's impulses in flight could take its predicted u below zero (sedov_2d
+// 128^2: P < 0 at step 18; test PredictedInternalEnergyStaysPositiveBesideTheBlast).
 template <int Dim>
 void Sph<Dim>::predict_inflight() {
+  std::int64_t dummy = 0;
   for (const InFlight& f : inflight_) {
     const double h = t_ - f.t_mid;
     for (int a = 0; a < Dim; ++a) vp_[f.recv][a] += h * f.a[a];
-    sp_[f.recv] += h * f.ds;
+    sp_[f.recv] = positive(sp_[f.recv], h * f.ds, dummy);
   }
 }
 

@@ -87,6 +87,19 @@ TEST(SphIndividualSteps, SedovConservationBoundsAndTheLimiterMatters) {
 
 // GADGET-2's scheme, kept as an option: momentum only within issue 22's 1e-4 of sum m|v|, and a larger
 // energy error than the exchange's (2.008e-3 against 7.04e-4 measured)
+// A cold particle beside the blast whose hot neighbour is woken: the neighbour's closing half is
+// measured from its longer step's midpoint (negative) with its new, far larger heating, so the
+// impulses in flight carried the cold particle's predicted u below zero and the run failed with
+// P < 0 at step 18 (sedov_2d 128^2; 64^2 to 112^2 do not reach it). The prediction is floored as the
+// particle's own rates' is; 30 steps pass the failure.
+TEST(SphIndividualSteps, PredictedInternalEnergyStaysPositiveBesideTheBlast) {
+  RunRequest r = request("sph", "sedov_2d", 128, {"timestep=individual"});
+  r.max_steps = 30;
+  const RunResult res = run(r);
+  EXPECT_NE(res.status, "failed") << res.results.dump();
+  EXPECT_EQ(res.results["steps"].get<std::int64_t>(), 30);
+}
+
 TEST(SphIndividualSteps, Gadget2ReactionsKeepMomentumWithinTheBound) {
   const RunResult g2 = sedov_2d({"timestep=individual", "reactions=gadget2"});
   const RunResult ex = sedov_2d({"timestep=individual", "reactions=exchanged"});

@@ -28,6 +28,7 @@ struct ActivePairs {
   CellGrid grid;                    // of the active particles
   std::vector<Vec3> xa;
   std::vector<std::vector<std::pair<std::uint32_t, NeighbourEntry>>> scatter;  // per thread
+  std::vector<std::uint32_t> pc;  // the join's per-thread counts and places (build)
 
   // parts / glen: the gather lists of the smoothing-length pass, thread t's part holding those of slots
   // [na t/nth, na (t+1)/nth) back to back, glen[k + 1] the length of slot k's; support(j): the support
@@ -65,19 +66,35 @@ struct ActivePairs {
           out.push_back({k, pack_neighbour(std::uint32_t(j), ParticleDomain::inverse(code))});
         });
     }
-    std::vector<std::uint32_t> cnt(na + 1, 0);
-    for (const auto& part : scatter)
-      for (const auto& e : part) ++cnt[e.first + 1];
-    for (std::size_t k = 0; k < na; ++k) cnt[k + 1] += cnt[k] + glen[k + 1];
-    off.assign(cnt.begin(), cnt.end());
+    // slot k's list: its gather list, then what the query found for it, part by part in thread order.
+    // Threaded over the parts (counting, placing) and the slots (copying): pc[t na + k] counts part
+    // t's entries for slot k, then holds where the next one goes.
+    const std::size_t T = std::size_t(threads);
+    pc.assign(T * na, 0);
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+    for (std::size_t t = 0; t < T; ++t)
+      for (const auto& e : scatter[t]) ++pc[t * na + e.first];
+    off.resize(na + 1);
+    off[0] = 0;
+    for (std::size_t k = 0; k < na; ++k) {
+      std::uint32_t c = glen[k + 1];
+      for (std::size_t t = 0; t < T; ++t) c += pc[t * na + k];
+      off[k + 1] = off[k] + c;
+    }
     nb.resize(off[na]);
-    std::vector<std::uint32_t> fill(na);
+#pragma omp parallel for schedule(static) if (parallel_sort)
     for (std::size_t k = 0; k < na; ++k) {
       std::copy(gp[k], gp[k] + glen[k + 1], nb.begin() + off[k]);
-      fill[k] = off[k] + glen[k + 1];
+      std::uint32_t w = off[k] + glen[k + 1];
+      for (std::size_t t = 0; t < T; ++t) {
+        const std::uint32_t c = pc[t * na + k];
+        pc[t * na + k] = w;
+        w += c;
+      }
     }
-    for (const auto& part : scatter)
-      for (const auto& e : part) nb[fill[e.first]++] = e.second;
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+    for (std::size_t t = 0; t < T; ++t)
+      for (const auto& e : scatter[t]) nb[pc[t * na + e.first]++] = e.second;
     sort_unique(na, parallel_sort);
   }
 
@@ -102,7 +119,7 @@ struct ActivePairs {
   std::size_t bytes() const {
     std::size_t s = 0;
     for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
-    return s + grid.bytes() + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
+    return s + grid.bytes() + pc.capacity() * 4 + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
            xa.capacity() * sizeof(Vec3);
   }
 
@@ -117,12 +134,33 @@ struct ActivePairs {
       std::sort(b, e);
       len[k] = std::uint32_t(std::unique(b, e) - b);
     }
+    // packed back to back in two passes: each block of slots within its own range (threaded), then the
+    // blocks to their places in order (each a single move; a destination never lies after its source)
+    const std::size_t B = parallel_sort ? std::size_t(omp_get_max_threads()) : 1;
+    std::vector<std::uint32_t> kept(B);
+#pragma omp parallel for schedule(static, 1) num_threads(int(B)) if (B > 1)
+    for (std::size_t b = 0; b < B; ++b) {
+      const std::size_t k0 = na * b / B, k1 = na * (b + 1) / B;
+      const std::uint32_t start = off[k0];
+      std::uint32_t w = start;
+      for (std::size_t k = k0; k < k1; ++k) {
+        const std::uint32_t src = off[k];
+        off[k] = w;
+        std::copy(nb.begin() + src, nb.begin() + src + len[k], nb.begin() + w);
+        w += len[k];
+      }
+      kept[b] = w - start;
+    }
     std::uint32_t w = 0;
-    for (std::size_t k = 0; k < na; ++k) {
-      const std::uint32_t b = off[k];
-      off[k] = w;
-      std::copy(nb.begin() + b, nb.begin() + b + len[k], nb.begin() + w);
-      w += len[k];
+    for (std::size_t b = 0; b < B; ++b) {
+      const std::size_t k0 = na * b / B, k1 = na * (b + 1) / B;
+      if (k0 == k1) continue;
+      const std::uint32_t start = off[k0];
+      if (start != w) {
+        std::copy(nb.begin() + start, nb.begin() + start + kept[b], nb.begin() + w);
+        for (std::size_t k = k0; k < k1; ++k) off[k] -= start - w;
+      }
+      w += kept[b];
     }
     off[na] = w;
     nb.resize(w);

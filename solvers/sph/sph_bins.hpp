@@ -150,26 +150,29 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
   const std::size_t na = active_.size();
   std::int64_t floors = 0;
   if (exchanged()) exchange_close(floors);
+  const bool par = na >= kParallelMinActive;
+  std::int64_t fl = 0;
+#pragma omp parallel for schedule(static) reduction(+ : fl) if (par)
   for (std::size_t k = 0; k < na; ++k) {
     const std::uint32_t i = active_[k];
     if (!exchanged()) {
       const double h = t_ - tl_.time(bins_.mid(i));
       for (int a = 0; a < Dim; ++a) v_[i][a] += h * acc_[i][a];
-      s_[i] = positive(s_[i], h * ds_[i], floors);
+      s_[i] = positive(s_[i], h * ds_[i], fl);
     }
     pk_base_[i] = ws_.pk[i];
     divv_base_[i] = ws_.divv[i];
     divv_old_[i] = ws_.divv[i];
   }
+  floors += fl;
   if (!last) {
     std::vector<int> b(na);
-    for (std::size_t k = 0; k < na; ++k) {
-      b[k] = tl_.bin_for(dt_limit(active_[k]));
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t k = 0; k < na; ++k) b[k] = tl_.bin_for(dt_limit(active_[k]));
+    for (std::size_t k = 0; k < na; ++k)  // the first failure in slot order, outside the threads
       if (b[k] < 0) fail(active_[k], "dt", dt_limit(active_[k]));
-    }
     // the limiter: within limiter_ratio (4) of every neighbour's step (an active neighbour's new one)
     std::vector<int> lim(b);
-    const bool par = na >= kParallelMinActive;
 #pragma omp parallel for schedule(static) if (par && set_.timestep_limiter)
     for (std::size_t k = 0; k < na; ++k) {
       if (!set_.timestep_limiter) continue;
@@ -179,6 +182,7 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
         lim[k] = std::max(lim[k], bj - set_.limiter_bins());
       }
     }
+#pragma omp parallel for schedule(static) if (par)
     for (std::size_t k = 0; k < na; ++k) bins_.start_step(active_[k], now, lim[k]);
     // the wake-up: a neighbour whose step is more than limiter_ratio times an active particle's new one
     // (the candidates sorted, then one pass in index order, so the result does not depend on threads)
@@ -275,7 +279,8 @@ double Sph<Dim>::advance_individual(double t_stop) {
   const double c1 = cpu_seconds();
   sec_update_ += c1 - c0;
   density(x_, vp_, sp_, H_, ws_, &active_);
-  for (std::uint32_t i : active_) alpha_of(i, tl_.span(bins_.begin(i), now), ws_);
+#pragma omp parallel for schedule(static) if (active_.size() >= kParallelMinActive)
+  for (std::size_t k = 0; k < active_.size(); ++k) alpha_of(active_[k], tl_.span(bins_.begin(active_[k]), now), ws_);
   {
     // the gather lists as the density pass left them (it threads as this does)
     const std::size_t na = active_.size();

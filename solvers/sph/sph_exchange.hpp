@@ -59,7 +59,7 @@ void Sph<Dim>::exchange_forces(const Kernel& kernel, const PairParams& pp) {
 #pragma omp parallel if (par)
   {
     typename SlotParts<Reaction>::Writer out(react_slots_, omp_get_thread_num());
-#pragma omp for schedule(dynamic, 16)
+#pragma omp for schedule(static)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];
       out.open(k);
@@ -130,7 +130,9 @@ void Sph<Dim>::exchange_open(Tick now, const Kernel& kernel, const PairParams& p
 #pragma omp parallel reduction(+ : fl) if (na >= kParallelMinActive)
   {
     typename SlotParts<InFlight>::Writer out(open_slots_, omp_get_thread_num());
-#pragma omp for schedule(dynamic, 16)
+    // static blocks: most slots evaluate few pairs here, and a dynamic schedule's chunks of 16
+    // interleaved the threads' writes (gresho_g53 128^2: 0.18 s on two threads against 0.09 on one)
+#pragma omp for schedule(static)
     for (std::size_t k = 0; k < na; ++k) {
       const std::uint32_t i = active_[k];
       out.open(k);

@@ -203,14 +203,17 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   gathered_.tick_same = true;
   gathered_.start.resize(na);
   gathered_.len.resize(na);
+  const bool par = na >= kParallelMinActive;
   std::vector<int> b(na);
   std::vector<std::uint32_t> all(na);
+#pragma omp parallel for schedule(static) if (par)
   for (std::size_t k = 0; k < na; ++k) {
-    const double dt = dt_limit(active_[k]);
-    b[k] = tl_.bin_for(dt);
-    if (b[k] < 0) fail(active_[k], "dt", dt);
-    b[k] = aligned_bin(now, b[k]);
+    b[k] = tl_.bin_for(dt_limit(active_[k]));
     all[k] = std::uint32_t(k);
+  }
+  for (std::size_t k = 0; k < na; ++k) {  // the first failure in slot order, outside the threads
+    if (b[k] < 0) fail(active_[k], "dt", dt_limit(active_[k]));
+    b[k] = aligned_bin(now, b[k]);
   }
   auto geometry_of = [&](const std::vector<std::uint32_t>& which) {
     const auto g = groups_by_bin(b, which);
@@ -254,32 +257,52 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
               na >= kParallelMinActive, [&](std::size_t j) { return H_[j]; });
   }
   // the limiter over the lists until no bin changes (an active neighbour's new bin, an inactive one's
-  // current bin); the particles it moves get their geometry again
+  // current bin); the particles it moves get their geometry again. Each pass reads the last pass's
+  // bins (threaded): b_k -> max(b_k, aligned(b_j - 2)) is monotone, so passes in any order end at the
+  // same bins, the least ones that satisfy every pair.
   const std::vector<int> b_cfl = b;
+  std::vector<int> b_next(na);
   for (bool changed = set_.timestep_limiter; changed;) {
     changed = false;
-    for (std::size_t k = 0; k < na; ++k)
+#pragma omp parallel for schedule(static) reduction(|| : changed) if (par)
+    for (std::size_t k = 0; k < na; ++k) {
+      int v = b[k];
       for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
         const std::uint32_t j = neighbour_index(ap_.nb[e]);
         const int bj = is_active_[j] ? b[ap_.slot[j]] : bins_.bin(j);
-        if (b[k] < bj - TimeLine::kLimiterBins) b[k] = aligned_bin(now, bj - TimeLine::kLimiterBins), changed = true;
+        if (v < bj - TimeLine::kLimiterBins) v = aligned_bin(now, bj - TimeLine::kLimiterBins);
       }
+      changed = changed || v != b[k];
+      b_next[k] = v;
+    }
+    if (changed) b.swap(b_next);
   }
   std::vector<std::uint32_t> moved;
-  for (std::size_t k = 0; k < na; ++k) {
+  for (std::size_t k = 0; k < na; ++k)
     if (b[k] != b_cfl[k]) moved.push_back(std::uint32_t(k));
-    bins_.start_step(active_[k], now, b[k]);
-  }
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t k = 0; k < na; ++k) bins_.start_step(active_[k], now, b[k]);
   if (!moved.empty()) geometry_of(moved);
   if (set_.timestep_limiter && !interval_start) {
-    std::vector<std::pair<std::uint32_t, int>> need;
-    for (std::size_t k = 0; k < na; ++k) {
-      const int bi = bins_.bin(active_[k]) - TimeLine::kLimiterBins;
-      for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
-        const std::uint32_t j = neighbour_index(ap_.nb[e]);
-        if (!is_active_[j] && bins_.bin(j) < bi) need.push_back({j, bi});
+    // the candidates per thread, joined and sorted: the same list for any number of threads
+    const int nth = par ? omp_get_max_threads() : 1;
+    if (int(wake_parts_.size()) < nth) wake_parts_.resize(std::size_t(nth));
+#pragma omp parallel num_threads(nth) if (par)
+    {
+      ThreadPart<std::pair<std::uint32_t, int>> part(wake_parts_[std::size_t(omp_get_thread_num())]);
+      auto& out = part.get();
+      out.clear();
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < na; ++k) {
+        const int bi = bins_.bin(active_[k]) - TimeLine::kLimiterBins;
+        for (std::uint32_t e = ap_.off[k]; e < ap_.off[k + 1]; ++e) {
+          const std::uint32_t j = neighbour_index(ap_.nb[e]);
+          if (!is_active_[j] && bins_.bin(j) < bi) out.push_back({j, bi});
+        }
       }
     }
+    std::vector<std::pair<std::uint32_t, int>> need;
+    for (int t = 0; t < nth; ++t) need.insert(need.end(), wake_parts_[std::size_t(t)].begin(), wake_parts_[std::size_t(t)].end());
     std::sort(need.begin(), need.end());
     for (std::size_t q = 0; q < need.size(); ++q) {
       if (q + 1 < need.size() && need[q + 1].first == need[q].first) continue;  // the largest bin of j
@@ -325,7 +348,8 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
       q = r;
     }
   }
-  for (const std::uint32_t i : active_) base_[i] = ws_.pk[i];
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t k = 0; k < na; ++k) base_[active_[k]] = ws_.pk[active_[k]];
   const double c2 = cpu_seconds();
   sec_gradients_ += c2 - c1;
   active_fluxes(now);

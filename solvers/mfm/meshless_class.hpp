@@ -252,6 +252,7 @@ class Meshless final : public ParticleBase {
   bool individual() const { return set_.timestep == TimeStepping::individual; }
   double advance_individual(double t_stop);
   void open_steps(Tick now, bool interval_start);
+  std::vector<std::vector<std::pair<std::uint32_t, int>>> wake_parts_;  // the wake-up's candidates per thread
   void group_geometry(Tick now, int bin, const std::vector<std::uint32_t>& members,
                       const std::vector<std::uint32_t>& slots);
   void group_positions(double h);

@@ -81,6 +81,7 @@ void Sph<Dim>::open_interval() {
     kmid_.resize(n);
     for (std::size_t i = 0; i < n; ++i) kmid_[i] = bins_.mid(i);
     inflight_.clear();
+    vsig_nb_.assign(n, 0.0);  // every particle active at tick 0 reads its own
     exchange_open_interval(off, nb, floors);
   } else {
     for (std::size_t i = 0; i < n; ++i) {

@@ -166,7 +166,11 @@ class Sph final : public ParticleBase {
     std::uint32_t k, j;         // active slot, inactive partner
     std::array<double, Dim> F;  // m_i dv_i/dt of the pair (the partner receives -F)
     double ej;                  // the partner's m_j du_j/dt
+    double vsig;                // the pair's signal speed
   };
+  // per particle, the largest signal speed of the pairs its active neighbours evaluated while it was
+  // inactive (exchange_reactions); its viscosity switch reads it when next active (alpha_of)
+  std::vector<double> vsig_nb_;
   double s_rate(double e, std::size_t i) const;
   PairParams pair_params() const {
     PairParams pp;

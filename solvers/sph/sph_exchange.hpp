@@ -80,7 +80,7 @@ void Sph<Dim>::exchange_forces(const Kernel& kernel, const PairParams& pp) {
                  }
                  for (int a = 0; a < Dim; ++a) kc[a] += sh.F[a] * c;
                  ec += sh.ei * c;
-                 if (partner && !is_active_[j]) out.push_back({std::uint32_t(k), j, sh.F, sh.ej});
+                 if (partner && !is_active_[j]) out.push_back({std::uint32_t(k), j, sh.F, sh.ej, sh.vsig});
                });
       out.close();
       kc_[k] = kc;
@@ -235,6 +235,7 @@ template <int Dim>
 void Sph<Dim>::exchange_reactions(std::int64_t& floors) {
   for (const Reaction& r : reactions_) {
     const std::uint32_t j = r.j;
+    vsig_nb_[j] = std::max(vsig_nb_[j], r.vsig);
     const double w = hp_[r.k] + hn_[r.k];
     const double im = 1 / m_[j];
     for (int a = 0; a < Dim; ++a) v_[j][a] -= r.F[a] * w * im;

@@ -21,7 +21,16 @@ template <int Dim>
 void Sph<Dim>::alpha_of(std::size_t i, double dt, Workspace& w) {
   Part& p = w.pk[i];
   const double H = p.H, divv = w.divv[i];
-  const double vs = std::max(vsig_[i], 2 * p.c);
+  double vs = std::max(vsig_[i], 2 * p.c);
+  // With individual steps (reactions=exchanged) vsig_ is the particle's own last force pass's, up to
+  // its whole step old, where the global step's lags one (smallest) step: a cold particle woken by an
+  // arriving shock saw the switch's denominator of the cold gas, took alpha_max at the first sign of
+  // compression, and the shock broadened (sedov 32^3 density jump 0.850 against 0.899). The pairs
+  // its active neighbours evaluated meanwhile carry the signal speed of now (sph_exchange.hpp).
+  if (!vsig_nb_.empty()) {
+    vs = std::max(vs, vsig_nb_[i]);
+    vsig_nb_[i] = 0;
+  }
   double a = alpha_[i];
   switch (set_.av_switch) {
     case ViscositySwitch::none:

@@ -55,7 +55,7 @@ StepStats Sph<Dim>::stats() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(v_) + cap(acc_) + cap(s_) + cap(ds_) + cap(alpha_) + cap(divv_old_) +
              cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(hn_) + cap(reactions_) +
-             cap(inflight_) + cap(kmid_);
+             cap(inflight_) + cap(kmid_) + cap(vsig_nb_);
   st.bytes += react_slots_.bytes() + open_slots_.bytes() + cap(inflight_next_);
   return st;
 }
@@ -101,6 +101,7 @@ void Sph<Dim>::save(Checkpoint& c) const {
       c.put(pre + "inflight_ids", std::move(fi));
       c.put_int(pre + "exchanged_pairs", exchanged_);
       c.put(pre + "inflight_rates", std::move(fr));
+      c.put(pre + "vsig_neighbours", vsig_nb_);
     }
   }
 }
@@ -159,6 +160,9 @@ void Sph<Dim>::load_exchange(const Checkpoint& c, const std::string& pre, std::s
     kmid_[i] = Tick(km[i]);
   }
   exchanged_ = c.counter(pre + "exchanged_pairs");
+  vsig_nb_ = get_reals(c, pre + "vsig_neighbours", n);
+  for (double v : vsig_nb_)
+    if (!(v >= 0 && std::isfinite(v))) throw ConfigError(c.file, pre + "vsig_neighbours", "signal speeds >= 0");
   const auto& fi = c.ints(pre + "inflight_ids");
   const auto& fr = c.reals(pre + "inflight_rates");
   const std::size_t m = fi.size() / 3;

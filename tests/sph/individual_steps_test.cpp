@@ -2,14 +2,15 @@
 // solvers/common/time_bins.hpp): what the bins must keep and what they must save.
 //  - Sedov 2D at 64^2 to t_end, default reactions=exchanged (solvers/sph/sph_exchange.hpp): mass
 //    exact, momentum to round-off (at most 1e-12 of sum m|v|; measured 4e-19), and issue 22's energy
-//    bound: at most 2e-3 and 3x the global-step run's (measured 2026-12-25: 7.04e-4 against 6.67e-4,
-//    1.06x). Without the limiter and wake-up the run breaks down (P < 0 at t = 0.0047) or, if it
+//    bound: at most 2e-3 and 3x the global-step run's (measured 2026-12-25: 6.71e-4 against 6.67e-4,
+//    1.006x, since the viscosity switch reads the neighbours' signal speeds; 7.04e-4 before). Without the limiter and wake-up the run breaks down (P < 0 at t = 0.0047) or, if it
 //    completed, would have to show a far larger energy error.
 //  - The same with reactions=gadget2 (GADGET-2: inactive partners take no share): momentum within 1e-4
 //    of sum m|v| (issue 22's bound for SPH without the exchange; measured 0.97e-4), energy 2.008e-3 —
 //    the bound it misses, hence the exchange.
 //  - The active-update ratio over Sedov 3D at 16^3 (deterministic): at least 3x fewer element
-//    updates than global steps (measured 3.84; 7.8 at 24^3); global steps are 1x by construction.
+//    updates than global steps (measured 3.73; 3.84 before the switch read its neighbours' signal
+//    speeds); global steps are 1x by construction.
 //  - A smooth flow forced into mixed bins (option mixed_bins=3: the step limit divided by 1, 2, 4, 8
 //    in four slabs along x): sound_wave_2d 32^2, L1(rho) at most 1.2x the global-step run's with the
 //    same limits (measured 2026-12-25: 3.7851e-3 against 3.7872e-3; gadget2 3.7864e-3).

@@ -37,7 +37,8 @@ struct Settings {
   // families' here). With reactions=gadget2, measured over sedov_2d 64^2 (docs/sph.md): 4 keeps momentum
   // within 0.97e-4 of sum m|v| and misses issue 22's energy bound (2.008e-3 against 2e-3); 2 meets the
   // energy bound (1.739e-3) and misses the momentum bound (1.16e-4). The default reactions=exchanged
-  // conserves momentum to round-off and meets the energy bound at 4 (7.04e-4).
+  // conserves momentum to round-off and meets the energy bound at 4 (6.71e-4; 7.04e-4 before its
+  // viscosity switch read the neighbours' signal speeds, sph_forces.hpp).
   int limiter_ratio = 4;
   int limiter_bins() const { return std::countr_zero(unsigned(limiter_ratio)); }  // as a difference of bins
   // individual steps: gadget2 = nothing (it takes its own force when it is next active, GADGET-2);

@@ -3,8 +3,9 @@
 //  - Sedov 2D at 64^2 to t_end, default reactions=exchanged (solvers/sph/sph_exchange.hpp): mass
 //    exact, momentum to round-off (at most 1e-12 of sum m|v|; measured 4e-19), and issue 22's energy
 //    bound: at most 2e-3 and 3x the global-step run's (measured 2026-12-25: 6.71e-4 against 6.67e-4,
-//    1.006x, since the viscosity switch reads the neighbours' signal speeds; 7.04e-4 before). Without the limiter and wake-up the run breaks down (P < 0 at t = 0.0047) or, if it
-//    completed, would have to show a far larger energy error.
+//    1.006x, since the viscosity switch reads the neighbours' signal speeds; 7.04e-4 before).
+//    Without the limiter and wake-up the run breaks down or conserves energy far worse (measured:
+//    an energy error of 3.9, 5900x; before the switch's change it failed with P < 0 at t = 0.0047).
 //  - The same with reactions=gadget2 (GADGET-2: inactive partners take no share): momentum within 1e-4
 //    of sum m|v| (issue 22's bound for SPH without the exchange; measured 0.97e-4), energy 2.008e-3 —
 //    the bound it misses, hence the exchange.
@@ -87,7 +88,7 @@ TEST(SphIndividualSteps, SedovConservationBoundsAndTheLimiterMatters) {
 }
 
 // GADGET-2's scheme, kept as an option: momentum only within issue 22's 1e-4 of sum m|v|, and a larger
-// energy error than the exchange's (2.008e-3 against 7.04e-4 measured)
+// energy error than the exchange's (2.008e-3 against 6.71e-4 measured)
 // A cold particle beside the blast whose hot neighbour is woken: the neighbour's closing half is
 // measured from its longer step's midpoint (negative) with its new, far larger heating, so the
 // impulses in flight carried the cold particle's predicted u below zero and the run failed with

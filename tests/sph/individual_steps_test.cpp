@@ -39,7 +39,9 @@ RunResult sedov_2d(std::vector<std::string> opts, bool must_complete = true) {
   RunRequest r = request("sph", "sedov_2d", 64, std::move(opts));
   r.keep_snapshots_in_memory = true;
   RunResult res = run(r);
-  if (must_complete) EXPECT_EQ(res.status, "completed") << res.results.dump();
+  if (must_complete) {
+    EXPECT_EQ(res.status, "completed") << res.results.dump();
+  }
   return res;
 }
 

@@ -200,6 +200,17 @@ void Sph<Dim>::renew_inflight() {
   const std::size_t m = inflight_.size();
   const bool par = m + reactions_.size() >= kParallelMin;
   const int nb = par ? omp_get_max_threads() : 1;
+  auto reaction = [&](const Reaction& r) {
+    std::array<double, Dim> F;
+    for (int a = 0; a < Dim; ++a) F[a] = -r.F[a];
+    return in_flight(active_[r.k], r.j, F, r.ej);
+  };
+  if (nb == 1) {  // one pass in place
+    std::erase_if(inflight_, [&](const InFlight& f) { return is_active_[f.source] != 0; });
+    open_slots_.gather(inflight_, inflight_.size(), false, [](std::size_t, const InFlight& f) { return f; });
+    for (const Reaction& r : reactions_) inflight_.push_back(reaction(r));
+    return;
+  }
   std::vector<std::size_t> kept(std::size_t(nb) + 1, 0);
 #pragma omp parallel for schedule(static, 1) num_threads(nb) if (par)
   for (int b = 0; b < nb; ++b) {
@@ -219,13 +230,8 @@ void Sph<Dim>::renew_inflight() {
   open_slots_.gather(next, kept[nb], par, [](std::size_t, const InFlight& f) { return f; });
   const std::size_t at = next.size();
   next.resize(at + reactions_.size());
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t q = 0; q < reactions_.size(); ++q) {
-    const Reaction& r = reactions_[q];
-    std::array<double, Dim> F;
-    for (int a = 0; a < Dim; ++a) F[a] = -r.F[a];
-    next[at + q] = in_flight(active_[r.k], r.j, F, r.ej);
-  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t q = 0; q < reactions_.size(); ++q) next[at + q] = reaction(reactions_[q]);
   inflight_.swap(next);
 }
 

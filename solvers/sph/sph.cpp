@@ -74,8 +74,9 @@ const OptionTable<Settings>& option_table() {
              "timestep=individual: gadget2 = an inactive neighbour of an active particle takes no share of their "
              "pair now, only its own force when next active (GADGET-2; momentum and energy conserved to the "
              "time-integration error); exchanged = each pair's impulse over the smaller of its two steps enters "
-             "both particles at once, as the meshless schemes' fluxes (momentum conserved to round-off; "
-             "solvers/sph/sph_exchange.hpp)");
+             "both particles at once, as the meshless schemes' fluxes (momentum conserved to round-off), and "
+             "the viscosity switch also reads the signal speeds of the pairs active neighbours evaluated "
+             "meanwhile (solvers/sph/sph_exchange.hpp)");
     o.integer("mixed_bins", &Settings::mixed_bins, closed(0, 20),
               "test device for time steps on smooth flows: the step limit of a particle in the k-th of "
               "mixed_bins + 1 equal slabs along x is divided by 2^k (global steps take the smallest); "

@@ -178,12 +178,17 @@ void Meshless<Dim>::decide_entropy_switch(std::uint32_t i, double tg) {
 }
 
 // The groups of active particles by bin: (bin, slot) pairs sorted, so a group's members are in index order.
+// `which` ascending: a counting sort by bin keeps that order within a bin, the order a sort of the
+// (bin, slot) pairs gives, in one pass instead of a sort (an interval's first tick has every particle).
 inline std::vector<std::pair<int, std::uint32_t>> groups_by_bin(const std::vector<int>& b,
                                                                 const std::vector<std::uint32_t>& which) {
-  std::vector<std::pair<int, std::uint32_t>> g;
-  g.reserve(which.size());
-  for (const std::uint32_t k : which) g.push_back({b[k], k});
-  std::sort(g.begin(), g.end());
+  int top = 0;
+  for (const std::uint32_t k : which) top = std::max(top, b[k]);
+  std::vector<std::size_t> at(std::size_t(top) + 2, 0);
+  for (const std::uint32_t k : which) ++at[std::size_t(b[k]) + 1];
+  for (std::size_t q = 1; q < at.size(); ++q) at[q] += at[q - 1];
+  std::vector<std::pair<int, std::uint32_t>> g(which.size());
+  for (const std::uint32_t k : which) g[at[std::size_t(b[k])]++] = {b[k], k};
   return g;
 }
 

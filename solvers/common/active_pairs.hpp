@@ -119,7 +119,8 @@ struct ActivePairs {
   std::size_t bytes() const {
     std::size_t s = 0;
     for (const auto& p : scatter) s += p.capacity() * sizeof(p[0]);
-    return s + grid.bytes() + pc.capacity() * 4 + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) + slot.capacity() * 4 +
+    return s + grid.bytes() + pc.capacity() * 4 + off.capacity() * 4 + nb.capacity() * sizeof(NeighbourEntry) +
+           slot.capacity() * 4 +
            xa.capacity() * sizeof(Vec3);
   }
 

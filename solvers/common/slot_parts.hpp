@@ -2,11 +2,12 @@
 // its own part, put together in slot order, a slot's records in the order it emitted them: the same
 // sequence for any number of threads and any schedule, without a sort.
 //
-// A dynamically scheduled loop leaves the records of consecutive slots in different threads' parts;
-// concatenating the parts and stable-sorting by slot gives this order too, but serially (sph sedov
-// 32^3 with individual steps: 0.06 s of the pairs' reactions and 0.2 s of the impulses in flight a
-// run, on one core while the other waited). Here each slot's segment (thread, start, length) is
-// recorded as it is written, and gather() copies the segments to their offsets in parallel.
+// The exchange's loops (sph_exchange.hpp) once ran on a dynamic schedule, which leaves the records of
+// consecutive slots in different threads' parts; concatenating the parts and stable-sorting by slot
+// gave this order, but serially (sph sedov 32^3 with individual steps: 0.06 s of the pairs' reactions
+// and 0.2 s of the impulses in flight a run, on one core while the other waited). They run on static
+// blocks now; recording each slot's segment (thread, start, length) as it is written keeps their
+// order independent of the schedule all the same, and gather() copies the segments in parallel.
 #pragma once
 #include <omp.h>
 
@@ -55,8 +56,8 @@ class SlotParts {
     return s;
   }
 
-  // Every record in slot order into out[at ...] (out is resized to at + size()), op(record) -> out's
-  // element type; the copy threads over the slots if `parallel`.
+  // Every record in slot order into out[at ...] (out is resized to at + size()), op(slot, record) ->
+  // out's element type; the copy threads over the slots if `parallel`.
   template <class U, class Op>
   void gather(std::vector<U>& out, std::size_t at, bool parallel, Op&& op) {
     const std::size_t ns = seg_.size();

@@ -206,7 +206,10 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
       }
     }
     need.clear();
-    for (int t = 0; t < nth; ++t) need.insert(need.end(), wake_parts_[std::size_t(t)].begin(), wake_parts_[std::size_t(t)].end());
+    for (int t = 0; t < nth; ++t) {
+      const auto& part = wake_parts_[std::size_t(t)];
+      need.insert(need.end(), part.begin(), part.end());
+    }
     std::sort(need.begin(), need.end());
     for (std::size_t q = 0; q < need.size(); ++q) {
       if (q + 1 < need.size() && need[q + 1].first == need[q].first) continue;  // the largest bin of j

@@ -55,7 +55,8 @@ StepStats Sph<Dim>::stats() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(v_) + cap(acc_) + cap(s_) + cap(ds_) + cap(alpha_) + cap(divv_old_) +
              cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(hn_) + cap(reactions_) +
-             cap(inflight_) + cap(kmid_) + cap(vsig_nb_);
+             cap(inflight_) + cap(kmid_);
+  st.bytes += cap(vsig_nb_);
   st.bytes += react_slots_.bytes() + open_slots_.bytes() + cap(inflight_next_);
   return st;
 }

@@ -46,10 +46,12 @@ void Meshless<Dim>::compute_geometry(const std::vector<Vec3>& pos, std::vector<d
     const std::size_t ib = count * t / nt, ie = count * (t + 1) / nt;
     ThreadPart<NeighbourEntry> part(parts[t]);  // not appended through the shared array (thread_part.hpp)
     std::vector<NeighbourEntry>& out = part.get();
-    // room for this step's entries with headroom (their number hardly changes between steps)
-    if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
-    if (out.capacity() == 0) out.reserve(std::size_t(double(ie - ib) * n_target_));  // first geometry
+    // room for this step's entries with headroom (their number hardly changes between steps), made
+    // once the last step's are cleared: growing before would copy them
+    const std::size_t last = out.size();
     out.clear();
+    if (out.capacity() < last + last / 16) out.reserve(last + last / 8);
+    if (out.capacity() == 0) out.reserve(std::size_t(double(ie - ib) * n_target_));  // first geometry
     for (std::size_t slot = ib; slot < ie; ++slot) {
       const std::size_t i = subset ? (*subset)[slot] : slot;
       const Vec3 xi = pos[i];

@@ -59,8 +59,9 @@ void Sph<Dim>::density(const std::vector<Vec3>& pos, const std::vector<Vec3>& ve
     const std::size_t ib = count * t / nt, ie = count * (t + 1) / nt;
     ThreadPart<NeighbourEntry> part(w.parts[t]);  // not appended through the shared array (thread_part.hpp)
     std::vector<NeighbourEntry>& out = part.get();
-    if (out.capacity() < out.size() + out.size() / 16) out.reserve(out.size() + out.size() / 8);
+    const std::size_t last = out.size();  // cleared before growing, which would copy the last entries
     out.clear();
+    if (out.capacity() < last + last / 16) out.reserve(last + last / 8);
     for (std::size_t slot = ib; slot < ie; ++slot) {
       const std::size_t i = subset ? (*subset)[slot] : slot;
       const Vec3 xi = pos[i];

@@ -158,6 +158,13 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     if (set_.motion == FaceMotion::mfv) caps += cap_mass_exchange(o, p, amt[0]);
     for (int a = 0; a < Dim; ++a) amt[1 + a] = dt * f.mom[a];
     amt[Dim + 1] = dt * f.energy;
+    if (diffusion_ && !mirror) {  // viscosity, conduction: the same pair, records and step (walls adiabatic)
+      std::array<double, Dim> mom;
+      double en;
+      diffusion_flux(pa, *pb, code, mom, en);  // into o: the amount leaves o
+      for (int a = 0; a < Dim; ++a) amt[1 + a] -= dt * mom[a];
+      amt[Dim + 1] -= dt * en;
+    }
     return f.vsig;
   };
   auto owner = [](std::uint32_t i, std::uint32_t j, std::uint8_t code) {

@@ -241,7 +241,12 @@ class Meshless final : public ParticleBase {
   //   (tau.A).v_f + rho_f chi (u_j - u_i)/|d| |A|. From the half-step (time-centred) states; walls are
   //   free slip and adiabatic (no flux with mirror images). Each pair's flux is one pure function of
   //   the pair taken in a fixed order, entering both particles with opposite signs (conservative).
+  //   With individual time steps each pair's flux is taken with its hydro flux, once, over the smaller
+  //   of the two steps, from the same records (an inactive side's predicted, its gradients those of its
+  //   step's start), and the step limit of each particle includes the diffusion limit at its own spacing.
   double nu_ = 0, chi_ = 0;
+  void diffusion_flux(const Pack& pa, const Pack& pb, std::uint8_t code, std::array<double, Dim>& mom,
+                      double& en) const;
   void diffusion_fluxes(Workspace& w);
 
   // Individual time steps (timestep=individual; meshless_bins.hpp): the interval's timeline, each

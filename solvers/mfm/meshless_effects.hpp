@@ -7,51 +7,56 @@
 namespace hb::mfm {
 namespace {
 
+// The viscous and conductive flux of the pair (a, b's image `code`, never mirrored here) into a, out
+// of b (the class comment): a pure function of the two records taken in this order.
+template <int Dim>
+void Meshless<Dim>::diffusion_flux(const Pack& pa, const Pack& pb, std::uint8_t code, std::array<double, Dim>& mom,
+                                   double& en) const {
+  const double gm1 = gamma_ - 1;
+  const Vec3 d3 = dom_.displacement(pa.x, pb.x, code);
+  std::array<double, Dim> d;
+  double r2 = 0;
+  for (int k = 0; k < Dim; ++k) {
+    d[k] = d3[k];
+    r2 += d[k] * d[k];
+  }
+  const double r = std::sqrt(r2);
+  // the effective face of the hydro fluxes (H15 eq. 18, with the SPH-like fallback)
+  const std::array<double, Dim> A = effective_face(pa, pb, d, r, 1 / r).A;
+  double G[Dim][Dim];  // G[p][q] = d v_q / d x_p at the face
+  for (int q = 0; q < Dim; ++q) {
+    double along = 0;
+    for (int p = 0; p < Dim; ++p) {
+      G[p][q] = 0.5 * (pa.g[(1 + q) * Dim + p] + pb.g[(1 + q) * Dim + p]);
+      along += G[p][q] * d[p] / r;
+    }
+    const double corr = (pb.w[1 + q] - pa.w[1 + q]) / r - along;
+    for (int p = 0; p < Dim; ++p) G[p][q] += corr * d[p] / r;
+  }
+  const double rho = 0.5 * (pa.w[0] + pb.w[0]);
+  double div = 0;
+  for (int p = 0; p < Dim; ++p) div += G[p][p];
+  en = 0;
+  double A2 = 0;
+  for (int q = 0; q < Dim; ++q) {
+    double t = 0;
+    for (int p = 0; p < Dim; ++p) t += rho * nu_ * (G[p][q] + G[q][p] - (p == q ? 2.0 / 3.0 * div : 0.0)) * A[p];
+    mom[q] = t;  // into a (out of b)
+    en += t * 0.5 * (pa.w[1 + q] + pb.w[1 + q]);
+    A2 += A[q] * A[q];
+  }
+  if (chi_ > 0) {
+    const double ua = pa.w[NQ - 1] / (gm1 * pa.w[0]), ub = pb.w[NQ - 1] / (gm1 * pb.w[0]);
+    en += rho * chi_ * (ub - ua) / r * std::sqrt(A2);
+  }
+}
+
 template <int Dim>
 void Meshless<Dim>::diffusion_fluxes(Workspace& w) {
   const double t0 = cpu_seconds();
   const std::size_t n = x_.size();
-  const double gm1 = gamma_ - 1;
-  // The flux from a to b (b's image `code`, never mirrored here), a pure function of the ordered pair.
   auto flux = [&](std::uint32_t a, std::uint32_t b, std::uint8_t code, std::array<double, Dim>& mom, double& en) {
-    const Pack& pa = w.pk[a];
-    const Pack& pb = w.pk[b];
-    const Vec3 d3 = dom_.displacement(pa.x, pb.x, code);
-    std::array<double, Dim> d;
-    double r2 = 0;
-    for (int k = 0; k < Dim; ++k) {
-      d[k] = d3[k];
-      r2 += d[k] * d[k];
-    }
-    const double r = std::sqrt(r2);
-    // the effective face of the hydro fluxes (H15 eq. 18, with the SPH-like fallback)
-    const std::array<double, Dim> A = effective_face(pa, pb, d, r, 1 / r).A;
-    double G[Dim][Dim];  // G[p][q] = d v_q / d x_p at the face
-    for (int q = 0; q < Dim; ++q) {
-      double along = 0;
-      for (int p = 0; p < Dim; ++p) {
-        G[p][q] = 0.5 * (pa.g[(1 + q) * Dim + p] + pb.g[(1 + q) * Dim + p]);
-        along += G[p][q] * d[p] / r;
-      }
-      const double corr = (pb.w[1 + q] - pa.w[1 + q]) / r - along;
-      for (int p = 0; p < Dim; ++p) G[p][q] += corr * d[p] / r;
-    }
-    const double rho = 0.5 * (pa.w[0] + pb.w[0]);
-    double div = 0;
-    for (int p = 0; p < Dim; ++p) div += G[p][p];
-    en = 0;
-    double A2 = 0;
-    for (int q = 0; q < Dim; ++q) {
-      double t = 0;
-      for (int p = 0; p < Dim; ++p) t += rho * nu_ * (G[p][q] + G[q][p] - (p == q ? 2.0 / 3.0 * div : 0.0)) * A[p];
-      mom[q] = t;  // into a (out of b)
-      en += t * 0.5 * (pa.w[1 + q] + pb.w[1 + q]);
-      A2 += A[q] * A[q];
-    }
-    if (chi_ > 0) {
-      const double ua = pa.w[NQ - 1] / (gm1 * pa.w[0]), ub = pb.w[NQ - 1] / (gm1 * pb.w[0]);
-      en += rho * chi_ * (ub - ua) / r * std::sqrt(A2);
-    }
+    diffusion_flux(w.pk[a], w.pk[b], code, mom, en);
   };
 #pragma omp parallel for schedule(dynamic, 128) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {

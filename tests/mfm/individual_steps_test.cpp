@@ -21,6 +21,8 @@
 //  - Noh 2D at 32^2 (cold converging flow) completes, near the global-step run's metrics.
 //  - A fast uniform flow across the periodic box (cold_flow 32^2) keeps the global run's accuracy.
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run.
+//  - Viscosity and conduction: the viscous shear wave in mixed bins keeps its decay rate; both effects
+//    conserve to round-off in mixed bins. Gravity is refused.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -218,8 +220,52 @@ TEST_P(MeshlessIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   testing_support::expect_restart_bit_identical(base, 15, std::string("meshless_bins_") + GetParam());
 }
 
-TEST_P(MeshlessIndividualSteps, EffectsBeyondHydroAreRefused) {
+TEST_P(MeshlessIndividualSteps, GravityIsRefused) {
   EXPECT_THROW(run(request(GetParam(), "hydrostatic_box", 16, {"timestep=individual"})), ConfigError);
+}
+
+// Viscosity with individual steps: each pair's viscous flux goes with its hydro flux, once, over the
+// smaller step, and each particle's step limit includes the diffusion limit at its own spacing. The
+// shear wave (PROBLEMS.md `shear_wave`, the viscosity issue's bound: within 1% of exp(-nu k^2 t)) in
+// three slabs of step limits 1, 1/2, 1/4 (mixed_bins=2; the diffusion limit binds in the first two):
+// the rate kept, mass, momentum and energy to round-off. Measured at 64 (mfm): decay error -8.5e-4
+// (global steps, same limits: -1.13e-3). Without the diffusion limit in the bins (the CFL limit
+// alone, about 6x the explicit one) it is +5.5% (mfm) and +4.0% (mfv), and at 128 without mixed bins
+// the energy error reaches 5.2: the test fails without it.
+TEST_P(MeshlessIndividualSteps, ViscousShearWaveInMixedBinsDecaysAtTheViscousRate) {
+  const RunResult r = run(request(GetParam(), "shear_wave", 64, {"timestep=individual", "mixed_bins=2"}));
+  ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
+  int occupied = 0;
+  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
+  EXPECT_GE(occupied, 2);
+  const double e = summary(r, "shear_wave_decay_rel_err");
+  ::testing::Test::RecordProperty("decay_rel_err", std::to_string(e));
+  EXPECT_LE(std::abs(e), 0.01);
+  EXPECT_LT(summary(r, "shear_wave_amplitude"), 0.5e-3);  // it decayed: the bound is not met trivially
+  EXPECT_LE(summary(r, "mass_rel_err"), 1e-14);
+  EXPECT_LE(summary(r, "energy_rel_err"), 1e-13);
+  EXPECT_LE(summary(r, "momentum_err"), 1e-13);
+}
+
+// Viscosity and conduction on a sheared, stratified flow (kelvin_helmholtz_lecoanet with a density
+// jump, as tests/effects' global-step check) in mixed bins: conserved to round-off; and a restart is
+// bit-identical (the diffusion limit reads only the checkpointed state).
+TEST_P(MeshlessIndividualSteps, ViscosityAndConductionConserveInMixedBins) {
+  const std::vector<std::string> sets = {"effects=[\"hydro\",\"viscosity\",\"conduction\"]",
+                                         "effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
+                                         "initial.delta_rho=1", "t_end=0.5"};
+  const RunResult r =
+      run(request(GetParam(), "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, sets));
+  ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
+  EXPECT_LE(summary(r, "mass_rel_err"), 1e-14);
+  EXPECT_LE(summary(r, "energy_rel_err"), 1e-13);
+  EXPECT_LE(summary(r, "momentum_err"), 1e-13);
+  std::vector<std::string> short_sets = sets;
+  short_sets.back() = "t_end=0.1";
+  short_sets.push_back("outputs=[0.05, 0.1]");
+  RunRequest base =
+      request(GetParam(), "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, short_sets);
+  testing_support::expect_restart_bit_identical(base, 30, std::string("meshless_bins_diffusion_") + GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, MeshlessIndividualSteps, ::testing::Values("mfm", "mfv"));

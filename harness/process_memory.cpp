@@ -1,6 +1,6 @@
 #include "harness/process_memory.hpp"
 
-#include <climits>  // also defines __GLIBC__ (through features.h), which the test below needs
+#include <climits>  // also defines __GLIBC__ (through features.h), which the #if below reads
 
 #if defined(__GLIBC__)
 #include <malloc.h>

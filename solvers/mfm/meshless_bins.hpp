@@ -57,7 +57,7 @@ double Meshless<Dim>::dt_limit(std::size_t i) const {
     // The global step's Delta t <= C Delta x^2 / D (next_dt) at this particle's own spacing: V_i =
     // 1/omega_i = V_d H_i^d / N_target where H_i solves the neighbour number (smoothing_length.hpp),
     // so Delta x = H_i (V_d / N_target)^(1/d), from the state alone (H_ is checkpointed).
-    const double unit_ball = Dim == 1 ? 2.0 : Dim == 2 ? M_PI : 4.0 * M_PI / 3.0;
+    const double unit_ball = Dim == 1 ? 2.0 : Dim == 2 ? std::numbers::pi : 4.0 * std::numbers::pi / 3.0;
     dt = std::min(dt, diffusion_dt(fx_, H_[i] * std::pow(unit_ball / n_target_, 1.0 / Dim), Dim));
   }
   return set_.mixed_bins > 0 ? std::ldexp(dt, -mixed_slab(i)) : dt;

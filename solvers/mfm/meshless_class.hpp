@@ -9,6 +9,7 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string>
 

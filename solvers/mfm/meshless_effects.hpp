@@ -55,9 +55,6 @@ template <int Dim>
 void Meshless<Dim>::diffusion_fluxes(Workspace& w) {
   const double t0 = cpu_seconds();
   const std::size_t n = x_.size();
-  auto flux = [&](std::uint32_t a, std::uint32_t b, std::uint8_t code, std::array<double, Dim>& mom, double& en) {
-    diffusion_flux(w.pk[a], w.pk[b], code, mom, en);
-  };
 #pragma omp parallel for schedule(dynamic, 128) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     std::array<double, Dim> sp{};
@@ -70,11 +67,11 @@ void Meshless<Dim>::diffusion_fluxes(Workspace& w) {
       std::array<double, Dim> mom;
       double en;
       if (own) {
-        flux(std::uint32_t(i), j, code, mom, en);
+        diffusion_flux(w.pk[i], w.pk[j], code, mom, en);
         for (int a = 0; a < Dim; ++a) sp[a] += mom[a];
         se += en;
       } else {
-        flux(j, std::uint32_t(i), ParticleDomain::inverse(code), mom, en);
+        diffusion_flux(w.pk[j], w.pk[i], ParticleDomain::inverse(code), mom, en);
         for (int a = 0; a < Dim; ++a) sp[a] -= mom[a];
         se -= en;
       }

@@ -136,7 +136,12 @@ void Meshless<Dim>::close_steps(Tick now, bool last) {
     const double dt = tl_.span(bins_.begin(i), now);
     const double u0 = u_of(i);
     Cons& d = acc_[i];
+    const double tracer = mfv_tracer() ? m_[i] * c_[i] + acc_tracer_[i] : 0.0;  // m c after the step
     if (set_.motion == FaceMotion::mfv) m_[i] += d[0];
+    if (mfv_tracer()) {
+      c_[i] = tracer / m_[i];
+      acc_tracer_[i] = 0;
+    }
     for (int a = 0; a < Dim; ++a) p_[i][a] += d[1 + a];
     E_[i] += d[Dim + 1];
     d = Cons{};
@@ -380,6 +385,7 @@ double Meshless<Dim>::advance_individual(double t_stop) {
     tl_.start(t_, t_stop);
     bins_.resize(n);
     acc_.assign(n, Cons{});
+    if (mfv_tracer()) acc_tracer_.assign(n, 0.0);
     base_.resize(n);
     vdrift_.resize(n);
     for (std::size_t i = 0; i < n; ++i)

@@ -180,11 +180,14 @@ void Meshless<Dim>::active_fluxes(Tick now) {
   // An interval's first tick, where every particle is active: pairs stored only across the threads'
   // blocks (all_active_fluxes), unless pair_fluxes=recomputed, or auto and they would take more than
   // 1 GiB (56 bytes a stored pair in 3D, about 19 M of them).
-  if (na == x_.size() && set_.pair_storage != 0 && all_active_fluxes(amount, owner, ex, ff, sf, mc)) {
+  // MFV's scalar takes the stored way below on every tick: its upwind tracer amounts are added in the
+  // serial pass beside the accumulators.
+  if (na == x_.size() && !mfv_tracer() && set_.pair_storage != 0 &&
+      all_active_fluxes(amount, owner, ex, ff, sf, mc)) {
     add_counts();
     return;
   }
-  if (na == x_.size()) {
+  if (na == x_.size() && !mfv_tracer()) {
     // As the global step: each particle sums its own pairs, the partner's-owned ones evaluated again
     // in the owner's orientation (the same bits), so nothing is stored per pair and every particle
     // writes only its own accumulator: parallel, the same for any number of threads, and the same
@@ -272,7 +275,14 @@ void Meshless<Dim>::active_fluxes(Tick now) {
       const double vs = pair_vsig_[s++];
       for (int q = 0; q < Dim + 2; ++q) acc_[i][q] -= amt[q];
       ws_.vsig[i] = std::max(ws_.vsig[i], vs);
-      if (ParticleDomain::mirrored(neighbour_image(ap_.nb[e]))) continue;
+      const std::uint8_t code = neighbour_image(ap_.nb[e]);
+      if (mfv_tracer()) {
+        // the mass leaves i (amt[0] > 0) or its partner, whose image at an inflow side carries c = 0
+        const double tr = amt[0] * (amt[0] >= 0 ? c_[i] : xf_[code].inflow ? 0.0 : c_[j]);
+        acc_tracer_[i] -= tr;
+        if (!ParticleDomain::mirrored(code)) acc_tracer_[j] += tr;
+      }
+      if (ParticleDomain::mirrored(code)) continue;
       for (int q = 0; q < Dim + 2; ++q) acc_[j][q] += amt[q];
       ws_.vsig[j] = std::max(ws_.vsig[j], vs);
     }

@@ -286,6 +286,11 @@ class Meshless final : public ParticleBase {
   std::vector<Pack> base_;
   std::vector<double> t_geometry_;  // the time of each particle's last geometry (the middle of its step)
   std::vector<Cons> acc_;
+  // MFV's scalar with individual steps: the tracer mass m c each particle has received since its step
+  // began, each pair's mass amount times the donor's concentration (the global step's upwind rule),
+  // applied with acc_ when the step closes
+  std::vector<double> acc_tracer_;
+  bool mfv_tracer() const { return scalar_ && set_.motion == FaceMotion::mfv; }
   std::vector<Vec3> vdrift_;
   ScratchVector<Cons> pair_amount_;  // per entry of ap_ evaluated here (active_fluxes): the flux times the pair's step
   ScratchVector<double> pair_vsig_;  // its signal speed

@@ -63,7 +63,7 @@ StepStats Meshless<Dim>::stats() const {
   }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(p_) + cap(E_) + cap(xh_) + ap_.bytes() + cap(base_) + cap(acc_) +
-             cap(vdrift_) + cap(t_geometry_) + cap(xg_) + cap(gathered_.flat) + cap(gathered_.flat_tick) +
+             cap(acc_tracer_) + cap(vdrift_) + cap(t_geometry_) + cap(xg_) + cap(gathered_.flat) + cap(gathered_.flat_tick) +
              cap(gathered_.at) + cap(pair_amount_) + cap(pair_vsig_) + cap(pair_start_) + cap(active_) + cap(is_active_);
   for (const auto& c : cross_) st.bytes += cap(c);
   return st;
@@ -102,6 +102,7 @@ void Meshless<Dim>::save(Checkpoint& c) const {
     r.clear();
     for (const Cons& a : acc_) r.insert(r.end(), a.begin(), a.end());
     c.put(pre + "accumulated", r);
+    if (mfv_tracer()) c.put(pre + "accumulated_tracer", acc_tracer_);
     put_vectors(c, pre + "vdrift", vdrift_);
     c.put(pre + "t_geometry", t_geometry_);
     c.put(pre + "vsig", ws_.vsig);
@@ -152,6 +153,7 @@ void Meshless<Dim>::load(const Checkpoint& c) {
     acc_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       std::copy(a.begin() + (Dim + 2) * i, a.begin() + (Dim + 2) * (i + 1), acc_[i].begin());
+    if (mfv_tracer()) acc_tracer_ = get_reals(c, pre + "accumulated_tracer", n);
     vdrift_ = get_vectors(c, pre + "vdrift", n);
     t_geometry_ = get_reals(c, pre + "t_geometry", n);
     ws_.vsig = get_reals(c, pre + "vsig", n);

@@ -67,7 +67,7 @@ OptionTable<Settings> make_table(FaceMotion motion) {
            "steps and applied to both (mass, momentum and energy conserved exactly), inactive particles' "
            "primitives predicted from their last gradients, the limiter and wake-up of Saitoh & Makino 2009; "
            "outputs synchronise; viscosity and conduction go with each pair's hydro flux, and the diffusion limit "
-           "into each particle's step. Not yet with gravity or the MFV scalar");
+           "into each particle's step, MFV's scalar with each pair's mass amount. Not yet with gravity");
   o.boolean("timestep_limiter", &Settings::timestep_limiter,
             "timestep=individual: the limiter (no step above 4x a neighbour's) and the wake-up of a neighbour of "
             "a particle that takes a much smaller step (Saitoh & Makino 2009; Durier & Dalla Vecchia 2012); off "

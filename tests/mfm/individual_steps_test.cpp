@@ -22,7 +22,8 @@
 //  - A fast uniform flow across the periodic box (cold_flow 32^2) keeps the global run's accuracy.
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run.
 //  - Viscosity and conduction: the viscous shear wave in mixed bins keeps its decay rate; both effects
-//    conserve to round-off in mixed bins. Gravity is refused.
+//    conserve to round-off in mixed bins. MFV's scalar: uniform stays uniform, the tracer mass is
+//    conserved. Gravity is refused.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -266,6 +267,49 @@ TEST_P(MeshlessIndividualSteps, ViscosityAndConductionConserveInMixedBins) {
   RunRequest base =
       request(GetParam(), "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, short_sets);
   testing_support::expect_restart_bit_identical(base, 30, std::string("meshless_bins_diffusion_") + GetParam());
+}
+
+// MFV's scalar with individual steps: each pair's tracer amount is its mass amount times the donor's
+// concentration (the global step's upwind rule), added to both particles with the accumulators and
+// applied when their steps close. In mixed bins (mixed_bins=2): a uniform tracer stays uniform to
+// round-off; the KHI tracer's mass sum m c is conserved to round-off, c stays in [0, 1] and the mixed
+// volume grows; a restart is bit-identical (the accumulated tracer is checkpointed).
+RunResult mfv_tracer_run(std::vector<std::string> sets, int n) {
+  RunRequest r = request("mfv", "kelvin_helmholtz", n, {"timestep=individual", "mixed_bins=2"}, std::move(sets));
+  r.keep_snapshots_in_memory = true;
+  RunResult res = run(r);
+  EXPECT_EQ(res.status, "completed") << res.results["failure"].dump();
+  return res;
+}
+
+TEST(MeshlessIndividualStepsScalar, MfvUniformTracerStaysUniformInMixedBins) {
+  const RunResult r = mfv_tracer_run(
+      {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}", "t_end=0.5"}, 16);
+  const Snapshot& s = r.snapshots.back();
+  ASSERT_EQ(s.scalar.size(), s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) ASSERT_NEAR(s.scalar[i], 0.3, 1e-14) << i;
+}
+
+TEST(MeshlessIndividualStepsScalar, MfvTracerConservesAndMixesInMixedBins) {
+  const RunResult r =
+      mfv_tracer_run({"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"}, 32);
+  auto tracer = [](const Snapshot& s) {
+    long double m = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) m += (long double)s.mass[i] * s.scalar[i];
+    return (double)m;
+  };
+  const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
+  EXPECT_NEAR(tracer(b) / tracer(a), 1.0, 1e-13);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_GE(b.scalar[i], -1e-12);
+    ASSERT_LE(b.scalar[i], 1 + 1e-12);
+  }
+  const double early = metric(r, "mixed_volume_fraction", 0.5), late = metric(r, "mixed_volume_fraction", 2.1);
+  ::testing::Test::RecordProperty("mixed_volume_fraction_end", std::to_string(late));
+  EXPECT_GT(late, early);
+  RunRequest base = request("mfv", "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
+                            {"t_end=0.1", "outputs=[0.05, 0.1]"});
+  testing_support::expect_restart_bit_identical(base, 30, "meshless_bins_tracer_mfv");
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, MeshlessIndividualSteps, ::testing::Values("mfm", "mfv"));

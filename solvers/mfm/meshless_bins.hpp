@@ -80,6 +80,8 @@ typename Meshless<Dim>::Pack Meshless<Dim>::predicted(const Pack& base, double h
     div += g[(1 + a) * Dim + a];
   }
   p.w[NQ - 1] *= std::exp(-(gamma_ - 1) * h_state * div);
+  if (gravity_)  // the half-step kick of the global step's face states (predict)
+    for (int a = 0; a < Dim; ++a) p.w[1 + a] += h_state * gravity_->g[a];
   if (h_geometry != 0) {
     const double f = std::exp(-h_geometry * div);
     p.w[0] *= f;
@@ -136,6 +138,12 @@ void Meshless<Dim>::close_steps(Tick now, bool last) {
     const double dt = tl_.span(bins_.begin(i), now);
     const double u0 = u_of(i);
     Cons& d = acc_[i];
+    if (!frozen_flag_.empty() && frozen_flag_[i]) {  // the wall layer keeps its state (class comment)
+      d = Cons{};
+      if (mfv_tracer()) acc_tracer_[i] = 0;
+      continue;
+    }
+    const Vec3 p_start = p_[i];
     const double tracer = mfv_tracer() ? m_[i] * c_[i] + acc_tracer_[i] : 0.0;  // m c after the step
     if (set_.motion == FaceMotion::mfv) m_[i] += d[0];
     if (mfv_tracer()) {
@@ -159,10 +167,26 @@ void Meshless<Dim>::close_steps(Tick now, bool last) {
         pending_switch_.push_back({i, u0, dt});
       }
     }
-    for (int a = 0; a < Dim; ++a) {
-      const double v1 = p_[i][a] / m_[i];
-      x_[i][a] += 0.5 * dt * (v1 - vdrift_[i][a]);
-      vdrift_[i][a] = v1;
+    if (gravity_) {
+      // The drift has followed the free fall, x0 + v0 dt + g dt^2 / 2, with vdrift_ = v0 + g dt now; the
+      // trapezoidal correction adds the hydro part, dt (v_hydro - v0) / 2, as the global step's drift.
+      // Then the global step's kick over this particle's step (gravity_kick): p += m g dt, with the
+      // work of the step's mean momentum.
+      const Vec3& g = gravity_->g;
+      double work = 0;
+      for (int a = 0; a < Dim; ++a) {
+        x_[i][a] += 0.5 * dt * (p_[i][a] / m_[i] - (vdrift_[i][a] - dt * g[a]));
+        p_[i][a] += dt * m_[i] * g[a];
+        work += g[a] * 0.5 * (p_start[a] + p_[i][a]);
+        vdrift_[i][a] = p_[i][a] / m_[i];
+      }
+      E_[i] += dt * work;
+    } else {
+      for (int a = 0; a < Dim; ++a) {
+        const double v1 = p_[i][a] / m_[i];
+        x_[i][a] += 0.5 * dt * (v1 - vdrift_[i][a]);
+        vdrift_[i][a] = v1;
+      }
     }
     wall_reflections_ += fold_particle(i);
   }
@@ -390,6 +414,7 @@ double Meshless<Dim>::advance_individual(double t_stop) {
     vdrift_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a) vdrift_[i][a] = a < Dim ? p_[i][a] / m_[i] : 0.0;
+    for (const std::uint32_t f : frozen_) vdrift_[f] = Vec3{0, 0, 0};  // held where it is
     if (ws_.vsig.size() != n) throw std::logic_error("mfm: signal speeds out of step with the particles");
     active_.resize(n);
     for (std::size_t i = 0; i < n; ++i) active_[i] = std::uint32_t(i);
@@ -404,6 +429,9 @@ double Meshless<Dim>::advance_individual(double t_stop) {
     throw std::logic_error("mfm: the end of a time-bin interval moved while the particles are out of step");
   }
   const double c1 = cpu_seconds();
+  // the wall layer's flags, from frozen_ (kept by the set-up, a restart and the outflow's removals)
+  frozen_flag_.assign(frozen_.empty() ? 0 : n, 0);
+  for (const std::uint32_t f : frozen_) frozen_flag_[f] = 1;
   const Tick now0 = tl_.now(), now = bins_.next_tick();
   const double dt = tl_.span(now0, now);
   tl_.set_now(now);
@@ -412,7 +440,14 @@ double Meshless<Dim>::advance_individual(double t_stop) {
   std::int64_t folds = 0;
 #pragma omp parallel for schedule(static) reduction(+ : folds) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    for (int a = 0; a < Dim; ++a) x_[i][a] += dt * vdrift_[i][a];
+    if (gravity_ && (frozen_flag_.empty() || !frozen_flag_[i])) {  // free fall between its kicks (close_steps)
+      for (int a = 0; a < Dim; ++a) {
+        x_[i][a] += dt * (vdrift_[i][a] + 0.5 * dt * gravity_->g[a]);
+        vdrift_[i][a] += dt * gravity_->g[a];
+      }
+    } else {
+      for (int a = 0; a < Dim; ++a) x_[i][a] += dt * vdrift_[i][a];
+    }
     folds += fold_particle(i);
   }
   wall_reflections_ += folds;

@@ -291,6 +291,7 @@ class Meshless final : public ParticleBase {
   // applied with acc_ when the step closes
   std::vector<double> acc_tracer_;
   bool mfv_tracer() const { return scalar_ && set_.motion == FaceMotion::mfv; }
+  std::vector<char> frozen_flag_;  // per particle: in the frozen wall layer (empty without one)
   std::vector<Vec3> vdrift_;
   ScratchVector<Cons> pair_amount_;  // per entry of ap_ evaluated here (active_fluxes): the flux times the pair's step
   ScratchVector<double> pair_vsig_;  // its signal speed

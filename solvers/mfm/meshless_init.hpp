@@ -59,10 +59,6 @@ void Meshless<Dim>::init(const Scene& scene, const SolverOptions&) {
   chi_ = fx_.conduction ? fx_.conduction->chi : 0.0;
   if (scalar_ && set_.motion == FaceMotion::mfv) stored_ = true;  // from the next geometry on
   start_scalar(scene);
-  if (individual() && (gravity_ || !frozen_.empty()))
-    throw ConfigError("command line", "opt.timestep",
-                      "timestep=global with the effect gravity.uniform (individual time steps support hydro, "
-                      "viscosity, conduction and the scalar so far)");
   health_check();
   primitives(ws_);
   signal_speeds(x_, ws_);

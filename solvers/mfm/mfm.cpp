@@ -67,7 +67,8 @@ OptionTable<Settings> make_table(FaceMotion motion) {
            "steps and applied to both (mass, momentum and energy conserved exactly), inactive particles' "
            "primitives predicted from their last gradients, the limiter and wake-up of Saitoh & Makino 2009; "
            "outputs synchronise; viscosity and conduction go with each pair's hydro flux, and the diffusion limit "
-           "into each particle's step, MFV's scalar with each pair's mass amount. Not yet with gravity");
+           "into each particle's step, MFV's scalar with each pair's mass amount, gravity's kick at each step's "
+           "close with the drift in free fall");
   o.boolean("timestep_limiter", &Settings::timestep_limiter,
             "timestep=individual: the limiter (no step above 4x a neighbour's) and the wake-up of a neighbour of "
             "a particle that takes a much smaller step (Saitoh & Makino 2009; Durier & Dalla Vecchia 2012); off "

@@ -23,7 +23,7 @@
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run.
 //  - Viscosity and conduction: the viscous shear wave in mixed bins keeps its decay rate; both effects
 //    conserve to round-off in mixed bins. MFV's scalar: uniform stays uniform, the tracer mass is
-//    conserved. Gravity is refused.
+//    conserved. Gravity: free fall exact in mixed bins, the hydrostatic box at rest.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -221,8 +221,40 @@ TEST_P(MeshlessIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   testing_support::expect_restart_bit_identical(base, 15, std::string("meshless_bins_") + GetParam());
 }
 
-TEST_P(MeshlessIndividualSteps, GravityIsRefused) {
-  EXPECT_THROW(run(request(GetParam(), "hydrostatic_box", 16, {"timestep=individual"})), ConfigError);
+// Uniform gravity with individual steps: each particle's kick over its own step at its close (the
+// global step's kick and work), the face states and the predicted neighbours kicked by g over the time
+// since their step began, the frozen wall layer held. A uniform box falls freely, v = g t, in one bin
+// and in mixed bins; the hydrostatic box with its frozen walls stays at rest within the particle bound
+// 1e-2 (tests/effects: measured 2.5e-5 with global steps, 2.6e-5 with individual ones for mfm).
+TEST_P(MeshlessIndividualSteps, UniformBoxFallsFreelyInMixedBins) {
+  for (const char* mixed : {"mixed_bins=0", "mixed_bins=2"}) {
+    RunRequest r = request(
+        GetParam(), "kelvin_helmholtz", 16, {"timestep=individual", mixed},
+        {"effects=[\"hydro\",\"gravity.uniform\"]", "effect_parameters={\"gravity.uniform\":{\"g\":[0.3,-0.5]}}",
+         "initial.rho2=1", "initial.U1=0", "initial.U2=0", "initial.vy_amplitude=0", "particles=lattice", "t_end=0.5"});
+    r.keep_snapshots_in_memory = true;
+    const RunResult res = run(r);
+    ASSERT_EQ(res.status, "completed") << res.results["failure"].dump();
+    const Snapshot& s = res.snapshots.back();
+    double worst = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      worst = std::max({worst, std::abs(s.v[i][0] - 0.3 * 0.5), std::abs(s.v[i][1] + 0.5 * 0.5)});
+    ::testing::Test::RecordProperty(std::string("free_fall_worst_") + mixed, std::to_string(worst));
+    EXPECT_LE(worst, 1e-12) << mixed;
+  }
+}
+
+TEST_P(MeshlessIndividualSteps, HydrostaticBoxStaysAtRest) {
+  const RunResult r = run(request(GetParam(), "hydrostatic_box", 16, {"timestep=individual", "kernel=wendland_c4"}));
+  ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
+  const double m = summary(r, "velocity_max_over_cs");
+  ::testing::Test::RecordProperty("hydrostatic_box_16_vmax_over_cs", std::to_string(m));
+  EXPECT_LE(m, 1e-2);
+  // gravity and the frozen layer through a checkpoint: bit-identical (the layer's flags come from the
+  // set-up's list, the free fall's drift velocity from the checkpoint)
+  RunRequest base =
+      request(GetParam(), "rayleigh_taylor", 16, {"timestep=individual"}, {"t_end=0.2", "outputs=[0.1, 0.2]"});
+  testing_support::expect_restart_bit_identical(base, 20, std::string("meshless_bins_gravity_") + GetParam());
 }
 
 // Viscosity with individual steps: each pair's viscous flux goes with its hydro flux, once, over the
@@ -252,9 +284,10 @@ TEST_P(MeshlessIndividualSteps, ViscousShearWaveInMixedBinsDecaysAtTheViscousRat
 // jump, as tests/effects' global-step check) in mixed bins: conserved to round-off; and a restart is
 // bit-identical (the diffusion limit reads only the checkpointed state).
 TEST_P(MeshlessIndividualSteps, ViscosityAndConductionConserveInMixedBins) {
-  const std::vector<std::string> sets = {"effects=[\"hydro\",\"viscosity\",\"conduction\"]",
-                                         "effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
-                                         "initial.delta_rho=1", "t_end=0.5"};
+  const std::vector<std::string> sets = {
+      "effects=[\"hydro\",\"viscosity\",\"conduction\"]",
+      "effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}", "initial.delta_rho=1",
+      "t_end=0.5"};
   const RunResult r =
       run(request(GetParam(), "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, sets));
   ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();

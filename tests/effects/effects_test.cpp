@@ -19,6 +19,7 @@
 #include "solvers/cartesian/effects.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/sph/interactions.hpp"
+#include "tests/support/snapshot_checks.hpp"
 #include "tests/support/solvers.hpp"
 
 namespace hb {
@@ -391,17 +392,7 @@ TEST(Scalar, KelvinHelmholtzTracerConservesAndMixes) {
     const RunResult r =
         run_scene("kelvin_helmholtz", solver, 32,
                   {"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"}, {}, true);
-    auto tracer = [](const Snapshot& s) {
-      long double m = 0;
-      for (std::size_t i = 0; i < s.size(); ++i) m += (long double)s.mass[i] * s.scalar[i];
-      return (double)m;
-    };
-    const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
-    EXPECT_NEAR(tracer(b) / tracer(a), 1.0, 1e-13);
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      ASSERT_GE(b.scalar[i], -1e-12);
-      ASSERT_LE(b.scalar[i], 1 + 1e-12);
-    }
+    testing_support::expect_tracer_conserved(r.snapshots.front(), r.snapshots.back());
     EXPECT_GT(metric(r, "mixed_volume_fraction", 2.1), metric(r, "mixed_volume_fraction", 0.5));
   }
 }

@@ -326,17 +326,7 @@ TEST(MeshlessIndividualStepsScalar, MfvUniformTracerStaysUniformInMixedBins) {
 TEST(MeshlessIndividualStepsScalar, MfvTracerConservesAndMixesInMixedBins) {
   const RunResult r =
       mfv_tracer_run({"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"}, 32);
-  auto tracer = [](const Snapshot& s) {
-    long double m = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) m += (long double)s.mass[i] * s.scalar[i];
-    return (double)m;
-  };
-  const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
-  EXPECT_NEAR(tracer(b) / tracer(a), 1.0, 1e-13);
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    ASSERT_GE(b.scalar[i], -1e-12);
-    ASSERT_LE(b.scalar[i], 1 + 1e-12);
-  }
+  testing_support::expect_tracer_conserved(r.snapshots.front(), r.snapshots.back());
   const double early = metric(r, "mixed_volume_fraction", 0.5), late = metric(r, "mixed_volume_fraction", 2.1);
   ::testing::Test::RecordProperty("mixed_volume_fraction_end", std::to_string(late));
   EXPECT_GT(late, early);

@@ -2,7 +2,8 @@
 // Checks shared by the test folders (header only: tests/support has no test executable of its own).
 //  - expect_identical: two snapshots equal bit for bit in every field;
 //  - expect_restart_bit_identical: a run stopped after some steps and restarted from its checkpoint
-//    ends bit-identical to the uninterrupted run, with the same steps, counters and outputs.
+//    ends bit-identical to the uninterrupted run, with the same steps, counters and outputs;
+//  - expect_tracer_conserved: a passive scalar's mass sum m c the same to round-off, c within [0, 1].
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -35,6 +36,19 @@ inline void expect_identical(const Snapshot& a, const Snapshot& b) {
   EXPECT_TRUE(bit_identical(a.volume, b.volume)) << "volume";
   EXPECT_TRUE(bit_identical(a.id, b.id)) << "ids";
   EXPECT_TRUE(bit_identical(a.scalar, b.scalar)) << "scalar";
+}
+
+inline void expect_tracer_conserved(const Snapshot& a, const Snapshot& b) {
+  auto tracer = [](const Snapshot& s) {
+    long double m = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) m += (long double)s.mass[i] * s.scalar[i];
+    return (double)m;
+  };
+  EXPECT_NEAR(tracer(b) / tracer(a), 1.0, 1e-13);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_GE(b.scalar[i], -1e-12);
+    ASSERT_LE(b.scalar[i], 1 + 1e-12);
+  }
 }
 
 // `base` must keep its snapshots in memory; the interrupted run writes its checkpoint to a fresh

@@ -233,6 +233,8 @@ class Meshless final : public ParticleBase {
   //  scalar: an MFM particle carries its concentration c unchanged, exactly (no mass flux); an MFV
   //   particle's tracer mass m c moves with each pair's mass flux, upwind (F_c = F_m c of the particle
   //   the mass leaves; the stored pair fluxes are reused, so MFV with a scalar always stores them).
+  //   With individual time steps the kick comes at each particle's step close, over its own step, and
+  //   its drift follows the free fall between kicks (meshless_bins.hpp close_steps).
   void gravity_kick(double dt, const std::vector<Vec3>& p_start);
   //  viscosity / conduction: explicit Navier-Stokes fluxes through each pair's effective face A_ij,
   //   added to the step's flux sums (so the update loop applies them): the face velocity gradient is

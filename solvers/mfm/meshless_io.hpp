@@ -64,8 +64,8 @@ StepStats Meshless<Dim>::stats() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(p_) + cap(E_) + cap(xh_) + ap_.bytes() + cap(base_) + cap(acc_) +
              cap(acc_tracer_) + cap(vdrift_) + cap(t_geometry_) + cap(xg_) + cap(gathered_.flat) +
-             cap(gathered_.flat_tick) +
-             cap(gathered_.at) + cap(pair_amount_) + cap(pair_vsig_) + cap(pair_start_) + cap(active_) + cap(is_active_);
+             cap(gathered_.flat_tick) + cap(gathered_.at) + cap(pair_amount_) + cap(pair_vsig_) + cap(pair_start_) +
+             cap(active_) + cap(is_active_);
   for (const auto& c : cross_) st.bytes += cap(c);
   return st;
 }

@@ -32,7 +32,12 @@ namespace {
 template <int Dim>
 double Sph<Dim>::dt_limit(std::size_t i) const {
   // H_ is the support of the particle's last density pass (= ws_.pk[i].H then), and a checkpoint holds it
-  const double dt = vsig_[i] > 0 ? set_.cfl * H_[i] / vsig_[i] : std::numeric_limits<double>::infinity();
+  double dt = vsig_[i] > 0 ? set_.cfl * H_[i] / vsig_[i] : std::numeric_limits<double>::infinity();
+  if (diffusion_) {
+    // the global step's Delta t <= C Delta x^2 / D (next_dt) at this particle's own spacing: with
+    // N_target = V_d H^d n (interactions.hpp), Delta x = n^(-1/d) = H (V_d / N_target)^(1/d)
+    dt = std::min(dt, diffusion_dt(fx_, H_[i] * std::pow(unit_ball_volume(Dim) / n_target_, 1.0 / Dim), Dim));
+  }
   return set_.mixed_bins > 0 ? std::ldexp(dt, -mixed_slab(i)) : dt;
 }
 
@@ -111,6 +116,10 @@ void Sph<Dim>::predict_all() {
     sp_[j] = positive(s_[j], h * ds_[j], dummy);
   }
   if (exchanged()) predict_inflight();
+  for (std::size_t k = 0; k < frozen_.size(); ++k) {
+    vp_[frozen_[k]] = held_[k].v;
+    sp_[frozen_[k]] = held_[k].s;
+  }
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t j = 0; j < n; ++j) {
     if (is_active_[j]) continue;
@@ -244,6 +253,29 @@ void Sph<Dim>::close_and_reopen(Tick now, bool last) {
     inflight_.clear();
   }
   floors_ += floors;
+  hold_frozen_state();
+}
+
+// The frozen wall layer (sph_class.hpp, effects) with individual steps: its state is taken at the
+// start of each system step and put back after the drift and the kicks (its partners' shares and
+// its own kicks are dropped), and its predicted state is the held one.
+template <int Dim>
+void Sph<Dim>::capture_frozen_state() {
+  held_.resize(frozen_.size());
+  for (std::size_t k = 0; k < frozen_.size(); ++k) {
+    const std::uint32_t i = frozen_[k];
+    held_[k] = {x_[i], v_[i], s_[i]};
+  }
+}
+
+template <int Dim>
+void Sph<Dim>::hold_frozen_state() {
+  for (std::size_t k = 0; k < frozen_.size(); ++k) {
+    const std::uint32_t i = frozen_[k];
+    x_[i] = held_[k].x;
+    v_[i] = held_[k].v;
+    s_[i] = held_[k].s;
+  }
 }
 
 template <int Dim>
@@ -266,12 +298,30 @@ double Sph<Dim>::advance_individual(double t_stop) {
   tl_.set_now(now);
   const double t_prev = t_;
   t_ = tl_.time(now);
+  capture_frozen_state();
+  if (gravity_) {
+    // in free fall: v_ is the velocity at the particle's kick midpoint, and g the part of its rate
+    // known to hold over the whole step, so the system step's drift takes v_ + g (t_m - t_kick) at
+    // the system step's midpoint t_m. Over a particle's own step the drifts sum to the KDK drift (the
+    // extra terms' mean is zero); between its kicks its neighbours see it on its parabola, not its
+    // chord (a uniform box falls as one to round-off in mixed bins).
+    const Vec3 g = gravity_->g;
+    const double tm = 0.5 * (t_prev + t_);
 #pragma omp parallel for schedule(static) reduction(+ : folds) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int a = 0; a < Dim; ++a) x_[i][a] += dt * v_[i][a];
-    folds += dom_.fold(x_[i], &v_[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double lag = dt * (tm - tl_.time(kick_mid(i)));
+      for (int a = 0; a < Dim; ++a) x_[i][a] += dt * v_[i][a] + lag * g[a];
+      folds += dom_.fold(x_[i], &v_[i]);
+    }
+  } else {
+#pragma omp parallel for schedule(static) reduction(+ : folds) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int a = 0; a < Dim; ++a) x_[i][a] += dt * v_[i][a];
+      folds += dom_.fold(x_[i], &v_[i]);
+    }
   }
   wall_reflections_ += folds;
+  hold_frozen_state();
   bins_.active_set(now, active_);
   is_active_.assign(n, 0);
   al_.slot.resize(n);
@@ -303,6 +353,11 @@ double Sph<Dim>::advance_individual(double t_stop) {
 #pragma omp parallel for schedule(dynamic, 16) if (na >= kParallelMinActive)
     for (std::size_t k = 0; k < na; ++k)
       force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp);
+  }
+  if (gravity_) {  // g joins the active particles' rates: both half kicks and their prediction carry it
+    const Vec3 g = gravity_->g;
+    for (std::uint32_t i : active_)
+      for (int a = 0; a < Dim; ++a) acc_[i][a] += g[a];
   }
   const double c3 = cpu_seconds();
   sec_forces_ += c3 - c2;

@@ -130,6 +130,14 @@ class Sph final : public ParticleBase {
   //  viscosity / conduction: interactions.hpp diffusion_pair, a pair pass of its own after the force
   //   pass with the same predicted state, added to acc and du/dt; time step joins the CFL step.
   void effect_rates(const std::vector<Vec3>& pos, Workspace& w);
+  // With individual steps the diffusion pair enters each pair's share (pair_seen_from), so that the
+  // exchange of sph_exchange.hpp integrates it on the pair's step, as the hydro force (sph_bins.hpp).
+  bool diffusion_in_pairs_ = false;
+  void add_diffusion(std::size_t i, std::uint32_t j, const Vec3& d, std::uint8_t code, const std::vector<Vec3>& pos,
+                     const Workspace& w, PairShare& out) const;
+  DiffusionPart diffusion_part(std::uint32_t i, const Workspace& w) const;
+  void hold_frozen_state();  // individual steps: the frozen layer back to its held state
+  void capture_frozen_state();
   struct Held {
     Vec3 x, v;
     double s;

@@ -18,22 +18,12 @@ namespace {
 template <int Dim>
 void Sph<Dim>::effect_rates(const std::vector<Vec3>& pos, Workspace& w) {
   const std::size_t n = pos.size();
-  if (diffusion_) {
+  if (diffusion_ && !diffusion_in_pairs_) {
     const double t0 = cpu_seconds();
     const double nu = fx_.viscosity ? fx_.viscosity->nu : 0.0, chi = fx_.conduction ? fx_.conduction->chi : 0.0;
     const Kernel kernel = kernel_;
     const double gm1 = gamma_ - 1;
-    auto part = [&](std::uint32_t i) {
-      const Part& p = w.pk[i];
-      DiffusionPart d;
-      d.v = p.v;
-      d.m = p.m;
-      d.H = p.H;
-      d.rho = p.rho;
-      d.u = p.u;
-      d.divv = w.divv[i];
-      return d;
-    };
+    auto part = [&](std::uint32_t i) { return diffusion_part(i, w); };
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       std::array<double, Dim> F{};
@@ -71,6 +61,46 @@ void Sph<Dim>::effect_rates(const std::vector<Vec3>& pos, Workspace& w) {
     for (std::size_t i = 0; i < n; ++i)
       for (int a = 0; a < Dim; ++a) acc_[i][a] += g[a];
     sec_gravity_ += cpu_seconds() - t0;
+  }
+}
+
+// What the diffusion pair reads of particle i: its Part of the density pass (predicted while it is
+// inactive), and the div v of its last density pass (checkpointed as divv_base_, so that a restart,
+// which recomputes the workspace, sees the same numbers).
+template <int Dim>
+DiffusionPart Sph<Dim>::diffusion_part(std::uint32_t i, const Workspace& w) const {
+  const Part& p = w.pk[i];
+  DiffusionPart d;
+  d.v = p.v;
+  d.m = p.m;
+  d.H = p.H;
+  d.rho = p.rho;
+  d.u = p.u;
+  d.divv = diffusion_in_pairs_ && !is_active_.empty() && !is_active_[i] ? divv_base_[i] : w.divv[i];
+  return d;
+}
+
+// Individual steps: the diffusion pair of i and j (d = x_j - x_i as i sees it) added to i's share of
+// the pair, evaluated with the lower index as A as the hydro pair is (pair_seen_from), so that i's
+// share is exactly minus j's; wall mirrors and i's own images take none (effect_rates).
+template <int Dim>
+void Sph<Dim>::add_diffusion(std::size_t i, std::uint32_t j, const Vec3& d, std::uint8_t code,
+                             const std::vector<Vec3>& pos, const Workspace& w, PairShare& out) const {
+  const double nu = fx_.viscosity ? fx_.viscosity->nu : 0.0, chi = fx_.conduction ? fx_.conduction->chi : 0.0;
+  const std::uint32_t ii = std::uint32_t(i);
+  if (i < j) {
+    const DiffusionResult<Dim> r =
+        diffusion_pair<Dim>(diffusion_part(ii, w), diffusion_part(j, w), d, kernel_, nu, chi);
+    for (int a = 0; a < Dim; ++a) out.F[a] += r.F[a];
+    out.ei += r.eA;
+    out.ej += r.eB;
+  } else {
+    const Vec3 dj = dom_.displacement(pos[j], pos[i], ParticleDomain::inverse(code));
+    const DiffusionResult<Dim> r =
+        diffusion_pair<Dim>(diffusion_part(j, w), diffusion_part(ii, w), dj, kernel_, nu, chi);
+    for (int a = 0; a < Dim; ++a) out.F[a] -= r.F[a];
+    out.ei += r.eB;
+    out.ej += r.eA;
   }
 }
 

@@ -101,6 +101,8 @@ void Sph<Dim>::exchange_close(std::int64_t& floors) {
     const std::uint32_t i = active_[k];
     const double im = 1 / m_[i];
     for (int a = 0; a < Dim; ++a) v_[i][a] += kc_[k][a] * im;
+    if (gravity_)  // the external g is no pair's: it closes the particle's own half step
+      for (int a = 0; a < Dim; ++a) v_[i][a] += hp_[k] * gravity_->g[a];
     s_[i] = positive(s_[i], s_rate(ec_[k], i), fl);
   }
   floors += fl;

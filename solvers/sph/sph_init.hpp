@@ -50,10 +50,7 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
   // the frozen wall layer (see the member comment), from the supports of the first density pass
   freeze_wall_layer(scene, Dim, set_.wall_layer);
   start_scalar(scene);
-  if (individual() && (gravity_ || diffusion_ || !frozen_.empty()))
-    throw ConfigError("command line", "opt.timestep",
-                      "timestep=global with the effects gravity.uniform, viscosity and conduction (individual "
-                      "time steps support hydro and scalar so far)");
+  diffusion_in_pairs_ = individual() && diffusion_;
   divv_old_ = ws_.divv;
   update_alpha(0, ws_);
   forces(x_, ws_);

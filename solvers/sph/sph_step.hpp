@@ -40,11 +40,7 @@ void Sph<Dim>::step(double dt) {
   const double hdt = 0.5 * dt;
   fit(vp_, n);
   fit(sp_, n);
-  held_.resize(frozen_.size());
-  for (std::size_t k = 0; k < frozen_.size(); ++k) {
-    const std::uint32_t i = frozen_[k];
-    held_[k] = {x_[i], v_[i], s_[i]};
-  }
+  capture_frozen_state();
   std::int64_t floors = 0, folds = 0;
   // first half kick, drift, prediction (Springel 2005 eqs. 24-25)
 #pragma omp parallel for schedule(static) reduction(+ : floors, folds) if (n >= kParallelMin)

@@ -180,10 +180,6 @@ TEST(SphIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
     }
 }
 
-TEST(SphIndividualSteps, EffectsBeyondHydroAndScalarAreRefused) {
-  EXPECT_THROW(run(request("sph", "hydrostatic_box", 16, {"timestep=individual"})), ConfigError);
-}
-
 // limiter_ratio=2 keeps neighbours' steps within 2x: more particles are woken and more updates taken than
 // with the default 4 (sedov_2d 64^2: 210 k against 151 k, docs/sph.md); 3 is no ratio of power-of-two steps
 // and is refused.

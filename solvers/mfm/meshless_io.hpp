@@ -86,7 +86,12 @@ void Meshless<Dim>::save(Checkpoint& c) const {
     c.put_string(pre + "timestep", "individual");
     c.put(pre + "timeline", std::vector<double>{tl_.t_begin(), tl_.t_end(), double(tl_.now()), double(active_updates_),
                                                 double(sync_points_), double(woken_), double(mass_caps_)});
-    if (!tl_.started() || tl_.at_end()) return;  // synchronised: the next interval starts afresh
+    // the signal speeds, div v and |dv|^2 of the last geometry: the bins of the next tick read them,
+    // also at a synchronisation point, where the next interval starts
+    c.put(pre + "vsig", ws_.vsig);
+    c.put(pre + "divv", ws_.divv);
+    c.put(pre + "vrel2", ws_.vrel2);
+    if (!tl_.started() || tl_.at_end()) return;  // synchronised: the rest starts afresh
     c.put(pre + "bins", bins_.bins_as_reals());
     c.put(pre + "bin_begin", bins_.begins_as_reals());
     c.put(pre + "bin_end", bins_.ends_as_reals());
@@ -106,9 +111,6 @@ void Meshless<Dim>::save(Checkpoint& c) const {
     if (mfv_tracer()) c.put(pre + "accumulated_tracer", acc_tracer_);
     put_vectors(c, pre + "vdrift", vdrift_);
     c.put(pre + "t_geometry", t_geometry_);
-    c.put(pre + "vsig", ws_.vsig);
-    c.put(pre + "divv", ws_.divv);
-    c.put(pre + "vrel2", ws_.vrel2);
   }
 }
 
@@ -132,6 +134,9 @@ void Meshless<Dim>::load(const Checkpoint& c) {
     sync_points_ = std::int64_t(tl[4]);
     woken_ = std::int64_t(tl[5]);
     mass_caps_ = std::int64_t(tl[6]);
+    ws_.vsig = get_reals(c, pre + "vsig", n);
+    ws_.divv = get_reals(c, pre + "divv", n);
+    ws_.vrel2 = get_reals(c, pre + "vrel2", n);
     if (!(tl[1] > tl[0]) || Tick(tl[2]) == TimeLine::kTicks) return;
     tl_.start(tl[0], tl[1]);
     tl_.set_now(Tick(tl[2]));
@@ -157,9 +162,6 @@ void Meshless<Dim>::load(const Checkpoint& c) {
     if (mfv_tracer()) acc_tracer_ = get_reals(c, pre + "accumulated_tracer", n);
     vdrift_ = get_vectors(c, pre + "vdrift", n);
     t_geometry_ = get_reals(c, pre + "t_geometry", n);
-    ws_.vsig = get_reals(c, pre + "vsig", n);
-    ws_.divv = get_reals(c, pre + "divv", n);
-    ws_.vrel2 = get_reals(c, pre + "vrel2", n);
     ws_.pk.resize(n);
   } else if (c.has(pre + "timestep")) {
     throw ConfigError(c.file, pre + "timestep", "a checkpoint of a run with timestep=global");

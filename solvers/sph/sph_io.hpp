@@ -54,8 +54,8 @@ StepStats Sph<Dim>::stats() const {
   }
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   st.bytes = base_bytes() + ws_.bytes() + cap(v_) + cap(acc_) + cap(s_) + cap(ds_) + cap(alpha_) + cap(divv_old_) +
-             cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(hn_) + cap(reactions_) +
-             cap(inflight_) + cap(kmid_);
+             cap(vsig_) + cap(vp_) + cap(sp_) + cap(held_) + cap(kc_) + cap(ec_) + cap(hp_) + cap(hn_) +
+             cap(reactions_) + cap(inflight_) + cap(kmid_);
   st.bytes += cap(vsig_nb_);
   st.bytes += react_slots_.bytes() + open_slots_.bytes() + cap(inflight_next_);
   return st;
@@ -148,6 +148,13 @@ void Sph<Dim>::load(const Checkpoint& c) {
   // the time step reads the support radii of the workspace: bring it to the loaded state
   std::vector<double> H = H_;
   density(x_, v_, s_, H, ws_);
+  if (individual() && tl_.started() && tl_.at_end()) {
+    // at a synchronisation point the next interval's opening kicks read every particle's Part and div v
+    // of its last density pass (open_interval), which the state alone does not give back (that pass
+    // saw the predicted velocities and u, and the switch's alpha): they are the checkpointed bases
+    ws_.pk = pk_base_;
+    ws_.divv = divv_base_;
+  }
 }
 
 // reactions=exchanged: each particle's kick midpoint and the impulses in flight (sph_exchange.hpp)

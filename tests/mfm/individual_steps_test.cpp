@@ -219,6 +219,10 @@ TEST_P(MeshlessIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   RunRequest base =
       request(GetParam(), "sedov_2d", 24, {"timestep=individual"}, {"t_end=0.05", "outputs=[0.02, 0.05]"});
   testing_support::expect_restart_bit_identical(base, 15, std::string("meshless_bins_") + GetParam());
+  // at the first output, where the interval ends: the next one's bins read the last geometry's signal
+  // speeds, which the checkpoint carries there too (before: not bit-identical)
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput,
+                                                std::string("meshless_bins_sync_") + GetParam());
 }
 
 // Uniform gravity with individual steps: each particle's kick over its own step at its close (the

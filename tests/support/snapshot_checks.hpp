@@ -2,7 +2,8 @@
 // Checks shared by the test folders (header only: tests/support has no test executable of its own).
 //  - expect_identical: two snapshots equal bit for bit in every field;
 //  - expect_restart_bit_identical: a run stopped after some steps and restarted from its checkpoint
-//    ends bit-identical to the uninterrupted run, with the same steps, counters and outputs;
+//    ends bit-identical to the uninterrupted run, with the same steps, counters and outputs (with
+//    kAtFirstOutput, stopped at the step of the first output: a synchronisation point of time bins);
 //  - expect_tracer_conserved: a passive scalar's mass sum m c the same to round-off, c within [0, 1].
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -51,6 +52,8 @@ inline void expect_tracer_conserved(const Snapshot& a, const Snapshot& b) {
   }
 }
 
+inline constexpr int kAtFirstOutput = -1;
+
 // `base` must keep its snapshots in memory; the interrupted run writes its checkpoint to a fresh
 // temporary directory named after `tag`.
 inline void expect_restart_bit_identical(RunRequest base, int stop_after_steps, const std::string& tag) {
@@ -58,6 +61,10 @@ inline void expect_restart_bit_identical(RunRequest base, int stop_after_steps, 
   base.keep_snapshots_in_memory = true;
   const RunResult full = run(base);
   ASSERT_EQ(full.status, "completed") << full.results["error"];
+  if (stop_after_steps == kAtFirstOutput) {
+    ASSERT_GE(full.results["outputs"].size(), 2u) << "a restart at the first output needs a later one";
+    stop_after_steps = full.results["outputs"][0]["step"].get<int>();
+  }
 
   const fs::path d = fs::temp_directory_path() / ("hb_ckpt_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(d);

@@ -173,6 +173,7 @@ TEST(VoronoiIndividualSteps, ThreadCountDoesNotChangeThe3DResult) {
 TEST(VoronoiIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   RunRequest base = request("voronoi", "sedov_2d", 24, {"timestep=individual"}, {"t_end=0.05", "outputs=[0.02, 0.05]"});
   testing_support::expect_restart_bit_identical(base, 15, "voronoi_bins");
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_sync");
 }
 
 TEST(VoronoiIndividualSteps, EffectsBeyondHydroAreRefused) {

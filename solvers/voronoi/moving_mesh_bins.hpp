@@ -108,6 +108,16 @@ void Voronoi<Dim>::accumulate(const Face& f, bool two, double dm, const Vec3& dp
   }
 }
 
+// The scalar (effects.hpp) with individual steps: the tracer mass moves with the face's integrated mass,
+// upwind as the global step's (moving_mesh_fluxes.hpp): c = q_c / m of the cell the mass leaves, which
+// stays that of the start of its step until the step closes (both change only then), so both halves of
+// a segment read the concentration of the start of the donor's step.
+template <int Dim>
+double Voronoi<Dim>::tracer_flux(const Face& f, double dm) const {
+  const int up = dm >= 0 ? f.a : f.b;
+  return dm * (qs_[up] / qm_[up]);
+}
+
 // One Runge-Kutta half of every face with an active side, into the accumulators. closing: the halves
 // that end the segments ending now (states predicted to now); else the halves that open the segments
 // starting now (the active cells' states of now, after open_steps has placed their new steps).
@@ -139,6 +149,11 @@ void Voronoi<Dim>::half_fluxes(Tick now, bool closing) {
       const bool two = m.two_sided(f);
       const double w = half * (closing ? tl_.span(segment_start(f, two), now) : tl_.span(now, segment_end(f, two)));
       accumulate(f, two, w * fm_[k - f0], w * fp_[k - f0], w * fe_[k - f0]);
+      if (scalar_) {
+        const double dc = tracer_flux(f, w * fm_[k - f0]);
+        as_[f.a] -= dc;
+        if (two) as_[f.b] += dc;
+      }
     }
   }
   hlle_fallbacks_ += hlle;
@@ -185,6 +200,11 @@ void Voronoi<Dim>::repair_closing(Tick now) {
       const FaceFlux was = face_flux(f, rho1_, v1_, P1_, true, false, hlle, recon);
       const FaceFlux lo = face_flux(f, rho1_, v1_, P1_, true, true, hlle, recon);
       accumulate(f, two, w * (lo.m - was.m), w * (lo.p - was.p), w * (lo.e - was.e));
+      if (scalar_) {
+        const double dc = tracer_flux(f, w * lo.m) - tracer_flux(f, w * was.m);
+        as_[f.a] -= dc;
+        if (two) as_[f.b] += dc;
+      }
     }
     for (int i : fresh) lo_cell_[i] = 1;
   }
@@ -203,6 +223,10 @@ void Voronoi<Dim>::close_steps() {
     qe_[i] += ae_[i];
     am_[i] = ae_[i] = 0;
     ap_[i] = Vec3{0, 0, 0};
+    if (scalar_) {
+      qs_[i] += as_[i];
+      as_[i] = 0;
+    }
   }
   for (const std::uint32_t i : involved_) {
     if (is_active_[i]) {
@@ -355,6 +379,7 @@ double Voronoi<Dim>::advance_individual(double t_stop) {
     bins_.resize(n);
     for (auto* a : {&rhoS_, &PS_, &volS_, &am_, &ae_}) a->assign(n, 0.0);
     for (auto* a : {&vS_, &offS_, &ap_}) a->assign(n, Vec3{0, 0, 0});
+    if (scalar_) as_.assign(n, 0.0);
     active_.resize(n);
     for (std::size_t i = 0; i < n; ++i) active_[i] = std::uint32_t(i);
     is_active_.assign(n, 1);

@@ -273,7 +273,7 @@ class Voronoi final : public MovingMeshSolver {
 
   // timestep=individual (moving_mesh_bins.hpp). Per cell, the state of the start of its current step
   // (primitives, the centroid's offset from the generator) from which it is predicted while inactive;
-  // the fluxes accumulated over its step (am_, ap_, ae_), taken when it ends.
+  // the fluxes accumulated over its step (am_, ap_, ae_, and the tracer's as_), taken when it ends.
   bool individual() const { return set_.timestep == TimeStepping::individual; }
   double advance_individual(double t_stop);
   void mark_involved();
@@ -282,6 +282,7 @@ class Voronoi final : public MovingMeshSolver {
   Tick segment_start(const Face& f, bool two) const;
   Tick segment_end(const Face& f, bool two) const;
   void accumulate(const Face& f, bool two, double dm, const Vec3& dp, double de);
+  double tracer_flux(const Face& f, double dm) const;  // the upwind tracer mass of a mass flux dm (a to b)
   void repair_closing(Tick now);
   void close_steps();
   void open_steps(Tick now, bool interval_start);
@@ -295,7 +296,7 @@ class Voronoi final : public MovingMeshSolver {
   std::vector<int> newbin_;       // the bins of the steps being opened
   std::vector<double> dt_limit_;  // their Courant limits
   double sweep_dt(int i, int e, int c) const;
-  std::vector<double> rhoS_, PS_, volS_, am_, ae_;
+  std::vector<double> rhoS_, PS_, volS_, am_, ae_, as_;
   std::vector<Vec3> vS_, offS_, ap_;
   std::int64_t active_updates_ = 0, sync_points_ = 0, woken_ = 0;
   std::int64_t adiabatic_closes_ = 0;  // steps closed with the start's entropy (close_steps)

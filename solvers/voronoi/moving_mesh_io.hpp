@@ -83,7 +83,7 @@ StepStats Voronoi<Dim>::stats() const {
                   &keep_qs_})
     bytes += a->capacity() * sizeof(double);
   for (auto* a : {&vS_, &offS_, &ap_}) bytes += a->capacity() * sizeof(Vec3);
-  for (auto* a : {&rhoS_, &PS_, &volS_, &am_, &ae_}) bytes += a->capacity() * sizeof(double);
+  for (auto* a : {&rhoS_, &PS_, &volS_, &am_, &ae_, &as_}) bytes += a->capacity() * sizeof(double);
   bytes += bins_.size() * (1 + 2 * sizeof(Tick)) + is_active_.capacity() + is_involved_.capacity() +
            (active_.capacity() + involved_.capacity()) * sizeof(std::uint32_t) +
            (tick_faces_.capacity() + newbin_.capacity()) * sizeof(int);
@@ -144,6 +144,7 @@ void Voronoi<Dim>::save_bins(Checkpoint& c) const {
     r.push_back(ae_[i]);
   }
   c.put("voronoi.step_start", std::move(r));
+  if (scalar_) c.put("voronoi.accumulated_tracer", as_);
 }
 
 template <int Dim>
@@ -186,6 +187,10 @@ void Voronoi<Dim>::load_bins(const Checkpoint& c) {
     q += NV;
     am_[i] = q[0];
     ae_[i] = q[1];
+  }
+  if (scalar_) {
+    as_ = c.reals("voronoi.accumulated_tracer");
+    if (as_.size() != n) throw ConfigError(c.file, "voronoi.accumulated_tracer", std::to_string(n) + " values");
   }
 }
 

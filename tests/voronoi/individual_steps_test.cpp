@@ -176,8 +176,47 @@ TEST(VoronoiIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_sync");
 }
 
-TEST(VoronoiIndividualSteps, EffectsBeyondHydroAreRefused) {
+TEST(VoronoiIndividualSteps, GravityAndDiffusionAreRefused) {
   EXPECT_THROW(run(request("voronoi", "hydrostatic_box", 16, {"timestep=individual"})), ConfigError);
+  EXPECT_THROW(run(request("voronoi", "shear_wave", 32, {"timestep=individual"})), ConfigError);
+}
+
+// The scalar with individual steps: each face's tracer mass is its integrated mass times the donor's
+// concentration (the global step's upwind rule, moving_mesh_bins.hpp tracer_flux), into both cells'
+// accumulators. In mixed bins (mixed_bins=2): a uniform tracer stays uniform to round-off; the KHI
+// tracer's mass sum m c is conserved to round-off, c stays in [0, 1] and the mixed volume grows
+// (measured at 32, t = 2.1: 0.2526 in mixed bins, 0.2522 with the plain bins, 0.2527 with global
+// steps); a restart is bit-identical (the accumulated tracer is checkpointed).
+RunResult tracer_run(std::vector<std::string> sets, int n) {
+  RunRequest r = request("voronoi", "kelvin_helmholtz", n, {"timestep=individual", "mixed_bins=2"}, std::move(sets));
+  r.keep_snapshots_in_memory = true;
+  RunResult res = run(r);
+  EXPECT_EQ(res.status, "completed") << res.results["failure"].dump();
+  return res;
+}
+
+TEST(VoronoiIndividualStepsScalar, UniformTracerStaysUniformInMixedBins) {
+  const RunResult r = tracer_run(
+      {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}", "t_end=0.5"}, 16);
+  const Snapshot& s = r.snapshots.back();
+  ASSERT_EQ(s.scalar.size(), s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) ASSERT_NEAR(s.scalar[i], 0.3, 1e-14) << i;
+}
+
+TEST(VoronoiIndividualStepsScalar, TracerConservesAndMixesInMixedBins) {
+  const RunResult r =
+      tracer_run({"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"}, 32);
+  int occupied = 0;
+  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
+  EXPECT_GE(occupied, 3);
+  testing_support::expect_tracer_conserved(r.snapshots.front(), r.snapshots.back());
+  const double early = metric(r, "mixed_volume_fraction", 0.5), late = metric(r, "mixed_volume_fraction", 2.1);
+  ::testing::Test::RecordProperty("mixed_volume_fraction_end", std::to_string(late));
+  EXPECT_GT(late, early);
+  RunRequest base = request("voronoi", "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
+                            {"t_end=0.1", "outputs=[0.05, 0.1]"});
+  testing_support::expect_restart_bit_identical(base, 30, "voronoi_bins_tracer");
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_tracer_sync");
 }
 
 }  // namespace

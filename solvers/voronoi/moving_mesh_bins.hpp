@@ -214,9 +214,28 @@ void Voronoi<Dim>::repair_closing(Tick now) {
 // (checked: a cell left without positive density or pressure stops the run); the inactive involved
 // cells take their predicted states.
 template <int Dim>
-void Voronoi<Dim>::close_steps() {
+void Voronoi<Dim>::close_steps(Tick now) {
   const double t0 = cpu_seconds();
   const double gm1 = gamma_ - 1;
+  if (gravity_) {
+    // Uniform gravity over the cell's own step, as the global step's two passes weigh it (take_step):
+    // half with the start's mass and momentum, half with the end's mass and the velocity predicted to
+    // the end (which carries g dt), so that a free fall is exact and the work is the step's mean g . p.
+    const double tg = cpu_seconds();
+    const Vec3 g = gravity_->g;
+    for (const std::uint32_t i : active_) {
+      const double h = (set_.order == 2 ? 0.5 : 1.0) * tl_.span(bins_.begin(i), now);
+      double mom[Dim];
+      for (int k = 0; k < Dim; ++k) mom[k] = ap_[i][k];
+      uniform_gravity_kick(qm_[i], qp_[i], g, Dim, h, mom, ae_[i]);
+      if (set_.order == 2) {
+        const double m1 = qm_[i] + am_[i];
+        uniform_gravity_kick(m1, m1 * v1_[i], g, Dim, h, mom, ae_[i]);
+      }
+      for (int k = 0; k < Dim; ++k) ap_[i][k] = mom[k];
+    }
+    sec_gravity_ += cpu_seconds() - tg;
+  }
   for (const std::uint32_t i : active_) {
     qm_[i] += am_[i];
     qp_[i] = qp_[i] + ap_[i];
@@ -419,7 +438,7 @@ double Voronoi<Dim>::advance_individual(double t_stop) {
     half_fluxes(now, true);
     repair_closing(now);
   }
-  close_steps();
+  close_steps(now);
   const bool last = now == TimeLine::kTicks;
   if (!last) {
     open_steps(now, false);

@@ -149,7 +149,7 @@ class Voronoi final : public MovingMeshSolver {
   [[noreturn]] void fail(int i, const std::string& q, double val) const;
   // Least-squares gradients and limiter bounds of `cells` (all when null), the cells' centroids given.
   void gradients(const std::vector<std::uint32_t>* cells, const std::vector<Vec3>& centroid);
-  void wall_density_scales();
+  void wall_density_scales(const std::vector<std::uint32_t>* cells, const std::vector<Vec3>& centroid);
   void prepare_step(double t_stop, int order);  // gradients, mesh velocities, dt_
   struct OpenFrame {                            // open_wall_frame's field u_open = u_lo + u_du (x - lo) / L
     bool open = false;
@@ -284,7 +284,7 @@ class Voronoi final : public MovingMeshSolver {
   void accumulate(const Face& f, bool two, double dm, const Vec3& dp, double de);
   double tracer_flux(const Face& f, double dm) const;  // the upwind tracer mass of a mass flux dm (a to b)
   void repair_closing(Tick now);
-  void close_steps();
+  void close_steps(Tick now);
   void open_steps(Tick now, bool interval_start);
   void save_bins(Checkpoint& c) const;
   void load_bins(const Checkpoint& c);

@@ -14,7 +14,7 @@ void Voronoi<Dim>::gradients(const std::vector<std::uint32_t>* cells, const std:
   const Limiter limiter = set_.limiter;
   const bool hydrostatic_images = gravity_.has_value();  // loop-invariant: unswitched by the compiler
   const Vec3 g = gravity_ ? gravity_->g : Vec3{0, 0, 0};
-  if (hydrostatic_images) wall_density_scales();
+  if (hydrostatic_images) wall_density_scales(cells, centroid);
   const int count = cells ? int(cells->size()) : n_;
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < count; ++c) {

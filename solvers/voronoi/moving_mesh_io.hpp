@@ -145,6 +145,12 @@ void Voronoi<Dim>::save_bins(Checkpoint& c) const {
   }
   c.put("voronoi.step_start", std::move(r));
   if (scalar_) c.put("voronoi.accumulated_tracer", as_);
+  if (gravity_) {  // the hydrostatic images' scales of the starts of the steps (wall_density_scales)
+    std::vector<double> s;
+    s.reserve(3 * wall_dlnrho_.size());
+    for (const Vec3& l : wall_dlnrho_) s.insert(s.end(), l.begin(), l.end());
+    c.put("voronoi.wall_density_scales", std::move(s));
+  }
 }
 
 template <int Dim>
@@ -191,6 +197,12 @@ void Voronoi<Dim>::load_bins(const Checkpoint& c) {
   if (scalar_) {
     as_ = c.reals("voronoi.accumulated_tracer");
     if (as_.size() != n) throw ConfigError(c.file, "voronoi.accumulated_tracer", std::to_string(n) + " values");
+  }
+  if (gravity_) {
+    const auto& s = c.reals("voronoi.wall_density_scales");
+    if (s.size() != 3 * n) throw ConfigError(c.file, "voronoi.wall_density_scales", std::to_string(3 * n) + " values");
+    wall_dlnrho_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) wall_dlnrho_[i] = Vec3{s[3 * i], s[3 * i + 1], s[3 * i + 2]};
   }
 }
 

@@ -90,16 +90,21 @@ void Voronoi<Dim>::primitives_and_check() {
 // hydrostatic continuation of its images. |grad ln rho . d| is capped at ln 2 over a separation d (a
 // factor 2), so a wall cell of a strongly mixed flow cannot extrapolate extreme images; a hydrostatic
 // state has |d|/H << 1. Cells without image faces, or whose real neighbours do not span the space,
-// keep 0 (mirrored density, linear pressure).
+// keep 0 (mirrored density, linear pressure). With `cells` (individual steps: the active cells, whose
+// gradients are taken) only theirs are computed, from the centroids the gradients read; the others
+// keep the scales of the starts of their steps, which their images carry until then (checkpointed).
 template <int Dim>
-void Voronoi<Dim>::wall_density_scales() {
+void Voronoi<Dim>::wall_density_scales(const std::vector<std::uint32_t>* cells, const std::vector<Vec3>& centroid) {
   const Mesh& m = mesh_;
-  wall_dlnrho_.assign(std::size_t(n_), Vec3{0, 0, 0});
+  if (!cells || wall_dlnrho_.size() != std::size_t(n_)) wall_dlnrho_.assign(std::size_t(n_), Vec3{0, 0, 0});
+  const int count = cells ? int(cells->size()) : n_;
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n_; ++i) {
+  for (int c = 0; c < count; ++c) {
+    const int i = cells ? int((*cells)[c]) : c;
+    if (cells) wall_dlnrho_[std::size_t(i)] = Vec3{0, 0, 0};
     bool wall = false;
     double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, b[3] = {0, 0, 0}, dmax2 = 0;
-    const Vec3 si = m.centroid[i];
+    const Vec3 si = centroid[i];
     const double li = std::log(rho_[i]);
     for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) {
       const int code = m.cell_faces[e];
@@ -112,7 +117,7 @@ void Voronoi<Dim>::wall_density_scales() {
         continue;
       }
       const int j = side ? f.a : f.b;
-      const Vec3 d = im.apply(m.centroid[j]) - si;
+      const Vec3 d = im.apply(centroid[j]) - si;
       double d2 = 0;
       for (int k = 0; k < Dim; ++k) d2 += d[k] * d[k];
       dmax2 = std::max(dmax2, d2);

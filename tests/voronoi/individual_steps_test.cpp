@@ -176,9 +176,85 @@ TEST(VoronoiIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_sync");
 }
 
-TEST(VoronoiIndividualSteps, GravityAndDiffusionAreRefused) {
-  EXPECT_THROW(run(request("voronoi", "hydrostatic_box", 16, {"timestep=individual"})), ConfigError);
+TEST(VoronoiIndividualSteps, DiffusionIsRefused) {
   EXPECT_THROW(run(request("voronoi", "shear_wave", 32, {"timestep=individual"})), ConfigError);
+}
+
+// Uniform gravity with individual steps: each cell's source over its own step, weighed as the global
+// step's two passes (the start's m and p, the end's m and predicted v), at its close; the hydrostatic
+// images of the wall cells from the scales of the starts of their steps (checkpointed).
+//  - A uniform periodic box falls with v = g t to round-off in one bin; in mixed bins its centre of mass
+//    does, its cells to second order in the step (below).
+//  - hydrostatic_box 32x64 to t = 5: max |v|/c_s 2.27e-5 against 2.27e-5 with global steps (measured
+//    2026-12-25; PROBLEMS.md's mesh bound 1e-3), at 1.66x the global run's CPU (5120 ticks in two bins
+//    against 2675 global steps: a power-of-two step is up to half the Courant step).
+//  - A restart through gravity (rayleigh_taylor) is bit-identical, also at an output.
+struct Fall {
+  double mean_err = 0, worst = 0;
+  int occupied = 0;
+};
+
+Fall free_fall(std::vector<std::string> opts) {
+  RunRequest r =
+      request("voronoi", "kelvin_helmholtz", 16, std::move(opts),
+              {"effects=[\"hydro\",\"gravity.uniform\"]", "effect_parameters={\"gravity.uniform\":{\"g\":[0.3,-0.5]}}",
+               "initial.rho2=1", "initial.U1=0", "initial.U2=0", "initial.vy_amplitude=0", "t_end=0.5"});
+  r.keep_snapshots_in_memory = true;
+  const RunResult res = run(r);
+  EXPECT_EQ(res.status, "completed") << res.results["failure"].dump();
+  Fall f;
+  if (res.snapshots.empty()) return f;
+  for (const auto& b : res.results["outputs"].back()["time_bins"]) f.occupied += b.get<std::int64_t>() > 0;
+  const Snapshot& s = res.snapshots.back();
+  long double p[2] = {0, 0}, M = 0;
+  const double exact[2] = {0.3 * 0.5, -0.5 * 0.5};
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    M += s.mass[i];
+    for (int a = 0; a < 2; ++a) {
+      p[a] += (long double)s.mass[i] * s.v[i][a];
+      f.worst = std::max(f.worst, std::abs(s.v[i][a] - exact[a]));
+    }
+  }
+  for (int a = 0; a < 2; ++a) f.mean_err = std::max(f.mean_err, std::abs(double(p[a] / M) - exact[a]));
+  return f;
+}
+
+// In one bin the box falls as with global steps (v = g t to the moving mesh's round-off, 2.0e-10; the
+// global test's bound 1e-9). In mixed bins a generator drifts along its step's chord, so between a long
+// step's ends its cell is off the parabola its short-stepped neighbours follow by up to g dt^2 / 8, and
+// the faces' relative motion exchanges some mass: the centre of mass still falls with g t (7.8e-13,
+// the Heun weights of the exchanged masses), each cell's velocity is off by 3.3e-6 at cfl 0.3 and
+// 8.2e-7 at cfl 0.15 (measured 2026-12-25): a time-integration error of second order.
+TEST(VoronoiIndividualStepsGravity, UniformBoxFallsFreelyInMixedBins) {
+  const Fall one = free_fall({"timestep=individual"});
+  EXPECT_EQ(one.occupied, 1);
+  EXPECT_LE(one.worst, 1e-9);
+  const Fall a = free_fall({"timestep=individual", "mixed_bins=2"});
+  const Fall b = free_fall({"timestep=individual", "mixed_bins=2", "cfl=0.15"});
+  ::testing::Test::RecordProperty("free_fall_mixed_worst", std::to_string(a.worst));
+  ::testing::Test::RecordProperty("free_fall_mixed_worst_half_cfl", std::to_string(b.worst));
+  EXPECT_GE(a.occupied, 3);
+  EXPECT_LE(a.mean_err, 1e-11);
+  EXPECT_LE(b.mean_err, 1e-11);
+  EXPECT_GT(a.worst, 1e-9);  // the test sees the mixed bins
+  EXPECT_LE(b.worst, a.worst / 3);
+}
+
+TEST(VoronoiIndividualStepsGravity, HydrostaticBoxStaysAtRest) {
+  const RunResult r = run(request("voronoi", "hydrostatic_box", 32, {"timestep=individual"}));
+  ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
+  double m = 0;
+  for (double t : {1, 2, 3, 4, 5}) m = std::max(m, metric(r, "velocity_max_over_cs", t));
+  ::testing::Test::RecordProperty("hydrostatic_box_32_vmax_over_cs", std::to_string(m));
+  EXPECT_LE(m, 1e-3);
+  EXPECT_LT(metric(r, "mass_rel_err"), 1e-14);
+  int occupied = 0;
+  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
+  EXPECT_GE(occupied, 2);  // the bins are mixed: the wall cells' images cross bins
+  RunRequest base =
+      request("voronoi", "rayleigh_taylor", 16, {"timestep=individual"}, {"t_end=0.2", "outputs=[0.1, 0.2]"});
+  testing_support::expect_restart_bit_identical(base, 20, "voronoi_bins_gravity");
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_gravity_sync");
 }
 
 // The scalar with individual steps: each face's tracer mass is its integrated mass times the donor's

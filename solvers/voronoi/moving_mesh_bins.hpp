@@ -134,7 +134,12 @@ void Voronoi<Dim>::half_fluxes(Tick now, bool closing) {
   fm_.resize(std::min(nf, kBlock));
   fe_.resize(fm_.size());
   fp_.resize(fm_.size());
+  if (diffusion_) {
+    fdp_.resize(fm_.size());
+    fde_.resize(fm_.size());
+  }
   std::int64_t hlle = 0, recon = 0;
+  double t_diff = 0;
   for (int f0 = 0; f0 < nf; f0 += kBlock) {
     const int f1 = std::min(nf, f0 + kBlock);
 #pragma omp parallel for schedule(static) reduction(+ : hlle, recon)
@@ -143,6 +148,15 @@ void Voronoi<Dim>::half_fluxes(Tick now, bool closing) {
       fm_[k - f0] = F.m;
       fp_[k - f0] = F.p;
       fe_[k - f0] = F.e;
+    }
+    if (diffusion_) {
+      // viscosity and conduction: the face's Navier-Stokes flux (moving_mesh_effects.hpp) with the same
+      // states, the centroids of the tick and the gradients of the steps' starts, in the same halves
+      const double td = cpu_seconds();
+#pragma omp parallel for schedule(static)
+      for (int k = f0; k < f1; ++k)
+        diffusive_flux(m.faces[tick_faces_[k]], rho, vel, P, origin_, fdp_[k - f0], fde_[k - f0]);
+      t_diff += cpu_seconds() - td;
     }
     for (int k = f0; k < f1; ++k) {
       const Face& f = m.faces[tick_faces_[k]];
@@ -154,8 +168,11 @@ void Voronoi<Dim>::half_fluxes(Tick now, bool closing) {
         as_[f.a] -= dc;
         if (two) as_[f.b] += dc;
       }
+      // the diffusive flux enters a (accumulate takes the flux from a to b)
+      if (diffusion_) accumulate(f, two, 0.0, -w * fdp_[k - f0], -w * fde_[k - f0]);
     }
   }
+  sec_diffusion_ += t_diff;
   hlle_fallbacks_ += hlle;
   recon_fallbacks_ += recon;
   sec_flux_ += cpu_seconds() - t0;
@@ -325,6 +342,8 @@ void Voronoi<Dim>::open_steps(Tick now, bool interval_start) {
   for (int k = 0; k < na; ++k) {
     const int i = int(active_[k]);
     for (int e = m.cell_begin[i]; e < m.cell_begin[i + 1]; ++e) dtl[i] = std::min(dtl[i], sweep_dt(i, e, i));
+    // explicit diffusion: the global step's C dx^2 / D (prepare_step) at the cell's own diameter
+    if (diffusion_) dtl[i] = std::min(dtl[i], diffusion_dt(fx_, 2 * cell_radius<Dim>(m.volume[i]), Dim));
     if (set_.mixed_bins > 0) {  // test device: the k-th of mixed_bins + 1 slabs along x divides its limit by 2^k
       const double f = (set_.mixed_bins + 1) * (r_[i][0] - scene_.box.lo[0]) / scene_.box.length(0);
       dtl[i] = std::ldexp(dtl[i], -std::clamp(int(std::floor(f)), 0, set_.mixed_bins));

@@ -269,6 +269,10 @@ class Voronoi final : public MovingMeshSolver {
   bool diffusion_ = false;
   double nu_ = 0, chi_ = 0, sec_diffusion_ = 0;
   void diffuse(double dt);
+  void diffusive_flux(const Face& f, const std::vector<double>& rho, const std::vector<Vec3>& v,
+                      const std::vector<double>& P, const std::vector<Vec3>& centroid, Vec3& mom, double& en) const;
+  std::vector<Vec3> fdp_;  // individual steps: a block's diffusive face fluxes (half_fluxes)
+  std::vector<double> fde_;
   void gravity_source(double weight, const std::vector<double>& m, const std::vector<Vec3>& v, bool use_p);
 
   // timestep=individual (moving_mesh_bins.hpp). Per cell, the state of the start of its current step

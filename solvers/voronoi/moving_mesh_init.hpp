@@ -68,10 +68,6 @@ void Voronoi<Dim>::init_elements(const Scene& scene, const Settings& s, const El
       qs_[i] = qm_[i] * (scene.effect_params.scalar->uniform ? *scene.effect_params.scalar->uniform
                                                              : scene.initial->scalar(cells.x[i]));
   }
-  if (individual() && diffusion_)
-    throw ConfigError("command line", "opt.timestep",
-                      "timestep=global with the effects viscosity and conduction (voronoi's individual time steps "
-                      "support hydro, gravity.uniform and scalar so far)");
   if (individual() && set_.predict_frame != PredictFrame::cell)
     throw ConfigError("command line", "opt.predict_frame", "cell with timestep=individual");
   tl_ = TimeLine{};

@@ -12,14 +12,14 @@
 //  - tick_mesh=local (each tick triangulates the active cells' neighbourhoods only) gives the whole
 //    mesh's faces bit for bit, in 2D and 3D: the same run.
 //  - Results do not depend on the thread count; a restart is bit-identical to an uninterrupted run
-//    (2D, and 3D with the local mesh).
+//    (2D, and 3D with the local mesh), also from a checkpoint at an output.
+//  - The effects (scalar, gravity, viscosity and conduction): at the tests below.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
 
 #include "harness/runner.hpp"
-#include "problems/vocabulary/errors.hpp"
 #include "tests/support/snapshot_checks.hpp"
 #include "tests/support/solvers.hpp"
 #include "tests/support/threads_check.hpp"
@@ -176,8 +176,48 @@ TEST(VoronoiIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_sync");
 }
 
-TEST(VoronoiIndividualSteps, DiffusionIsRefused) {
-  EXPECT_THROW(run(request("voronoi", "shear_wave", 32, {"timestep=individual"})), ConfigError);
+// Viscosity and conduction with individual steps: each face's Navier-Stokes flux (moving_mesh_effects.hpp
+// diffusive_flux) in the same two halves as its hydro flux, from the same states, the centroids of the
+// tick and the gradients of the steps' starts, into both cells' accumulators; each cell's bin within
+// C dx^2 / D at its own diameter. Unsplit, where the global step splits the operators after the step.
+// Measured 2026-12-25: shear_wave 128 (scene's nu, t = 1): +8.5e-6 in two slabs of bins, -2.2e-5 in
+// one, -1.3e-4 with global steps; with nu x8 to t = 1/8 (the diffusion limit sets the bins) +8.8e-6,
+// and -41 (energy error 109) without the diffusion limit in the bins.
+TEST(VoronoiIndividualStepsDiffusion, ShearWaveInMixedBinsDecaysAtTheViscousRate) {
+  const RunResult r = run(request(
+      "voronoi", "shear_wave", 128, {"timestep=individual", "mixed_bins=1"},
+      {"effect_parameters={\"viscosity\":{\"nu\":0.2026423672846756}}", "t_end=0.125", "outputs=[0.0625, 0.125]"}));
+  ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
+  int occupied = 0;
+  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
+  EXPECT_GE(occupied, 2);
+  const double e = metric(r, "shear_wave_decay_rel_err");
+  ::testing::Test::RecordProperty("decay_rel_err", std::to_string(e));
+  EXPECT_LE(std::abs(e), 0.01);
+  EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3);  // it decayed: the bound is not met trivially
+  EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
+}
+
+// Mass, momentum and energy conserved to round-off with both effects in mixed bins (as the global
+// step, tests/effects); a restart is bit-identical, also at an output.
+TEST(VoronoiIndividualStepsDiffusion, ViscosityAndConductionConserveInMixedBins) {
+  const std::vector<std::string> sets = {
+      "effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}", "initial.delta_rho=1",
+      "t_end=0.5"};
+  const RunResult r =
+      run(request("voronoi", "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, sets));
+  ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
+  EXPECT_LT(metric(r, "mass_rel_err"), 1e-13);
+  EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
+  EXPECT_LT(metric(r, "momentum_err"), 1e-13);
+  ASSERT_EQ(r.results["effects"].size(), 4u);  // hydro, scalar, viscosity, conduction
+  std::vector<std::string> short_sets = sets;
+  short_sets.back() = "t_end=0.1";
+  short_sets.push_back("outputs=[0.05, 0.1]");
+  RunRequest base =
+      request("voronoi", "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, short_sets);
+  testing_support::expect_restart_bit_identical(base, 30, "voronoi_bins_diffusion");
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_diffusion_sync");
 }
 
 // Uniform gravity with individual steps: each cell's source over its own step, weighed as the global

@@ -61,7 +61,8 @@ const OptionTable<Settings>& option_table() {
         "global: every particle on the smallest CFL step; individual: power-of-two time bins on an "
         "integer timeline with KDK kicks per bin (Springel 2005, GADGET-2), inactive particles drifted and "
         "predicted, the limiter and wake-up of Saitoh & Makino 2009 (steps within limiter_ratio of a neighbour's); "
-        "outputs synchronise (solvers/common/time_bins.hpp). Hydro and scalar only so far");
+        "outputs synchronise (solvers/common/time_bins.hpp); viscosity and conduction enter each pair's "
+        "share (exchanged on the pair's step), gravity the rates and the drift, the frozen layer is held");
     o.boolean("timestep_limiter", &Settings::timestep_limiter,
               "timestep=individual: the limiter (no step above limiter_ratio times a neighbour's) and the wake-up of a "
               "neighbour of a particle that takes a much smaller step (Saitoh & Makino 2009; Durier & Dalla "

@@ -61,7 +61,8 @@ const OptionTable<Settings>& option_table() {
              "global: every cell on the smallest step; individual: power-of-two time bins on an integer timeline "
              "(solvers/common/time_bins.hpp), each face's flux integrated over the smaller of its two cells' steps "
              "and applied to both (mass, momentum and energy conserved exactly), inactive cells' primitives "
-             "predicted from their last gradients (Springel 2010 §7; moving_mesh_bins.hpp). Hydro only so far; 3D "
+             "predicted from their last gradients (Springel 2010 §7; moving_mesh_bins.hpp); the tracer and the "
+             "viscous and conductive fluxes go with each face's halves, gravity's source over each cell's step; 3D "
              "blasts need shaping_sound_speed=coldest (docs/voronoi.md)");
     o.boolean("timestep_limiter", &Settings::timestep_limiter,
               "timestep=individual: the limiter (no step above 4x a neighbour's) and the wake-up of a neighbour of a "

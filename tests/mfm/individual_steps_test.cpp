@@ -259,6 +259,8 @@ TEST_P(MeshlessIndividualSteps, HydrostaticBoxStaysAtRest) {
   RunRequest base =
       request(GetParam(), "rayleigh_taylor", 16, {"timestep=individual"}, {"t_end=0.2", "outputs=[0.1, 0.2]"});
   testing_support::expect_restart_bit_identical(base, 20, std::string("meshless_bins_gravity_") + GetParam());
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput,
+                                                std::string("meshless_bins_gravity_sync_") + GetParam());
 }
 
 // Viscosity with individual steps: each pair's viscous flux goes with its hydro flux, once, over the
@@ -304,6 +306,8 @@ TEST_P(MeshlessIndividualSteps, ViscosityAndConductionConserveInMixedBins) {
   RunRequest base =
       request(GetParam(), "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, short_sets);
   testing_support::expect_restart_bit_identical(base, 30, std::string("meshless_bins_diffusion_") + GetParam());
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput,
+                                                std::string("meshless_bins_diffusion_sync_") + GetParam());
 }
 
 // MFV's scalar with individual steps: each pair's tracer amount is its mass amount times the donor's
@@ -337,6 +341,7 @@ TEST(MeshlessIndividualStepsScalar, MfvTracerConservesAndMixesInMixedBins) {
   RunRequest base = request("mfv", "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
                             {"t_end=0.1", "outputs=[0.05, 0.1]"});
   testing_support::expect_restart_bit_identical(base, 30, "meshless_bins_tracer_mfv");
+  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "meshless_bins_tracer_mfv_sync");
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, MeshlessIndividualSteps, ::testing::Values("mfm", "mfv"));

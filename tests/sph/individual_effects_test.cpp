@@ -150,14 +150,17 @@ TEST_P(SphIndividualEffects, RestartThroughTheEffectsIsBitIdentical) {
   std::vector<std::string> sets = {"initial.delta_rho=1",
                                    "effect_parameters={\"viscosity\":{\"nu\":1e-3},\"conduction\":{\"chi\":1e-3}}",
                                    "t_end=0.1", "outputs=[0.05, 0.1]"};
-  testing_support::expect_restart_bit_identical(
-      request("sph", "kelvin_helmholtz_lecoanet", 16, {formulation(), "timestep=individual", "mixed_bins=2"}, sets), 30,
-      std::string("sph_bins_diffusion_") + GetParam());
+  const RunRequest diffusion =
+      request("sph", "kelvin_helmholtz_lecoanet", 16, {formulation(), "timestep=individual", "mixed_bins=2"}, sets);
+  testing_support::expect_restart_bit_identical(diffusion, 30, std::string("sph_bins_diffusion_") + GetParam());
+  testing_support::expect_restart_bit_identical(diffusion, testing_support::kAtFirstOutput,
+                                                std::string("sph_bins_diffusion_sync_") + GetParam());
   // gravity and the frozen layer (its list comes from the set-up, its state from the checkpoint)
-  testing_support::expect_restart_bit_identical(
-      request("sph", "rayleigh_taylor", 16, {formulation(), "timestep=individual"},
-              {"t_end=0.2", "outputs=[0.1, 0.2]"}),
-      20, std::string("sph_bins_gravity_") + GetParam());
+  const RunRequest gravity = request("sph", "rayleigh_taylor", 16, {formulation(), "timestep=individual"},
+                                     {"t_end=0.2", "outputs=[0.1, 0.2]"});
+  testing_support::expect_restart_bit_identical(gravity, 20, std::string("sph_bins_gravity_") + GetParam());
+  testing_support::expect_restart_bit_identical(gravity, testing_support::kAtFirstOutput,
+                                                std::string("sph_bins_gravity_sync_") + GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Formulations, SphIndividualEffects, ::testing::Values("psph", "tsph"));

@@ -50,6 +50,7 @@ void ParticleBase::start_effects(const Scene& scene) {
   diffusion_ = fx_.viscosity || fx_.conduction;
   scalar_ = fx_.scalar.has_value();
   sec_gravity_ = sec_scalar_ = sec_diffusion_ = 0;
+  if (diffusion_) pair_diffusion_clock_.reserve();
   frozen_.clear();
 }
 

@@ -24,6 +24,7 @@
 #include "solvers/common/kernels.hpp"
 #include "solvers/common/neighbours.hpp"
 #include "solvers/common/pair_lists.hpp"
+#include "solvers/common/thread_seconds.hpp"
 #include "solvers/solver.hpp"
 #include "solvers/step_clock.hpp"
 
@@ -121,6 +122,14 @@ class ParticleBase : public Solver {
   bool scalar_ = false, diffusion_ = false;
   std::vector<double> c_;  // scalar concentrations
   double sec_gravity_ = 0, sec_scalar_ = 0, sec_diffusion_ = 0;
+  // the diffusion pair terms where individual steps evaluate them inside the hydro pair loop: their
+  // seconds, taken out of that loop's phase into sec_diffusion_ (take_pair_diffusion_seconds)
+  mutable ThreadSeconds pair_diffusion_clock_;
+  double take_pair_diffusion_seconds() {
+    const double s = pair_diffusion_clock_.take();
+    sec_diffusion_ += s;
+    return s;
+  }
 };
 
 }  // namespace hb

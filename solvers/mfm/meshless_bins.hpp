@@ -398,6 +398,7 @@ void Meshless<Dim>::open_steps(Tick now, bool interval_start) {
   sec_gradients_ += c2 - c1;
   active_fluxes(now);
   sec_fluxes_ += cpu_seconds() - c2;
+  if (diffusion_) sec_fluxes_ -= take_pair_diffusion_seconds();
 }
 
 template <int Dim>

@@ -161,7 +161,7 @@ void Meshless<Dim>::active_fluxes(Tick now) {
     if (diffusion_ && !mirror) {  // viscosity, conduction: the same pair, records and step (walls adiabatic)
       std::array<double, Dim> mom;
       double en;
-      diffusion_flux(pa, *pb, code, mom, en);  // into o: the amount leaves o
+      pair_diffusion_clock_.time([&] { diffusion_flux(pa, *pb, code, mom, en); });  // into o: the amount leaves o
       for (int a = 0; a < Dim; ++a) amt[1 + a] -= dt * mom[a];
       amt[Dim + 1] -= dt * en;
     }

@@ -361,6 +361,7 @@ double Sph<Dim>::advance_individual(double t_stop) {
   }
   const double c3 = cpu_seconds();
   sec_forces_ += c3 - c2;
+  if (diffusion_in_pairs_) sec_forces_ -= take_pair_diffusion_seconds();
   close_and_reopen(now, now == TimeLine::kTicks);
   ++steps_;
   updates_ += std::int64_t(na);
@@ -368,6 +369,7 @@ double Sph<Dim>::advance_individual(double t_stop) {
   dt_next_ = now == TimeLine::kTicks ? t_ - t_prev : tl_.span(now, bins_.next_tick());
   if (now == TimeLine::kTicks) ++sync_points_;
   sec_update_ += cpu_seconds() - c3;
+  if (diffusion_in_pairs_) sec_update_ -= take_pair_diffusion_seconds();  // the opening kicks' pairs
   health_check();
   return t_;
 }

@@ -121,7 +121,7 @@ typename Sph<Dim>::PairSeen Sph<Dim>::pair_seen_from(std::size_t i, NeighbourEnt
     out.ej = r.eA;
     out.vsig = r.vsig;
   }
-  if (diffusion_in_pairs_) add_diffusion(i, j, d, code, pos, w, out);
+  if (diffusion_in_pairs_) pair_diffusion_clock_.time([&] { add_diffusion(i, j, d, code, pos, w, out); });
   return PairSeen::pair;
 }
 

@@ -55,6 +55,7 @@ void Sph<Dim>::init(const Scene& scene, const SolverOptions&) {
   update_alpha(0, ws_);
   forces(x_, ws_);
   if (gravity_ || diffusion_) effect_rates(x_, ws_);
+  if (diffusion_in_pairs_) pair_diffusion_clock_.take();  // the set-up's pairs: its time is the set-up's
   dt_next_ = next_dt();
   if (!(dt_next_ >= dt_floor_)) fail(0, "dt", dt_next_);
 }

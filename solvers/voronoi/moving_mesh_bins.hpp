@@ -173,6 +173,7 @@ void Voronoi<Dim>::half_fluxes(Tick now, bool closing) {
     }
   }
   sec_diffusion_ += t_diff;
+  sec_flux_ -= t_diff;  // counted apart (the phase's clock below includes it)
   hlle_fallbacks_ += hlle;
   recon_fallbacks_ += recon;
   sec_flux_ += cpu_seconds() - t0;

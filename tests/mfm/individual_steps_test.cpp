@@ -284,6 +284,9 @@ TEST_P(MeshlessIndividualSteps, ViscousShearWaveInMixedBinsDecaysAtTheViscousRat
   EXPECT_LE(summary(r, "mass_rel_err"), 1e-14);
   EXPECT_LE(summary(r, "energy_rel_err"), 1e-13);
   EXPECT_LE(summary(r, "momentum_err"), 1e-13);
+  // the diffusion's seconds, evaluated within the pairs' Riemann fluxes, are reported apart (sampled)
+  ASSERT_EQ(r.results["effects"].size(), 2u);
+  EXPECT_GT(r.results["effects"][1]["cpu_seconds"].get<double>(), 0);
 }
 
 // Viscosity and conduction on a sheared, stratified flow (kelvin_helmholtz_lecoanet with a density

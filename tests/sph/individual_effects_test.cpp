@@ -125,6 +125,9 @@ TEST(SphIndividualViscosity, ShearWaveInMixedBinsDecaysAtTheViscousRate) {
   EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3);  // it decayed: the bound is not met trivially
   EXPECT_LE(metric(r, "momentum_err"), 1e-13);
   EXPECT_LE(metric(r, "energy_rel_err"), 1e-9);
+  // the diffusion pairs' seconds, evaluated within the hydro pairs, are reported apart (sampled)
+  ASSERT_EQ(r.results["effects"].size(), 2u);
+  EXPECT_GT(r.results["effects"][1]["cpu_seconds"].get<double>(), 0);
 }
 
 TEST_P(SphIndividualEffects, ViscosityAndConductionConserveInMixedBins) {

@@ -196,6 +196,8 @@ TEST(VoronoiIndividualStepsDiffusion, ShearWaveInMixedBinsDecaysAtTheViscousRate
   EXPECT_LE(std::abs(e), 0.01);
   EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3);  // it decayed: the bound is not met trivially
   EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
+  ASSERT_EQ(r.results["effects"].size(), 2u);
+  EXPECT_GT(r.results["effects"][1]["cpu_seconds"].get<double>(), 0);
 }
 
 // Mass, momentum and energy conserved to round-off with both effects in mixed bins (as the global

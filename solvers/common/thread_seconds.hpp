@@ -34,7 +34,12 @@ class ThreadSeconds {
   static constexpr unsigned kEvery = 64;
   template <class Work>
   void time(Work&& work) {
-    Slot& slot = slots_[std::size_t(omp_get_thread_num())];
+    const std::size_t t = std::size_t(omp_get_thread_num());
+    if (t >= slots_.size()) {  // more threads than at reserve (a test that raises the count): untimed
+      work();
+      return;
+    }
+    Slot& slot = slots_[t];
     if (++slot.count % kEvery != 0) {
       work();
       return;

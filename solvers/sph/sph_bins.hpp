@@ -354,13 +354,16 @@ double Sph<Dim>::advance_individual(double t_stop) {
     for (std::size_t k = 0; k < na; ++k)
       force_on(active_[k], x_, ws_, al_.nb.data() + al_.off[k], al_.nb.data() + al_.off[k + 1], kernel, pp);
   }
+  double c3 = cpu_seconds();
+  sec_forces_ += c3 - c2;
   if (gravity_) {  // g joins the active particles' rates: both half kicks and their prediction carry it
     const Vec3 g = gravity_->g;
     for (std::uint32_t i : active_)
       for (int a = 0; a < Dim; ++a) acc_[i][a] += g[a];
+    const double c = cpu_seconds();
+    sec_gravity_ += c - c3;
+    c3 = c;
   }
-  const double c3 = cpu_seconds();
-  sec_forces_ += c3 - c2;
   if (diffusion_in_pairs_) sec_forces_ -= take_pair_diffusion_seconds();
   close_and_reopen(now, now == TimeLine::kTicks);
   ++steps_;

@@ -19,6 +19,7 @@
 #include "solvers/cartesian/effects.hpp"
 #include "solvers/effects/effects.hpp"
 #include "solvers/sph/interactions.hpp"
+#include "tests/support/individual_checks.hpp"
 #include "tests/support/snapshot_checks.hpp"
 #include "tests/support/solvers.hpp"
 
@@ -572,12 +573,7 @@ TEST(Gravity, HydrostaticBoxStaysAtRestWithSph) {
     ::testing::Test::RecordProperty("hydrostatic_box_32_sph_" + f + "_vmax_over_cs", std::to_string(m));
     EXPECT_LE(m, 1e-2);
     EXPECT_LT(metric(r, "mass_rel_err"), 1e-14);
-    const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
-    std::int64_t held = 0;
-    for (std::size_t i = 0; i < b.size(); ++i) held += a.x[i][0] == b.x[i][0] && a.x[i][1] == b.x[i][1];
-    const std::int64_t frozen = r.results["counters"]["frozen_particles"].get<std::int64_t>();
-    EXPECT_GT(frozen, 0);
-    EXPECT_EQ(held, frozen);  // exactly the wall layers are held, every other particle moved
+    testing_support::expect_frozen_layer_held(r);
   }
 }
 

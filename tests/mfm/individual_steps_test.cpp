@@ -32,6 +32,7 @@
 
 #include "harness/runner.hpp"
 #include "problems/vocabulary/errors.hpp"
+#include "tests/support/individual_checks.hpp"
 #include "tests/support/snapshot_checks.hpp"
 #include "tests/support/solvers.hpp"
 #include "tests/support/threads_check.hpp"
@@ -152,9 +153,7 @@ TEST_P(MeshlessIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {
     const RunResult r = run(request(GetParam(), "sound_wave_2d", 32, {"timestep=" + ts, "mixed_bins=3"}));
     EXPECT_EQ(r.status, "completed");
     if (ts == "individual") {
-      int occupied = 0;
-      for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
-      EXPECT_GE(occupied, 3);
+      EXPECT_GE(testing_support::occupied_bins(r), 3);
     }
     return summary(r, "l1_density");
   };
@@ -274,19 +273,12 @@ TEST_P(MeshlessIndividualSteps, HydrostaticBoxStaysAtRest) {
 TEST_P(MeshlessIndividualSteps, ViscousShearWaveInMixedBinsDecaysAtTheViscousRate) {
   const RunResult r = run(request(GetParam(), "shear_wave", 64, {"timestep=individual", "mixed_bins=2"}));
   ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
-  int occupied = 0;
-  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
-  EXPECT_GE(occupied, 2);
-  const double e = summary(r, "shear_wave_decay_rel_err");
-  ::testing::Test::RecordProperty("decay_rel_err", std::to_string(e));
-  EXPECT_LE(std::abs(e), 0.01);
-  EXPECT_LT(summary(r, "shear_wave_amplitude"), 0.5e-3);  // it decayed: the bound is not met trivially
+  EXPECT_GE(testing_support::occupied_bins(r), 2);
+  // the decay, and the diffusion's seconds (evaluated within the pairs' Riemann fluxes) reported apart
+  testing_support::expect_viscous_decay(r);
   EXPECT_LE(summary(r, "mass_rel_err"), 1e-14);
   EXPECT_LE(summary(r, "energy_rel_err"), 1e-13);
   EXPECT_LE(summary(r, "momentum_err"), 1e-13);
-  // the diffusion's seconds, evaluated within the pairs' Riemann fluxes, are reported apart (sampled)
-  ASSERT_EQ(r.results["effects"].size(), 2u);
-  EXPECT_GT(r.results["effects"][1]["cpu_seconds"].get<double>(), 0);
 }
 
 // Viscosity and conduction on a sheared, stratified flow (kelvin_helmholtz_lecoanet with a density
@@ -318,29 +310,12 @@ TEST_P(MeshlessIndividualSteps, ViscosityAndConductionConserveInMixedBins) {
 // applied when their steps close. In mixed bins (mixed_bins=2): a uniform tracer stays uniform to
 // round-off; the KHI tracer's mass sum m c is conserved to round-off, c stays in [0, 1] and the mixed
 // volume grows; a restart is bit-identical (the accumulated tracer is checkpointed).
-RunResult mfv_tracer_run(std::vector<std::string> sets, int n) {
-  RunRequest r = request("mfv", "kelvin_helmholtz", n, {"timestep=individual", "mixed_bins=2"}, std::move(sets));
-  r.keep_snapshots_in_memory = true;
-  RunResult res = run(r);
-  EXPECT_EQ(res.status, "completed") << res.results["failure"].dump();
-  return res;
-}
-
 TEST(MeshlessIndividualStepsScalar, MfvUniformTracerStaysUniformInMixedBins) {
-  const RunResult r = mfv_tracer_run(
-      {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}", "t_end=0.5"}, 16);
-  const Snapshot& s = r.snapshots.back();
-  ASSERT_EQ(s.scalar.size(), s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) ASSERT_NEAR(s.scalar[i], 0.3, 1e-14) << i;
+  testing_support::expect_uniform_tracer_stays_uniform("mfv");
 }
 
 TEST(MeshlessIndividualStepsScalar, MfvTracerConservesAndMixesInMixedBins) {
-  const RunResult r =
-      mfv_tracer_run({"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"}, 32);
-  testing_support::expect_tracer_conserved(r.snapshots.front(), r.snapshots.back());
-  const double early = metric(r, "mixed_volume_fraction", 0.5), late = metric(r, "mixed_volume_fraction", 2.1);
-  ::testing::Test::RecordProperty("mixed_volume_fraction_end", std::to_string(late));
-  EXPECT_GT(late, early);
+  testing_support::expect_tracer_mixes("mfv");
   RunRequest base = request("mfv", "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
                             {"t_end=0.1", "outputs=[0.05, 0.1]"});
   testing_support::expect_restart_bit_identical(base, 30, "meshless_bins_tracer_mfv");

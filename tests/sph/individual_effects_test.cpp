@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "harness/runner.hpp"
+#include "tests/support/individual_checks.hpp"
 #include "tests/support/snapshot_checks.hpp"
 #include "tests/support/solvers.hpp"
 
@@ -98,12 +99,7 @@ TEST_P(SphIndividualEffects, HydrostaticBoxStaysAtRest) {
   ::testing::Test::RecordProperty("hydrostatic_box_32_vmax_over_cs", std::to_string(m));
   EXPECT_LE(m, 1e-2);
   EXPECT_LT(metric(r, "mass_rel_err"), 1e-14);
-  const Snapshot &a = r.snapshots.front(), &b = r.snapshots.back();
-  std::int64_t held = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) held += a.x[i][0] == b.x[i][0] && a.x[i][1] == b.x[i][1];
-  const std::int64_t frozen = r.results["counters"]["frozen_particles"].get<std::int64_t>();
-  EXPECT_GT(frozen, 0);
-  EXPECT_EQ(held, frozen);  // exactly the wall layers are held
+  testing_support::expect_frozen_layer_held(r);
 }
 
 // At 128 particles per wavelength with Wendland C4, as the global test (tests/effects; at 64 the SPH
@@ -116,18 +112,11 @@ TEST(SphIndividualViscosity, ShearWaveInMixedBinsDecaysAtTheViscousRate) {
       "sph", "shear_wave", 128, {"timestep=individual", "mixed_bins=1", "kernel=wendland_c4"},
       {"effect_parameters={\"viscosity\":{\"nu\":0.2026423672846756}}", "t_end=0.125", "outputs=[0.0625, 0.125]"}));
   ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
-  int occupied = 0;
-  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
-  EXPECT_GE(occupied, 2);
-  const double e = metric(r, "shear_wave_decay_rel_err");
-  ::testing::Test::RecordProperty("decay_rel_err", std::to_string(e));
-  EXPECT_LE(std::abs(e), 0.01);
-  EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3);  // it decayed: the bound is not met trivially
+  EXPECT_GE(testing_support::occupied_bins(r), 2);
+  // the decay, and the diffusion pairs' seconds (evaluated within the hydro pairs) reported apart
+  testing_support::expect_viscous_decay(r);
   EXPECT_LE(metric(r, "momentum_err"), 1e-13);
   EXPECT_LE(metric(r, "energy_rel_err"), 1e-9);
-  // the diffusion pairs' seconds, evaluated within the hydro pairs, are reported apart (sampled)
-  ASSERT_EQ(r.results["effects"].size(), 2u);
-  EXPECT_GT(r.results["effects"][1]["cpu_seconds"].get<double>(), 0);
 }
 
 TEST_P(SphIndividualEffects, ViscosityAndConductionConserveInMixedBins) {

@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "harness/runner.hpp"
+#include "tests/support/individual_checks.hpp"
 #include "tests/support/snapshot_checks.hpp"
 #include "tests/support/solvers.hpp"
 #include "tests/support/threads_check.hpp"
@@ -141,9 +142,7 @@ TEST(VoronoiIndividualSteps, SoundWaveInMixedBinsKeepsItsAccuracy) {
   auto l1 = [&](const std::string& ts) {
     const RunResult r = completed(request("voronoi", "sound_wave_2d", 32, {"timestep=" + ts, "mixed_bins=3"}));
     if (ts == "individual") {
-      int occupied = 0;
-      for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
-      EXPECT_GE(occupied, 3);
+      EXPECT_GE(testing_support::occupied_bins(r), 3);
     }
     return summary(r, "l1_density");
   };
@@ -188,16 +187,9 @@ TEST(VoronoiIndividualStepsDiffusion, ShearWaveInMixedBinsDecaysAtTheViscousRate
       "voronoi", "shear_wave", 128, {"timestep=individual", "mixed_bins=1"},
       {"effect_parameters={\"viscosity\":{\"nu\":0.2026423672846756}}", "t_end=0.125", "outputs=[0.0625, 0.125]"}));
   ASSERT_EQ(r.status, "completed") << r.results["failure"].dump();
-  int occupied = 0;
-  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
-  EXPECT_GE(occupied, 2);
-  const double e = metric(r, "shear_wave_decay_rel_err");
-  ::testing::Test::RecordProperty("decay_rel_err", std::to_string(e));
-  EXPECT_LE(std::abs(e), 0.01);
-  EXPECT_LT(metric(r, "shear_wave_amplitude"), 0.5e-3);  // it decayed: the bound is not met trivially
+  EXPECT_GE(testing_support::occupied_bins(r), 2);
+  testing_support::expect_viscous_decay(r);
   EXPECT_LT(metric(r, "energy_rel_err"), 1e-13);
-  ASSERT_EQ(r.results["effects"].size(), 2u);
-  EXPECT_GT(r.results["effects"][1]["cpu_seconds"].get<double>(), 0);
 }
 
 // Mass, momentum and energy conserved to round-off with both effects in mixed bins (as the global
@@ -246,7 +238,7 @@ Fall free_fall(std::vector<std::string> opts) {
   EXPECT_EQ(res.status, "completed") << res.results["failure"].dump();
   Fall f;
   if (res.snapshots.empty()) return f;
-  for (const auto& b : res.results["outputs"].back()["time_bins"]) f.occupied += b.get<std::int64_t>() > 0;
+  f.occupied = testing_support::occupied_bins(res);
   const Snapshot& s = res.snapshots.back();
   long double p[2] = {0, 0}, M = 0;
   const double exact[2] = {0.3 * 0.5, -0.5 * 0.5};
@@ -290,9 +282,7 @@ TEST(VoronoiIndividualStepsGravity, HydrostaticBoxStaysAtRest) {
   ::testing::Test::RecordProperty("hydrostatic_box_32_vmax_over_cs", std::to_string(m));
   EXPECT_LE(m, 1e-3);
   EXPECT_LT(metric(r, "mass_rel_err"), 1e-14);
-  int occupied = 0;
-  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
-  EXPECT_GE(occupied, 2);  // the bins are mixed: the wall cells' images cross bins
+  EXPECT_GE(testing_support::occupied_bins(r), 2);  // the bins are mixed: the wall cells' images cross bins
   RunRequest base =
       request("voronoi", "rayleigh_taylor", 16, {"timestep=individual"}, {"t_end=0.2", "outputs=[0.1, 0.2]"});
   testing_support::expect_restart_bit_identical(base, 20, "voronoi_bins_gravity");
@@ -305,32 +295,12 @@ TEST(VoronoiIndividualStepsGravity, HydrostaticBoxStaysAtRest) {
 // tracer's mass sum m c is conserved to round-off, c stays in [0, 1] and the mixed volume grows
 // (measured at 32, t = 2.1: 0.2526 in mixed bins, 0.2522 with the plain bins, 0.2527 with global
 // steps); a restart is bit-identical (the accumulated tracer is checkpointed).
-RunResult tracer_run(std::vector<std::string> sets, int n) {
-  RunRequest r = request("voronoi", "kelvin_helmholtz", n, {"timestep=individual", "mixed_bins=2"}, std::move(sets));
-  r.keep_snapshots_in_memory = true;
-  RunResult res = run(r);
-  EXPECT_EQ(res.status, "completed") << res.results["failure"].dump();
-  return res;
-}
-
 TEST(VoronoiIndividualStepsScalar, UniformTracerStaysUniformInMixedBins) {
-  const RunResult r = tracer_run(
-      {"effects=[\"hydro\",\"scalar\"]", "effect_parameters={\"scalar\":{\"uniform\":0.3}}", "t_end=0.5"}, 16);
-  const Snapshot& s = r.snapshots.back();
-  ASSERT_EQ(s.scalar.size(), s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) ASSERT_NEAR(s.scalar[i], 0.3, 1e-14) << i;
+  testing_support::expect_uniform_tracer_stays_uniform("voronoi");
 }
 
 TEST(VoronoiIndividualStepsScalar, TracerConservesAndMixesInMixedBins) {
-  const RunResult r =
-      tracer_run({"effects=[\"hydro\",\"scalar\"]", "metrics=[\"mixed_volume_fraction\"]", "t_end=2.1"}, 32);
-  int occupied = 0;
-  for (const auto& b : r.results["outputs"].back()["time_bins"]) occupied += b.get<std::int64_t>() > 0;
-  EXPECT_GE(occupied, 3);
-  testing_support::expect_tracer_conserved(r.snapshots.front(), r.snapshots.back());
-  const double early = metric(r, "mixed_volume_fraction", 0.5), late = metric(r, "mixed_volume_fraction", 2.1);
-  ::testing::Test::RecordProperty("mixed_volume_fraction_end", std::to_string(late));
-  EXPECT_GT(late, early);
+  testing_support::expect_tracer_mixes("voronoi");
   RunRequest base = request("voronoi", "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
                             {"t_end=0.1", "outputs=[0.05, 0.1]"});
   testing_support::expect_restart_bit_identical(base, 30, "voronoi_bins_tracer");

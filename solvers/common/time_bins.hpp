@@ -18,6 +18,8 @@
 // Everything is integer arithmetic on ticks or exact doubles (a tick count below 2^53 converts
 // exactly), so the schedule is bit-reproducible, independent of the thread count, and restartable.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,6 +44,15 @@ class TimeLine {
 
   // A new interval from t_begin to t_end (> t_begin), at its tick 0.
   void start(double t_begin, double t_end);
+  // The end of a new interval from t toward the next output t_stop, for elements whose smallest step
+  // limit is dt_min: t_stop, unless that is more than 2^kSpanSteps such steps away (a driver that asks
+  // for a far stop, advance(1e30)), where the interval's finest step could not hold dt_min; then the
+  // interval ends there, a synchronisation point short of t_stop. Real runs never reach the cap
+  // (2^40 = 1.1e12 steps to the next output), so their intervals stay the outputs'.
+  static constexpr int kSpanSteps = 40;
+  static double interval_end(double t, double t_stop, double dt_min) {
+    return dt_min > 0 && std::isfinite(dt_min) ? std::min(t_stop, t + std::ldexp(dt_min, kSpanSteps)) : t_stop;
+  }
   bool started() const { return t_end_ > t_begin_; }
   // At the end of the interval (or not yet started): every element is synchronised.
   bool at_end() const { return now_ == kTicks; }

@@ -407,7 +407,10 @@ double Meshless<Dim>::advance_individual(double t_stop) {
   const double c0 = cpu_seconds();
   if (!tl_.started() || tl_.at_end()) {
     // a new interval: every particle starts a step at its tick 0
-    tl_.start(t_, t_stop);
+    if (ws_.vsig.size() != n) throw std::logic_error("mfm: signal speeds out of step with the particles");
+    double dt_min = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) dt_min = std::min(dt_min, dt_limit(i));
+    tl_.start(t_, TimeLine::interval_end(t_, t_stop, dt_min));
     bins_.resize(n);
     acc_.assign(n, Cons{});
     if (mfv_tracer()) acc_tracer_.assign(n, 0.0);
@@ -416,7 +419,6 @@ double Meshless<Dim>::advance_individual(double t_stop) {
     for (std::size_t i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a) vdrift_[i][a] = a < Dim ? p_[i][a] / m_[i] : 0.0;
     for (const std::uint32_t f : frozen_) vdrift_[f] = Vec3{0, 0, 0};  // held where it is
-    if (ws_.vsig.size() != n) throw std::logic_error("mfm: signal speeds out of step with the particles");
     active_.resize(n);
     for (std::size_t i = 0; i < n; ++i) active_[i] = std::uint32_t(i);
     is_active_.assign(n, 1);
@@ -426,8 +428,8 @@ double Meshless<Dim>::advance_individual(double t_stop) {
     open_steps(0, true);
     updates_ += std::int64_t(n);
     active_updates_ += std::int64_t(n);
-  } else if (t_stop != tl_.t_end()) {
-    throw std::logic_error("mfm: the end of a time-bin interval moved while the particles are out of step");
+  } else if (t_stop < tl_.t_end()) {  // a later stop is fine: the interval ends short of it
+    throw std::logic_error("mfm: the next output moved before the end of the time-bin interval");
   }
   const double c1 = cpu_seconds();
   // the wall layer's flags, from frozen_ (kept by the set-up, a restart and the outflow's removals)

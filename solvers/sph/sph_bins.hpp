@@ -282,10 +282,12 @@ template <int Dim>
 double Sph<Dim>::advance_individual(double t_stop) {
   if (!(t_ < t_stop)) return t_;
   if (!tl_.started() || tl_.at_end()) {
-    tl_.start(t_, t_stop);
+    double dt_min = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < x_.size(); ++i) dt_min = std::min(dt_min, dt_limit(i));
+    tl_.start(t_, TimeLine::interval_end(t_, t_stop, dt_min));
     open_interval();
-  } else if (t_stop != tl_.t_end()) {
-    throw std::logic_error("sph: the end of a time-bin interval moved while the particles are out of step");
+  } else if (t_stop < tl_.t_end()) {  // a later stop is fine: the interval ends short of it
+    throw std::logic_error("sph: the next output moved before the end of the time-bin interval");
   }
   const std::size_t n = x_.size();
   const double c0 = cpu_seconds();

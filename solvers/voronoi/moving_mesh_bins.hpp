@@ -412,8 +412,11 @@ void Voronoi<Dim>::open_steps(Tick now, bool interval_start) {
 template <int Dim>
 double Voronoi<Dim>::advance_individual(double t_stop) {
   if (!tl_.started() || tl_.at_end()) {
-    // A new interval: every cell starts a step at its tick 0, on the mesh of now.
-    tl_.start(t_, t_stop);
+    // A new interval: every cell starts a step at its tick 0, on the mesh of now; bounded by the
+    // cells' signal steps (their Courant limits are at most those, time_bins.hpp interval_end).
+    double dt_min = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n_; ++i) dt_min = std::min(dt_min, signal_dt(i));
+    tl_.start(t_, TimeLine::interval_end(t_, t_stop, dt_min));
     const std::size_t n = std::size_t(n_);
     bins_.resize(n);
     for (auto* a : {&rhoS_, &PS_, &volS_, &am_, &ae_}) a->assign(n, 0.0);
@@ -426,8 +429,8 @@ double Voronoi<Dim>::advance_individual(double t_stop) {
     open_steps(0, true);
     updates_ += n_;
     active_updates_ += n_;
-  } else if (t_stop != tl_.t_end()) {
-    throw std::logic_error("voronoi: the end of a time-bin interval moved while the cells are out of step");
+  } else if (t_stop < tl_.t_end()) {  // a later stop is fine: the interval ends short of it
+    throw std::logic_error("voronoi: the next output moved before the end of the time-bin interval");
   }
   const Tick now0 = tl_.now(), now = bins_.next_tick();
   const double span = tl_.span(now0, now);

@@ -335,5 +335,14 @@ TEST(MeshlessIndividualStepsLimiter, WithoutItColdParticlesTakeTheBlastAtOnce) {
   ::testing::Test::RecordProperty("status_no_limiter", loose.status);
 }
 
+// A driver that asks for a far stop (advance(1e30), as the global-step conservation tests do): the
+// interval is capped at 2^40 of the smallest step (time_bins.hpp interval_end), so every call takes one
+// tick; before, the interval's finest step (1e30 / 2^51) was above every Courant step, and the run
+// stopped at its first step with dt below the timeline's (found with individual steps as the default).
+TEST(MeshlessIndividualStepsFarStop, AdvanceToAFarStopTakesOneTickPerCall) {
+  testing_support::expect_far_stop_runs("mfm", "gresho", 24);
+  testing_support::expect_far_stop_runs("mfv", "gresho", 24);
+}
+
 }  // namespace
 }  // namespace hb

@@ -157,5 +157,13 @@ TEST_P(SphIndividualEffects, RestartThroughTheEffectsIsBitIdentical) {
 
 INSTANTIATE_TEST_SUITE_P(Formulations, SphIndividualEffects, ::testing::Values("psph", "tsph"));
 
+// A driver that asks for a far stop (advance(1e30), as the global-step conservation tests do): the
+// interval is capped at 2^40 of the smallest step (time_bins.hpp interval_end), so every call takes one
+// tick; before, the interval's finest step (1e30 / 2^51) was above every Courant step, and the run
+// stopped at its first step with dt below the timeline's (found with individual steps as the default).
+TEST(SphIndividualStepsFarStop, AdvanceToAFarStopTakesOneTickPerCall) {
+  testing_support::expect_far_stop_runs("sph", "gresho", 24);
+}
+
 }  // namespace
 }  // namespace hb

@@ -6,7 +6,9 @@
 //  - expect_frozen_layer_held: exactly the frozen wall layer ends where it began;
 //  - mixed_bins_tracer_run: kelvin_helmholtz with the scalar in three slabs of bins (mixed_bins=2);
 //  - expect_uniform_tracer_stays_uniform: a uniform tracer (0.3) in those bins stays 0.3 to round-off;
-//  - expect_tracer_mixes: the KHI tracer conserved to round-off, within [0, 1], its mixed volume grown.
+//  - expect_tracer_mixes: the KHI tracer conserved to round-off, within [0, 1], its mixed volume grown;
+//  - expect_far_stop_runs: advance(1e30) with individual steps takes one tick per call (the interval is
+//    capped at 2^40 of the smallest step, time_bins.hpp interval_end).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,6 +78,21 @@ inline double expect_tracer_mixes(const std::string& solver) {
   ::testing::Test::RecordProperty("mixed_volume_fraction_end", std::to_string(late));
   EXPECT_GT(late, early);
   return late;
+}
+
+inline void expect_far_stop_runs(const std::string& solver, const std::string& scene_name, int n) {
+  const Scene scene = load(scene_name, n);
+  auto s = make(solver, scene, {"timestep=individual"});
+  const Snapshot a = s->view();
+  for (int k = 0; k < 40; ++k) s->advance(1e30);
+  EXPECT_EQ(s->stats().steps, 40) << solver;
+  EXPECT_GT(s->time(), 0) << solver;
+  EXPECT_LT(s->time(), 1e20) << solver;
+  // out of step (no synchronisation point yet) the accumulated fluxes are not in the view: its state
+  // is only checked to be a state
+  const Snapshot b = s->view();
+  ASSERT_EQ(b.size(), a.size());
+  for (std::size_t i = 0; i < b.size(); ++i) ASSERT_TRUE(b.rho[i] > 0 && b.P[i] > 0 && std::isfinite(b.v[i][0])) << i;
 }
 
 }  // namespace hb::testing_support

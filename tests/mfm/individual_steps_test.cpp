@@ -316,10 +316,7 @@ TEST(MeshlessIndividualStepsScalar, MfvUniformTracerStaysUniformInMixedBins) {
 
 TEST(MeshlessIndividualStepsScalar, MfvTracerConservesAndMixesInMixedBins) {
   testing_support::expect_tracer_mixes("mfv");
-  RunRequest base = request("mfv", "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
-                            {"t_end=0.1", "outputs=[0.05, 0.1]"});
-  testing_support::expect_restart_bit_identical(base, 30, "meshless_bins_tracer_mfv");
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "meshless_bins_tracer_mfv_sync");
+  testing_support::expect_tracer_restarts_bit_identical("mfv");
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, MeshlessIndividualSteps, ::testing::Values("mfm", "mfv"));

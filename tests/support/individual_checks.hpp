@@ -7,6 +7,7 @@
 //  - mixed_bins_tracer_run: kelvin_helmholtz with the scalar in three slabs of bins (mixed_bins=2);
 //  - expect_uniform_tracer_stays_uniform: a uniform tracer (0.3) in those bins stays 0.3 to round-off;
 //  - expect_tracer_mixes: the KHI tracer conserved to round-off, within [0, 1], its mixed volume grown;
+//  - expect_tracer_restarts_bit_identical: a restart of the tracer run, mid-interval and at an output;
 //  - expect_far_stop_runs: advance(1e30) with individual steps takes one tick per call (the interval is
 //    capped at 2^40 of the smallest step, time_bins.hpp interval_end).
 #include <gtest/gtest.h>
@@ -78,6 +79,15 @@ inline double expect_tracer_mixes(const std::string& solver) {
   ::testing::Test::RecordProperty("mixed_volume_fraction_end", std::to_string(late));
   EXPECT_GT(late, early);
   return late;
+}
+
+// kelvin_helmholtz_mixing 16 with its tracer in mixed bins, stopped mid-interval and at its first
+// output, then restarted: bit-identical (the accumulated tracer is checkpointed).
+inline void expect_tracer_restarts_bit_identical(const std::string& solver) {
+  const RunRequest base = request(solver, "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
+                                  {"t_end=0.1", "outputs=[0.05, 0.1]"});
+  expect_restart_bit_identical(base, 30, solver + "_bins_tracer");
+  expect_restart_bit_identical(base, kAtFirstOutput, solver + "_bins_tracer_sync");
 }
 
 inline void expect_far_stop_runs(const std::string& solver, const std::string& scene_name, int n) {

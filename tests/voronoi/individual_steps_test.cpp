@@ -301,10 +301,7 @@ TEST(VoronoiIndividualStepsScalar, UniformTracerStaysUniformInMixedBins) {
 
 TEST(VoronoiIndividualStepsScalar, TracerConservesAndMixesInMixedBins) {
   testing_support::expect_tracer_mixes("voronoi");
-  RunRequest base = request("voronoi", "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
-                            {"t_end=0.1", "outputs=[0.05, 0.1]"});
-  testing_support::expect_restart_bit_identical(base, 30, "voronoi_bins_tracer");
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_tracer_sync");
+  testing_support::expect_tracer_restarts_bit_identical("voronoi");
 }
 
 // A driver that asks for a far stop (advance(1e30), as the global-step conservation tests do): the

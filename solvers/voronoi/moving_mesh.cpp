@@ -14,6 +14,7 @@
 #include "solvers/voronoi/moving_mesh_fluxes.hpp"
 #include "solvers/voronoi/moving_mesh_step.hpp"
 #include "solvers/voronoi/moving_mesh_bins.hpp"
+#include "solvers/voronoi/moving_mesh_bins_close.hpp"
 #include "solvers/voronoi/moving_mesh_repair.hpp"
 #include "solvers/voronoi/moving_mesh_io.hpp"
 

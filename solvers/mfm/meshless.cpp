@@ -19,6 +19,7 @@
 #include "solvers/mfm/meshless_fluxes.hpp"
 #include "solvers/mfm/meshless_step.hpp"
 #include "solvers/mfm/meshless_bins.hpp"
+#include "solvers/mfm/meshless_bins_close.hpp"
 #include "solvers/mfm/meshless_bins_groups.hpp"
 #include "solvers/mfm/meshless_bins_fluxes.hpp"
 #include "solvers/mfm/meshless_io.hpp"

@@ -217,11 +217,9 @@ TEST_P(MeshlessIndividualSteps, FirstTickWithoutStoredAmountsConservesAndAgrees)
 TEST_P(MeshlessIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   RunRequest base =
       request(GetParam(), "sedov_2d", 24, {"timestep=individual"}, {"t_end=0.05", "outputs=[0.02, 0.05]"});
-  testing_support::expect_restart_bit_identical(base, 15, std::string("meshless_bins_") + GetParam());
-  // at the first output, where the interval ends: the next one's bins read the last geometry's signal
-  // speeds, which the checkpoint carries there too (before: not bit-identical)
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput,
-                                                std::string("meshless_bins_sync_") + GetParam());
+  // also at the first output, where the interval ends: the next one's bins read the last geometry's
+  // signal speeds, which the checkpoint carries there too (before: not bit-identical)
+  testing_support::expect_restarts_bit_identical(base, 15, std::string("meshless_bins_") + GetParam());
 }
 
 // Uniform gravity with individual steps: each particle's kick over its own step at its close (the
@@ -257,9 +255,7 @@ TEST_P(MeshlessIndividualSteps, HydrostaticBoxStaysAtRest) {
   // set-up's list, the free fall's drift velocity from the checkpoint)
   RunRequest base =
       request(GetParam(), "rayleigh_taylor", 16, {"timestep=individual"}, {"t_end=0.2", "outputs=[0.1, 0.2]"});
-  testing_support::expect_restart_bit_identical(base, 20, std::string("meshless_bins_gravity_") + GetParam());
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput,
-                                                std::string("meshless_bins_gravity_sync_") + GetParam());
+  testing_support::expect_restarts_bit_identical(base, 20, std::string("meshless_bins_gravity_") + GetParam());
 }
 
 // Viscosity with individual steps: each pair's viscous flux goes with its hydro flux, once, over the
@@ -300,9 +296,7 @@ TEST_P(MeshlessIndividualSteps, ViscosityAndConductionConserveInMixedBins) {
   short_sets.push_back("outputs=[0.05, 0.1]");
   RunRequest base =
       request(GetParam(), "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, short_sets);
-  testing_support::expect_restart_bit_identical(base, 30, std::string("meshless_bins_diffusion_") + GetParam());
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput,
-                                                std::string("meshless_bins_diffusion_sync_") + GetParam());
+  testing_support::expect_restarts_bit_identical(base, 30, std::string("meshless_bins_diffusion_") + GetParam());
 }
 
 // MFV's scalar with individual steps: each pair's tracer amount is its mass amount times the donor's

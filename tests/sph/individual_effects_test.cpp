@@ -144,15 +144,11 @@ TEST_P(SphIndividualEffects, RestartThroughTheEffectsIsBitIdentical) {
                                    "t_end=0.1", "outputs=[0.05, 0.1]"};
   const RunRequest diffusion =
       request("sph", "kelvin_helmholtz_lecoanet", 16, {formulation(), "timestep=individual", "mixed_bins=2"}, sets);
-  testing_support::expect_restart_bit_identical(diffusion, 30, std::string("sph_bins_diffusion_") + GetParam());
-  testing_support::expect_restart_bit_identical(diffusion, testing_support::kAtFirstOutput,
-                                                std::string("sph_bins_diffusion_sync_") + GetParam());
+  testing_support::expect_restarts_bit_identical(diffusion, 30, std::string("sph_bins_diffusion_") + GetParam());
   // gravity and the frozen layer (its list comes from the set-up, its state from the checkpoint)
   const RunRequest gravity = request("sph", "rayleigh_taylor", 16, {formulation(), "timestep=individual"},
                                      {"t_end=0.2", "outputs=[0.1, 0.2]"});
-  testing_support::expect_restart_bit_identical(gravity, 20, std::string("sph_bins_gravity_") + GetParam());
-  testing_support::expect_restart_bit_identical(gravity, testing_support::kAtFirstOutput,
-                                                std::string("sph_bins_gravity_sync_") + GetParam());
+  testing_support::expect_restarts_bit_identical(gravity, 20, std::string("sph_bins_gravity_") + GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Formulations, SphIndividualEffects, ::testing::Values("psph", "tsph"));

@@ -176,11 +176,9 @@ TEST(SphIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
       RunRequest base = request("sph", "sedov_2d", 24,
                                 {std::string("formulation=") + f, "timestep=individual", std::string("reactions=") + r},
                                 {"t_end=0.02", "outputs=[0.01, 0.02]"});
-      testing_support::expect_restart_bit_identical(base, 9, std::string("sph_bins_") + f + "_" + r);
-      // at the first output, where the interval ends: the next one's opening kicks read the last
+      // also at the first output, where the interval ends: the next one's opening kicks read the last
       // density pass's Parts, which the load takes from the checkpoint (before: not bit-identical)
-      testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput,
-                                                    std::string("sph_bins_sync_") + f + "_" + r);
+      testing_support::expect_restarts_bit_identical(base, 9, std::string("sph_bins_") + f + "_" + r);
     }
 }
 

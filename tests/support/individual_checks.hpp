@@ -86,8 +86,7 @@ inline double expect_tracer_mixes(const std::string& solver) {
 inline void expect_tracer_restarts_bit_identical(const std::string& solver) {
   const RunRequest base = request(solver, "kelvin_helmholtz_mixing", 16, {"timestep=individual", "mixed_bins=2"},
                                   {"t_end=0.1", "outputs=[0.05, 0.1]"});
-  expect_restart_bit_identical(base, 30, solver + "_bins_tracer");
-  expect_restart_bit_identical(base, kAtFirstOutput, solver + "_bins_tracer_sync");
+  expect_restarts_bit_identical(base, 30, solver + "_bins_tracer");
 }
 
 inline void expect_far_stop_runs(const std::string& solver, const std::string& scene_name, int n) {

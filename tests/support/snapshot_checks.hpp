@@ -4,6 +4,7 @@
 //  - expect_restart_bit_identical: a run stopped after some steps and restarted from its checkpoint
 //    ends bit-identical to the uninterrupted run, with the same steps, counters and outputs (with
 //    kAtFirstOutput, stopped at the step of the first output: a synchronisation point of time bins);
+//  - expect_restarts_bit_identical: both of those, mid-interval after some steps and at the first output;
 //  - expect_tracer_conserved: a passive scalar's mass sum m c the same to round-off, c within [0, 1].
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -96,6 +97,13 @@ inline void expect_restart_bit_identical(RunRequest base, int stop_after_steps, 
   // Outputs before the interruption were kept: both runs report every output time.
   EXPECT_EQ(full.results["outputs"].size(), second.results["outputs"].size());
   fs::remove_all(d);
+}
+
+// A run with individual time steps stopped both ways: after `stop_after_steps` steps (mid-interval) and
+// at its first output (where an interval ends), each restarted and compared.
+inline void expect_restarts_bit_identical(const RunRequest& base, int stop_after_steps, const std::string& tag) {
+  expect_restart_bit_identical(base, stop_after_steps, tag);
+  expect_restart_bit_identical(base, kAtFirstOutput, tag + "_sync");
 }
 
 }  // namespace hb::testing_support

@@ -171,8 +171,7 @@ TEST(VoronoiIndividualSteps, ThreadCountDoesNotChangeThe3DResult) {
 
 TEST(VoronoiIndividualSteps, InterruptedAndRestartedIsBitIdentical) {
   RunRequest base = request("voronoi", "sedov_2d", 24, {"timestep=individual"}, {"t_end=0.05", "outputs=[0.02, 0.05]"});
-  testing_support::expect_restart_bit_identical(base, 15, "voronoi_bins");
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_sync");
+  testing_support::expect_restarts_bit_identical(base, 15, "voronoi_bins");
 }
 
 // Viscosity and conduction with individual steps: each face's Navier-Stokes flux (moving_mesh_effects.hpp
@@ -210,8 +209,7 @@ TEST(VoronoiIndividualStepsDiffusion, ViscosityAndConductionConserveInMixedBins)
   short_sets.push_back("outputs=[0.05, 0.1]");
   RunRequest base =
       request("voronoi", "kelvin_helmholtz_lecoanet", 16, {"timestep=individual", "mixed_bins=2"}, short_sets);
-  testing_support::expect_restart_bit_identical(base, 30, "voronoi_bins_diffusion");
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_diffusion_sync");
+  testing_support::expect_restarts_bit_identical(base, 30, "voronoi_bins_diffusion");
 }
 
 // Uniform gravity with individual steps: each cell's source over its own step, weighed as the global
@@ -285,8 +283,7 @@ TEST(VoronoiIndividualStepsGravity, HydrostaticBoxStaysAtRest) {
   EXPECT_GE(testing_support::occupied_bins(r), 2);  // the bins are mixed: the wall cells' images cross bins
   RunRequest base =
       request("voronoi", "rayleigh_taylor", 16, {"timestep=individual"}, {"t_end=0.2", "outputs=[0.1, 0.2]"});
-  testing_support::expect_restart_bit_identical(base, 20, "voronoi_bins_gravity");
-  testing_support::expect_restart_bit_identical(base, testing_support::kAtFirstOutput, "voronoi_bins_gravity_sync");
+  testing_support::expect_restarts_bit_identical(base, 20, "voronoi_bins_gravity");
 }
 
 // The scalar with individual steps: each face's tracer mass is its integrated mass times the donor's

@@ -7,7 +7,8 @@
 // pieces are alike (one pair each), so the sampled sum estimates the total to within its count's
 // statistics. A sample's clock reads themselves (~20 ns back to back here, as long as a diffusion pair)
 // are measured once (reserve: the median of 1001 back-to-back pairs) and taken off each sample. Each
-// thread sums into its own cache line.
+// thread sums into its own cache line. The clock is a parameter so that tests can drive the sums with a
+// clock of their own (tests/common/thread_seconds_test.cpp).
 #include <omp.h>
 
 #include <algorithm>
@@ -16,7 +17,8 @@
 
 namespace hb {
 
-class ThreadSeconds {
+template <class Clock>
+class BasicThreadSeconds {
  public:
   // Sized for the most threads any parallel region may use; called outside parallel regions.
   void reserve() {
@@ -24,8 +26,8 @@ class ThreadSeconds {
     if (slots_.size() < n) slots_.resize(n);
     std::vector<double> d(1001);
     for (double& x : d) {
-      const auto a = std::chrono::steady_clock::now();
-      const std::chrono::duration<double> b = std::chrono::steady_clock::now() - a;
+      const auto a = Clock::now();
+      const std::chrono::duration<double> b = Clock::now() - a;
       x = b.count();
     }
     std::nth_element(d.begin(), d.begin() + 500, d.end());
@@ -44,9 +46,9 @@ class ThreadSeconds {
       work();
       return;
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     work();
-    const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+    const std::chrono::duration<double> dt = Clock::now() - t0;
     slot.seconds += kEvery * std::max(0.0, dt.count() - overhead_);
   }
   // The seconds summed since the last take, over all threads; zeroes them.
@@ -67,5 +69,7 @@ class ThreadSeconds {
   std::vector<Slot> slots_;
   double overhead_ = 0;  // seconds of a sample's two clock reads
 };
+
+using ThreadSeconds = BasicThreadSeconds<std::chrono::steady_clock>;
 
 }  // namespace hb
